@@ -11,6 +11,7 @@ from __future__ import annotations
 import importlib
 import importlib.metadata
 import types
+import typing
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -150,15 +151,30 @@ class Registry:
 
 
 def describe_validation_error(error: ValidationError, prefix: str = "", model: type[BaseModel] | None = None) -> str:
-    """One sentence per problem, naming the dotted path of the bad field and what is valid."""
+    """One clause per problem, naming the dotted path of the bad field and what is valid."""
     problems = []
     for item in error.errors():
         path = ".".join(str(part) for part in (prefix, *item["loc"]) if part != "")
         message = item["msg"]
-        if item["type"] == "extra_forbidden" and model is not None:
-            message = f"unknown key; valid keys: {', '.join(model.model_fields)}"
+        parent = _model_at(model, item["loc"][:-1]) if model is not None else None
+        if item["type"] == "extra_forbidden" and parent is not None:
+            message = f"unknown key; valid keys: {', '.join(parent.model_fields)}"
         problems.append(f"{path}: {message}")
     return "; ".join(problems)
+
+
+def _model_at(model: type[BaseModel], loc: tuple) -> type[BaseModel] | None:
+    """The nested pydantic model reached by following field names ``loc`` from ``model``."""
+    for part in loc:
+        field_info = model.model_fields.get(str(part))
+        if field_info is None:
+            return None
+        candidates = [field_info.annotation, *typing.get_args(field_info.annotation)]
+        nested = [c for c in candidates if isinstance(c, type) and issubclass(c, BaseModel)]
+        if not nested:
+            return None
+        model = nested[0]
+    return model
 
 
 _default: Registry | None = None

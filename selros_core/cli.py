@@ -1,0 +1,175 @@
+"""The ``selros`` command: plugins, segment, run, eval, metrics."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+from pathlib import Path
+
+from . import __version__
+from .errors import SelrosError
+
+EXIT_BAD_INPUT = 2
+
+
+def _build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="selros", description="Semantic room segmentation of robot maps.")
+    parser.add_argument("--version", action="version", version=f"selros {__version__}")
+    parser.add_argument("-v", "--verbose", action="store_true", help="log every stage (and tracebacks) to stderr")
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    listing = commands.add_parser("plugins", help="list every registered plugin by kind")
+    listing.add_argument("--json", action="store_true", help="print JSON instead of a table")
+
+    segment = commands.add_parser("segment", help="segment one map into rooms (16-bit label PNG)")
+    segment.add_argument("map", type=Path, help="PNG/PGM image (with --resolution) or ROS map_server YAML")
+    segment.add_argument("--algorithm", required=True, help="segmenter plugin name (see `selros plugins`)")
+    segment.add_argument("--resolution", type=float, help="metres per pixel of an image map")
+    segment.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                         help="segmenter parameter, e.g. --set min_room_area_m2=2")
+    segment.add_argument("--out", required=True, type=Path, help="output label PNG (a colour preview goes beside it)")
+
+    run = commands.add_parser("run", help="run the whole pipeline of a recipe on its input")
+    run.add_argument("recipe", type=Path)
+    run.add_argument("--out", type=Path, help="output directory (default: out/<recipe name>)")
+    run.add_argument("--set", dest="overrides", action="append", default=[], metavar="DOTTED.KEY=VALUE")
+
+    evaluate = commands.add_parser("eval", help="run recipes over a dataset and score them")
+    evaluate.add_argument("recipes", type=Path, nargs="+", help="one or more recipes (compared side by side)")
+    evaluate.add_argument("--dataset", required=True, help="KIND:PATH, e.g. selros-release:DIR, generated:100, "
+                                                           "procthor:FILE.jsonl.gz, map-folder:DIR")
+    evaluate.add_argument("--out", type=Path, default=Path("out/eval"), help="output directory")
+    evaluate.add_argument("--set", dest="overrides", action="append", default=[], metavar="DOTTED.KEY=VALUE")
+    evaluate.add_argument("--executor", choices=("process", "ray"), default="process")
+    evaluate.add_argument("--workers", type=int, help="parallel homes (default: number of cores; 1 = in-process)")
+    evaluate.add_argument("--address", help="Ray cluster address (with --executor ray)")
+    evaluate.add_argument("--resume", action="store_true", help="keep homes already finished in --out")
+
+    metrics = commands.add_parser("metrics", help="IoU / MSIoU of one ground truth / prediction pair")
+    metrics.add_argument("ground_truth", type=Path)
+    metrics.add_argument("prediction", type=Path)
+    metrics.add_argument("--gt-min-pixels", type=int, default=300, help="ground-truth colours under this are noise")
+    metrics.add_argument("--pred-min-pixels", type=int, default=50, help="predicted colours under this are noise")
+    metrics.add_argument("--json", action="store_true")
+    return parser
+
+
+def _plugins(args: argparse.Namespace) -> None:
+    from .registry import default_registry
+
+    registry = default_registry()
+    by_kind: dict[str, list[dict]] = {}
+    for (kind, name), spec in sorted(registry.specs().items()):
+        by_kind.setdefault(kind, []).append(
+            {"name": name, "distribution": spec.distribution, "target": spec.target, "summary": spec.summary})
+    broken = [vars(b) for b in registry.broken]
+    if args.json:
+        print(json.dumps({"plugins": by_kind, "broken": broken}, indent=2))
+        return
+    for kind, entries in by_kind.items():
+        print(f"{kind}:")
+        for entry in entries:
+            print(f"  {entry['name']:<16} {entry['distribution']:<22} {entry['summary']}")
+    for entry in broken:
+        print(f"broken: {entry['entry_point']} ({entry['distribution']}): {entry['error']}")
+
+
+def _segment(args: argparse.Namespace) -> None:
+    from . import mapio
+    from .recipe import apply_overrides
+    from .registry import default_registry
+
+    occupancy = mapio.load_map(args.map, args.resolution)
+    params = apply_overrides({}, args.overrides)
+    segmenter = default_registry().create("segmenter", args.algorithm, params, where="--set")
+    _check_output_file(args.out)
+    labels = segmenter.segment(occupancy)
+    mapio.save_labels(labels, args.out)
+    print(f"{int(labels.max(initial=0))} segments -> {args.out}")
+
+
+def _check_output_file(path: Path) -> None:
+    if path.suffix.lower() != ".png":
+        raise SelrosError(f"--out {path} must be a .png file")
+    from .pipeline import check_writable
+
+    check_writable(path.parent)
+    path.parent.mkdir(parents=True, exist_ok=True)
+
+
+def _run(args: argparse.Namespace) -> None:
+    from .pipeline import Pipeline, check_writable, load_scene, write_outputs
+    from .recipe import load_recipe
+
+    recipe = load_recipe(args.recipe, args.overrides)
+    if recipe.input is None:
+        raise SelrosError(f"recipe {args.recipe} has no input: section; add input.environment or input.map "
+                          "(or use `selros eval --dataset`)")
+    out_dir = args.out or Path("out") / recipe.name
+    check_writable(out_dir)
+    pipeline = Pipeline.from_recipe(recipe)
+    scene = load_scene(recipe.input)
+    result = pipeline.run(scene)
+    write_outputs(result, out_dir)
+    summary = f"{len(result.segmentation.rooms)} segments -> {len(result.improved.rooms)} rooms"
+    if result.metrics:
+        summary += (f"; IoU {result.metrics['iou']:.3f}, MSIoU {result.metrics['msiou']:.3f}, "
+                    f"accuracy {result.metrics['accuracy']:.3f}")
+    print(f"{scene.id}: {summary} -> {out_dir}")
+    for warning in result.semantic.warnings:
+        print(f"warning: {warning}", file=sys.stderr)
+
+
+def _eval(args: argparse.Namespace) -> None:
+    from .evaluate import run_eval
+
+    run_eval(args.recipes, args.dataset, args.out, args.overrides, executor=args.executor,
+             workers=args.workers, address=args.address, resume=args.resume)
+
+
+def _metrics(args: argparse.Namespace) -> None:
+    from .mapio import read_label_image
+    from .metrics import segmentation_metrics
+
+    gt = read_label_image(args.ground_truth, min_pixels=args.gt_min_pixels)
+    pred = read_label_image(args.prediction, min_pixels=args.pred_min_pixels)
+    result = segmentation_metrics(gt, pred)
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        print(f"IoU {100 * result['iou']:.2f}  MSIoU {100 * result['msiou']:.2f}  "
+              f"precision {100 * result['precision']:.2f}  recall {100 * result['recall']:.2f}  "
+              f"({result['gt_rooms']} rooms, {result['segments']} segments)")
+
+
+COMMANDS = {"plugins": _plugins, "segment": _segment, "run": _run, "eval": _eval, "metrics": _metrics}
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _build_parser().parse_args(argv)
+    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
+                        format="%(levelname)s %(name)s: %(message)s")
+    try:
+        COMMANDS[args.command](args)
+    except SelrosError as error:
+        print(f"selros: error: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except BrokenPipeError:
+        sys.stderr.close()  # output piped into a reader that stopped early (e.g. head)
+        return 0
+    except KeyboardInterrupt:
+        print("selros: interrupted", file=sys.stderr)
+        return 130
+    except Exception as error:
+        if args.verbose:
+            raise
+        print(f"selros: internal error: {type(error).__name__}: {error} (run with --verbose for the traceback)",
+              file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
