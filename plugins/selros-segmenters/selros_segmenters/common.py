@@ -1,0 +1,265 @@
+"""Helpers shared by every segmenter: free space, area limits, region growing, labels.
+
+All functions work on numpy arrays. Connectivity is 4 everywhere (two free pixels
+that touch only at a corner are not connected), so a diagonal gap between two wall
+pixels never joins two rooms.
+"""
+
+from __future__ import annotations
+
+import math
+
+import cv2
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+from scipy import ndimage
+from selros_core.errors import SelrosError
+from selros_core.types import FREE
+
+MAX_PIXELS = 10_000 * 10_000
+_CROSS = ndimage.generate_binary_structure(2, 1)
+
+
+class RoomAreaParams(BaseModel):
+    """Parameters every segmenter shares; each segmenter's ``Params`` derives from it.
+
+    Subclasses redeclare the fields to give algorithm-specific defaults.
+    """
+
+    model_config = ConfigDict(extra="forbid")
+
+    min_room_area_m2: float = Field(1.0, gt=0, description="smallest area of a room, m²")
+    max_room_area_m2: float = Field(50.0, gt=0, description="largest area of a room, m²")
+    min_free_area_m2: float = Field(
+        0.1, ge=0, description="connected free-space specks smaller than this are dropped (not free), m²")
+
+    @model_validator(mode="after")
+    def _check_limits(self) -> "RoomAreaParams":
+        if self.min_room_area_m2 >= self.max_room_area_m2:
+            raise ValueError(f"min_room_area_m2 ({self.min_room_area_m2}) must be smaller than "
+                             f"max_room_area_m2 ({self.max_room_area_m2})")
+        return self
+
+
+def check_resolution(resolution: float) -> float:
+    """Return ``resolution`` as a float, or raise if it is not a positive finite number.
+
+    Parameters
+    ----------
+    resolution : float
+        Metres per pixel.
+
+    Raises
+    ------
+    SelrosError
+        If the resolution is not a positive finite number.
+    """
+    try:
+        value = float(resolution)
+    except (TypeError, ValueError):
+        raise SelrosError(f"resolution must be a positive number of metres per pixel, got {resolution!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise SelrosError(f"resolution must be a positive finite number of metres per pixel, got {resolution!r}")
+    return value
+
+
+def check_map_shape(array: np.ndarray) -> None:
+    """Raise unless ``array`` is a non-empty 2-D map of at most 10000 x 10000 pixels.
+
+    Raises
+    ------
+    SelrosError
+        If the array is not 2-D, is empty, or has more than 10^8 pixels.
+    """
+    if array.ndim != 2:
+        raise SelrosError(f"a map must be a 2-D array (rows x columns), got {array.ndim} dimensions")
+    height, width = array.shape
+    if height == 0 or width == 0:
+        raise SelrosError(f"the map is empty ({width}x{height} pixels); it needs at least one pixel")
+    if height * width > MAX_PIXELS:
+        raise SelrosError(f"the map has {width}x{height} pixels; at most 10000x10000 are supported")
+
+
+def free_space(occupancy: np.ndarray, resolution: float, min_area_m2: float = 0.1) -> np.ndarray:
+    """Free-space mask of a map, without specks smaller than ``min_area_m2``.
+
+    Parameters
+    ----------
+    occupancy : (H, W) array
+        Either a boolean mask (True = free) or occupancy cells (``FREE`` = 0,
+        ``OCCUPIED`` = 1, ``UNKNOWN`` = 2). Unknown cells are not free.
+    resolution : float
+        Metres per pixel.
+    min_area_m2 : float
+        4-connected free components smaller than this many m² are dropped.
+
+    Returns
+    -------
+    (H, W) bool array
+        True where a pixel is free and belongs to a large enough free component.
+
+    Raises
+    ------
+    SelrosError
+        If the map is not 2-D, is empty, is larger than 10000 x 10000 pixels, the
+        resolution is not positive, or no free space is left.
+    """
+    occupancy = np.asarray(occupancy)
+    check_map_shape(occupancy)
+    resolution = check_resolution(resolution)
+    free = occupancy if occupancy.dtype == bool else occupancy == FREE
+    if not free.any():
+        raise SelrosError("the map has no free space (every pixel is occupied or unknown); "
+                          "a segmenter needs free pixels (FREE cells or True in a free mask)")
+    min_px = min_area_m2 / resolution**2
+    if min_px > 1:
+        count, components, stats, _ = cv2.connectedComponentsWithStats(free.astype(np.uint8), connectivity=4)
+        keep = stats[:, cv2.CC_STAT_AREA] >= min_px
+        keep[0] = False
+        free = keep[components]
+        if not free.any():
+            raise SelrosError(f"the map has no free area of at least {min_area_m2} m² at {resolution} m/px "
+                              f"(largest free component: {stats[1:, cv2.CC_STAT_AREA].max() * resolution**2:.3g} m²); "
+                              "check the resolution or lower min_free_area_m2")
+    else:
+        free = free.copy()
+    return free
+
+
+def area_limits_px(min_m2: float, max_m2: float, resolution: float) -> tuple[float, float]:
+    """Room-area limits in pixels.
+
+    Parameters
+    ----------
+    min_m2, max_m2 : float
+        Smallest and largest room area in m².
+    resolution : float
+        Metres per pixel.
+
+    Returns
+    -------
+    (min_px, max_px) : tuple of float
+
+    Raises
+    ------
+    SelrosError
+        If the limits are not ordered, or the resolution is so coarse that the
+        smallest room would be less than one pixel (the limits would be meaningless).
+    """
+    resolution = check_resolution(resolution)
+    if not 0 < min_m2 < max_m2:
+        raise SelrosError(f"room-area limits must satisfy 0 < min ({min_m2} m²) < max ({max_m2} m²)")
+    min_px, max_px = min_m2 / resolution**2, max_m2 / resolution**2
+    if min_px < 1:
+        raise SelrosError(f"at {resolution} m/px the smallest room ({min_m2} m²) covers less than one pixel, "
+                          f"so the room-area limits are meaningless; use a resolution of at most "
+                          f"{math.sqrt(min_m2):.3g} m/px")
+    return min_px, max_px
+
+
+def components(mask: np.ndarray) -> np.ndarray:
+    """4-connected components of a boolean mask as int32 labels 1..N (0 outside)."""
+    _, labels = cv2.connectedComponents(mask.astype(np.uint8), connectivity=4, ltype=cv2.CV_32S)
+    return labels
+
+
+def relabel_sequential(labels: np.ndarray) -> np.ndarray:
+    """Renumber the positive labels of an image as 1..N in increasing order of their old id.
+
+    Parameters
+    ----------
+    labels : (H, W) non-negative int array
+
+    Returns
+    -------
+    (H, W) int32 array with the same partition; 0 stays 0.
+    """
+    labels = np.asarray(labels)
+    if labels.size == 0 or labels.max() <= 0:
+        return np.zeros(labels.shape, dtype=np.int32)
+    present = np.bincount(labels.ravel(), minlength=int(labels.max()) + 1) > 0
+    present[0] = False
+    lookup = np.zeros(present.size, dtype=np.int32)
+    lookup[present] = np.arange(1, int(present.sum()) + 1, dtype=np.int32)
+    return lookup[labels]
+
+
+def grow_regions(labels: np.ndarray, free: np.ndarray) -> np.ndarray:
+    """Wavefront region growing: give every free pixel the label of its nearest seed.
+
+    Seeds are the positive labels on free pixels. The wavefront advances one pixel
+    per step (4-connected) through free space only, so a free pixel takes the label
+    of the region that is nearest along a free path. Free pixels that no free path
+    connects to a seed keep 0.
+
+    Parameters
+    ----------
+    labels : (H, W) int array
+        Seed regions (> 0); 0 = to be filled. Labels on non-free pixels are ignored.
+    free : (H, W) bool array
+        Free space.
+
+    Returns
+    -------
+    (H, W) int32 array
+        The grown labels on free pixels, 0 elsewhere.
+    """
+    free = np.asarray(free, dtype=bool)
+    seeds = np.where(free, labels, 0).astype(np.int32)
+    if seeds.max() <= 0:
+        return np.zeros(free.shape, dtype=np.int32)
+    # OpenCV's watershed floods from the markers in order of the grey step between
+    # neighbours, first-in first-out within a step: with free = 0 and everything
+    # else = 255 it is a breadth-first wavefront through free space. It draws a -1
+    # frame around the image and -1 where two fronts meet; the frame goes into a
+    # one-pixel pad and the meeting pixels are given a neighbour's label below.
+    markers = np.pad(seeds, 1)
+    grey = np.pad(np.where(free, 0, 255).astype(np.uint8), 1, constant_values=255)
+    cv2.watershed(cv2.merge([grey, grey, grey]), markers)
+    grown = markers[1:-1, 1:-1]
+    grown[~free] = 0
+    grown[free & ~_seeded(free, seeds)] = 0
+    meeting = grown < 0
+    while meeting.any():
+        neighbour = ndimage.grey_dilation(np.maximum(grown, 0), footprint=_CROSS)
+        filled = meeting & (neighbour > 0)
+        if not filled.any():
+            break
+        grown[filled] = neighbour[filled]
+        meeting &= ~filled
+    grown[grown < 0] = 0
+    return grown
+
+
+def _seeded(free: np.ndarray, seeds: np.ndarray) -> np.ndarray:
+    """Mask of the free pixels whose 4-connected free component holds a seed."""
+    free_components = components(free)
+    has_seed = np.zeros(int(free_components.max()) + 1, dtype=bool)
+    has_seed[free_components[seeds > 0]] = True
+    has_seed[0] = False
+    return has_seed[free_components]
+
+
+def complete_segmentation(seeds: np.ndarray, free: np.ndarray) -> np.ndarray:
+    """Grow seed regions over free space and make every unreached free component a segment.
+
+    Every free pixel ends in exactly one segment: pixels reachable from a seed take
+    the nearest seed's label (:func:`grow_regions`); each 4-connected free component
+    without a seed becomes one more segment.
+
+    Parameters
+    ----------
+    seeds : (H, W) int array
+        Seed regions (> 0).
+    free : (H, W) bool array
+        Free space.
+
+    Returns
+    -------
+    (H, W) int32 array, labels 1..N on free pixels, 0 elsewhere.
+    """
+    grown = grow_regions(seeds, free)
+    unreached = free & (grown == 0)
+    if unreached.any():
+        grown = np.where(unreached, components(unreached) + grown.max(), grown)
+    return relabel_sequential(grown)
