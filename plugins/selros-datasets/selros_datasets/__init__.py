@@ -1,0 +1,1 @@
+"""Dataset readers for SeLRoS: homes to evaluate, each read into a :class:`selros_core.Scene`."""

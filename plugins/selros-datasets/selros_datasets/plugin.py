@@ -1,0 +1,12 @@
+"""Registers the dataset readers (imports nothing heavy)."""
+
+from selros_core.hookspecs import hookimpl
+from selros_core.registry import PluginSpec
+
+
+@hookimpl
+def selros_plugins() -> list[PluginSpec]:
+    return [
+        PluginSpec("dataset", "selros-release", "selros_datasets.release:SelrosReleaseReader",
+                   "the SeLRoS authors' release layout (VRF colour segmentations, object lists, colour ground truth)"),
+    ]

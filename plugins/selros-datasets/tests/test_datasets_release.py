@@ -1,0 +1,177 @@
+"""The selros-release reader on a tiny release directory written by the tests."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+
+from selros_core import SelrosError, default_registry
+from selros_core.metrics import segmentation_metrics
+from selros_datasets.release import parse_centres, parse_object_list, read_release_home, release_home_ids
+
+RED = (0, 0, 200)          # BGR
+GREEN = (0, 180, 0)
+ABSENT = (10, 20, 30)      # listed in the centres file but not drawn
+BLUE_DOT = (255, 0, 0)
+WHITE = (255, 255, 255)
+GT_A = (211, 24, 147)      # BGR of ground-truth rooms
+GT_B = (24, 211, 52)
+
+OBJECT_LIST = """Entire Map's size is (1.2, 0.8)
+Room 001 - Area: 50.0 % in entire map, Approximate length and width: (0.6, 0.4), Adjacent to: Room 002, Observed Object = {bed, pillow}
+Room 002 - Area: 50.0 % in entire map, Approximate length and width: (0.6, 0.4), Adjacent to: Room 001, Observed Object = {sink, toilet
+"""
+
+
+def write_release(root: Path, home: str = "01", gt_size: tuple[int, int] = (40, 60)) -> Path:
+    """A 40x60 home: red segment on the left, green on the right, white strip, blue dot, black border."""
+    (root / "vrf").mkdir(parents=True, exist_ok=True)
+    for sub in ("object_information", "ground_truth", "selros"):
+        (root / sub).mkdir(exist_ok=True)
+    vrf = np.zeros((40, 60, 3), np.uint8)
+    vrf[5:35, 5:30] = RED
+    vrf[5:35, 30:55] = GREEN
+    vrf[5:35, 52:55] = WHITE
+    vrf[19:21, 14:16] = BLUE_DOT
+    cv2.imwrite(str(root / "vrf" / f"{home}_segmented.png"), vrf)
+    (root / "vrf" / f"{home}_bgr_centers.txt").write_text(
+        "Room #1, center [0.3, 0.4], color [B: 0, G: 180, R: 0]\n"
+        "Room #2, center [0.9, 0.4], color [B: 10, G: 20, R: 30]\n"
+        "Room #3, center [0.2, 0.4], color [B: 0, G: 0, R: 200]\n")
+    (root / "object_information" / f"{home}_segmented_with_object_list.txt").write_text(OBJECT_LIST)
+    gt = np.zeros((*gt_size, 3), np.uint8)
+    gt[5:35, 5:25] = GT_A
+    gt[5:35, 25:55] = GT_B
+    gt[5, 25:29] = (200, 100, 100)  # an anti-aliased edge colour: 4 pixels, noise
+    cv2.imwrite(str(root / "ground_truth" / f"{home}_ground_truth.png"), gt)
+    cv2.imwrite(str(root / "selros" / f"{home}_output.png"), vrf)
+    types = {home: [{"rgb": [147, 24, 211], "type": "Bedroom"}, {"rgb": [52, 211, 24], "type": "Bathroom"}]}
+    (root / "room_types.json").write_text(json.dumps(types))
+    return root
+
+
+def test_home_ids_come_from_the_vrf_images(tmp_path):
+    write_release(tmp_path, "02")
+    write_release(tmp_path, "01")
+    assert release_home_ids(tmp_path) == ["01", "02"]
+
+
+def test_segments_are_numbered_as_the_object_list_rooms(tmp_path):
+    scene = read_release_home(write_release(tmp_path), "01")
+    # GREEN is the 1st centre colour in the image, ABSENT does not occur, RED is the 2nd.
+    assert scene.segmentation[10, 40] == 1
+    assert scene.segmentation[10, 10] == 2
+    assert scene.objects == {1: ["bed", "pillow"], 2: ["sink", "toilet"]}
+    assert scene.meta["centres"] == {1: [0.3, 0.4], 2: [0.2, 0.4]}
+    assert scene.meta["selros_output"].endswith("01_output.png")
+
+
+def test_dots_are_filled_white_is_free_but_unsegmented(tmp_path):
+    scene = read_release_home(write_release(tmp_path), "01")
+    assert (scene.segmentation[19:21, 14:16] == 2).all()
+    assert (scene.segmentation[5:35, 52:55] == 0).all()
+    assert scene.map.free[5:35, 5:55].all()
+    assert not scene.map.free[:5].any() and scene.map.free.sum() == 30 * 50
+    assert scene.map.resolution == 0.02
+    unfilled = read_release_home(tmp_path, "01", fill_centre_dots=False)
+    assert (unfilled.segmentation[19:21, 14:16] == 0).all()
+
+
+def test_ground_truth_drops_edge_noise_and_gets_types(tmp_path):
+    scene = read_release_home(write_release(tmp_path), "01")
+    gt = scene.ground_truth
+    assert sorted(np.unique(gt.labels).tolist()) == [0, 1, 2]
+    assert gt.labels[5, 26] == 0  # the 4 noise pixels
+    assert gt.types[gt.labels[10, 10]] == "Bedroom" and gt.types[gt.labels[10, 40]] == "Bathroom"
+    assert scene.skipped == []
+    # red (30x25 px) holds GT_A (30x20): 600/750; green (30x22) lies in GT_B (30x30 less 4 noise px): 660/896
+    result = segmentation_metrics(gt.labels, scene.segmentation)
+    assert result["iou"] == pytest.approx((600 / 750 + 660 / 896) / 2)
+
+
+def test_missing_room_types_is_reported_not_fatal(tmp_path):
+    write_release(tmp_path)
+    (tmp_path / "room_types.json").unlink()
+    scene = read_release_home(tmp_path, "01")
+    assert scene.ground_truth.types == {}
+    assert any("room_types.json" in reason for reason in scene.skipped)
+
+
+def test_object_list_quirks(tmp_path):
+    path = tmp_path / "list.txt"
+    path.write_text("Entire Map's size is (9.1, 9.1)\n"
+                    "Room 001 - Area: 100.0 % in entire map, Approximate length and width: (9.08, 9.06), "
+                    "Adjacent to: No adjacent rooms, Observed Object = {coffee_table, speaker_(stero_equipment), table\n"
+                    "Room 002 - Area: 3.1 % in entire map, Approximate length and width: (1.5, 0.5), "
+                    "Adjacent to: Room 001, Room 004, Observed Object = {}\n")
+    rooms = parse_object_list(path)
+    assert rooms[1].adjacent == [] and rooms[1].objects == ["coffee_table", "speaker_(stero_equipment)", "table"]
+    assert rooms[1].length_m == 9.08 and rooms[1].area_pct == 100.0
+    assert rooms[2].adjacent == [1, 4] and rooms[2].objects == []
+
+
+def test_bad_room_line_names_file_and_line(tmp_path):
+    path = tmp_path / "list.txt"
+    path.write_text("Room 001 - Area: lots\n")
+    with pytest.raises(SelrosError, match="line 1"):
+        parse_object_list(path)
+
+
+def test_centres_parse_and_reject_garbage(tmp_path):
+    path = tmp_path / "c.txt"
+    path.write_text("Room #1, center [11.68, 5.06], color [B: 134, G: 137, R: 28]\n")
+    (centre,) = parse_centres(path)
+    assert (centre.number, centre.x, centre.y, centre.bgr) == (1, 11.68, 5.06, (134, 137, 28))
+    path.write_text("Room #1 somewhere\n")
+    with pytest.raises(SelrosError, match="line 1"):
+        parse_centres(path)
+
+
+def test_bad_locations_give_clear_errors(tmp_path):
+    with pytest.raises(SelrosError, match="does not exist"):
+        release_home_ids(tmp_path / "nowhere")
+    with pytest.raises(SelrosError, match="not a SeLRoS release"):
+        release_home_ids(tmp_path)
+    write_release(tmp_path)
+    with pytest.raises(SelrosError, match="its homes are 01"):
+        read_release_home(tmp_path, "07")
+
+
+def test_ground_truth_of_another_size_is_an_error(tmp_path):
+    write_release(tmp_path, gt_size=(40, 61))
+    with pytest.raises(SelrosError, match="same size"):
+        read_release_home(tmp_path, "01")
+
+
+def test_corrupt_vrf_image_is_an_error(tmp_path):
+    write_release(tmp_path)
+    (tmp_path / "vrf" / "01_segmented.png").write_bytes(b"not a png")
+    with pytest.raises(SelrosError, match="not a readable image"):
+        read_release_home(tmp_path, "01")
+
+
+def test_registered_as_dataset_plugin(tmp_path):
+    reader = default_registry().create("dataset", "selros-release", {"fill_centre_dots": False})
+    write_release(tmp_path)
+    assert reader.home_ids(str(tmp_path)) == ["01"]
+    assert (reader.load(str(tmp_path), "01").segmentation[19:21, 14:16] == 0).all()
+
+
+RELEASE = Path(__file__).resolve().parents[3] / ".." / "shared" / "data" / "selros30-dev"
+
+
+@pytest.mark.skipif(not RELEASE.is_dir(), reason="the shared SeLRoS release data is not present")
+def test_release_homes_score_as_published_in_the_data_readme():
+    ious, msious = [], []
+    for home in release_home_ids(RELEASE):
+        scene = read_release_home(RELEASE, home, fill_centre_dots=False)
+        assert scene.skipped == [] and set(scene.objects) == set(np.unique(scene.segmentation)) - {0}
+        result = segmentation_metrics(scene.ground_truth.labels, scene.segmentation)
+        ious.append(result["iou"])
+        msious.append(result["msiou"])
+    assert np.mean(ious) == pytest.approx(0.602, abs=0.001)
+    assert np.mean(msious) == pytest.approx(0.484, abs=0.001)
