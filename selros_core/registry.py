@@ -123,17 +123,17 @@ class Registry:
     def load_class(self, kind: str, name: str) -> type[Plugin]:
         """Import and return the class behind a plugin name."""
         spec = self.spec(kind, name)
-        if (kind, name) in self._classes:
-            return self._classes[(kind, name)]
-        module_name, _, attribute = spec.target.partition(":")
-        try:
-            obj: Any = importlib.import_module(module_name)
-            for part in attribute.split("."):
-                obj = getattr(obj, part)
-        except Exception as error:
-            raise SelrosError(
-                f"{kind} plugin {name!r} from {spec.distribution} failed to import {spec.target}: "
-                f"{type(error).__name__}: {error}") from error
+        obj: Any = self._classes.get((kind, name))
+        if obj is None:
+            module_name, _, attribute = spec.target.partition(":")
+            try:
+                obj = importlib.import_module(module_name)
+                for part in attribute.split("."):
+                    obj = getattr(obj, part)
+            except Exception as error:
+                raise SelrosError(
+                    f"{kind} plugin {name!r} from {spec.distribution} failed to import {spec.target}: "
+                    f"{type(error).__name__}: {error}") from error
         if not (isinstance(obj, type) and issubclass(obj, KINDS[kind])):
             raise SelrosError(f"{kind} plugin {name!r} ({spec.target}) is not a {KINDS[kind].__name__} class")
         self._classes[(kind, name)] = obj

@@ -1,0 +1,105 @@
+import cv2
+import numpy as np
+import pytest
+import yaml
+
+from selros_core import FREE, OCCUPIED, UNKNOWN, OccupancyMap, SelrosError
+from selros_core.mapio import colorize, load_map, read_label_image, save_labels, save_map
+
+
+def _grey_map():
+    grey = np.full((20, 30), 254, np.uint8)
+    grey[:, :2] = 0
+    grey[15:, 20:] = 205
+    return grey
+
+
+def test_png_and_pgm_round_trip(tmp_path):
+    for suffix in (".png", ".pgm"):
+        path = tmp_path / f"map{suffix}"
+        cv2.imwrite(str(path), _grey_map())
+        occupancy = load_map(path, resolution=0.05)
+        assert occupancy.resolution == 0.05
+        assert (occupancy.cells[:, :2] == OCCUPIED).all()
+        assert (occupancy.cells[15:, 20:] == UNKNOWN).all()
+        assert (occupancy.cells[:15, 2:] == FREE).all()
+
+
+def test_map_server_yaml_round_trip_with_origin(tmp_path):
+    cells = np.zeros((20, 30), np.uint8)
+    cells[:, :2] = OCCUPIED
+    cells[15:, 20:] = UNKNOWN
+    original = OccupancyMap(cells=cells, resolution=0.1, origin=(-1.5, 2.0, 0.0))
+    save_map(original, tmp_path / "map.yaml")
+    loaded = load_map(tmp_path / "map.yaml")
+    assert np.array_equal(loaded.cells, original.cells)
+    assert loaded.origin == (-1.5, 2.0, 0.0) and loaded.resolution == 0.1
+    # the lower-left pixel's centre is half a cell from the origin
+    assert loaded.pixel_to_world(19, 0) == pytest.approx((-1.45, 2.05))
+    assert loaded.world_to_pixel(-1.45, 2.05) == (19, 0)
+
+
+def test_yaml_negate_and_thresholds(tmp_path):
+    grey = np.zeros((10, 10), np.uint8)
+    grey[:, 5:] = 255
+    cv2.imwrite(str(tmp_path / "m.pgm"), grey)
+    (tmp_path / "m.yaml").write_text(yaml.safe_dump({"image": "m.pgm", "resolution": 0.05, "negate": 1,
+                                                      "origin": [0, 0, 0]}))
+    occupancy = load_map(tmp_path / "m.yaml")
+    assert (occupancy.cells[:, :5] == FREE).all() and (occupancy.cells[:, 5:] == OCCUPIED).all()
+
+
+@pytest.mark.parametrize("content, message", [
+    (None, "does not exist"),
+    (b"", "is empty"),
+    (b"not an image at all", "not a readable image"),
+])
+def test_bad_map_files(tmp_path, content, message):
+    path = tmp_path / "map.png"
+    if content is not None:
+        path.write_bytes(content)
+    with pytest.raises(SelrosError, match=message):
+        load_map(path, resolution=0.05)
+
+
+def test_all_occupied_and_bad_resolution(tmp_path):
+    path = tmp_path / "black.png"
+    cv2.imwrite(str(path), np.zeros((10, 10), np.uint8))
+    with pytest.raises(SelrosError, match="no free space"):
+        load_map(path, resolution=0.05)
+    cv2.imwrite(str(path), np.full((10, 10), 255, np.uint8))
+    with pytest.raises(SelrosError, match="positive number"):
+        load_map(path, resolution=0)
+    with pytest.raises(SelrosError, match="without a resolution"):
+        load_map(path)
+    (tmp_path / "m.yaml").write_text("image: black.png\nresolution: 0\n")
+    with pytest.raises(SelrosError, match="positive number"):
+        load_map(tmp_path / "m.yaml")
+
+
+def test_labels_round_trip_16_bit_with_preview(tmp_path):
+    labels = np.zeros((5, 7), np.int32)
+    labels[1:3, 1:3] = 1
+    labels[3:, 4:] = 300
+    save_labels(labels, tmp_path / "s.png")
+    raw = cv2.imread(str(tmp_path / "s.png"), cv2.IMREAD_UNCHANGED)
+    assert raw.dtype == np.uint16 and raw.ndim == 2
+    assert np.array_equal(read_label_image(tmp_path / "s.png"), labels)
+    assert (tmp_path / "s_preview.png").exists()
+    preview = colorize(labels)
+    assert (preview[0, 0] == 0).all() and not (preview[1, 1] == preview[4, 5]).all()
+
+
+def test_colour_images_drop_noise_white_and_blue_dots(tmp_path):
+    bgr = np.zeros((40, 40, 3), np.uint8)
+    bgr[:20, :] = (10, 200, 30)
+    bgr[20:, :] = (200, 10, 30)
+    bgr[5:7, 5:7] = (255, 0, 0)  # centre dot
+    bgr[30:32, 30:32] = (255, 255, 255)  # unsegmented free space
+    bgr[25, 25] = (11, 201, 31)  # anti-aliasing speck
+    path = tmp_path / "c.png"
+    cv2.imwrite(str(path), bgr)
+    labels = read_label_image(path, min_pixels=10)
+    assert sorted(np.unique(labels)) == [0, 1, 2]
+    assert labels[5, 5] == 0 and labels[30, 30] == 0 and labels[25, 25] == 0
+    assert len(np.unique(labels[:20][labels[:20] > 0])) == 1

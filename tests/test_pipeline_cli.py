@@ -1,0 +1,145 @@
+import json
+
+import cv2
+import numpy as np
+import pytest
+
+from selros_core.cli import main
+from selros_core.pipeline import Pipeline, load_scene, write_outputs
+from selros_core.recipe import parse_recipe
+
+from core_fixtures import TEST_RECIPE, two_rooms_with_sofa
+
+import yaml
+
+
+def test_pipeline_merges_the_split_room_and_scores_it(test_plugins):
+    recipe = parse_recipe(yaml.safe_load(TEST_RECIPE))
+    pipeline = Pipeline.from_recipe(recipe)
+    result = pipeline.run(load_scene(recipe.input))
+    assert len(result.segmentation.rooms) == 3
+    assert len(result.improved.rooms) == 2
+    assert sorted(result.improved.room_labels.values()) == ["Bedroom1", "Kitchen1"]
+    assert result.metrics["improved"]["iou"] > result.metrics["input"]["iou"]
+    assert result.metrics["accuracy"] == 1.0
+    for seg, viewpoint in result.viewpoints.items():
+        assert result.segmentation.labels[viewpoint.row, viewpoint.col] == seg
+
+
+def test_run_writes_every_output(tmp_path, test_plugins, capsys):
+    recipe_path = tmp_path / "tiny.yaml"
+    recipe_path.write_text(TEST_RECIPE)
+    out = tmp_path / "out"
+    assert main(["run", str(recipe_path), "--out", str(out)]) == 0
+    for name in ("segmentation.png", "improved.png", "semantic.json", "overview.png", "transcript.jsonl",
+                 "metrics.json", "segmentation_preview.png", "recipe.yaml"):
+        assert (out / name).exists(), name
+    improved = cv2.imread(str(out / "improved.png"), cv2.IMREAD_UNCHANGED)
+    assert improved.dtype == np.uint16 and improved.max() == 2
+    semantic = json.loads((out / "semantic.json").read_text())
+    bedroom = next(room for room in semantic["rooms"] if room["label"] == "Bedroom1")
+    assert bedroom["type"] == "Bedroom" and len(bedroom["merged_from"]) == 2 and "Bed" in bedroom["objects"]
+    assert {"id", "area_m2", "length_m", "width_m", "adjacent", "viewpoint"} <= bedroom.keys()
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert 0 <= metrics["iou"] <= 1 and metrics["accuracy"] == 1.0
+    assert len((out / "transcript.jsonl").read_text().splitlines()) == 1
+    assert "2 rooms" in capsys.readouterr().out
+
+
+def test_set_override_reaches_the_plugin(tmp_path, test_plugins):
+    recipe_path = tmp_path / "tiny.yaml"
+    recipe_path.write_text(TEST_RECIPE)
+    out = tmp_path / "out"
+    assert main(["run", str(recipe_path), "--out", str(out), "--set", "labeler=null"]) == 0
+    semantic = json.loads((out / "semantic.json").read_text())
+    assert len(semantic["rooms"]) == 3  # no labeler: nothing merged
+
+
+@pytest.mark.parametrize("recipe_text, message", [
+    (TEST_RECIPE.replace("test-components", "test-componnets"), "known segmenter plugins: "),
+    (TEST_RECIPE.replace("erosion_px: 6", "erosion: 6"), "segmenter.params.erosion: unknown key"),
+    (TEST_RECIPE + "colour: red\n", "colour: unknown key"),
+])
+def test_bad_recipes_exit_2_with_one_clear_line(tmp_path, test_plugins, capsys, recipe_text, message):
+    recipe_path = tmp_path / "bad.yaml"
+    recipe_path.write_text(recipe_text)
+    out = tmp_path / "out"
+    assert main(["run", str(recipe_path), "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err and err.count("\n") == 1
+    assert not out.exists()
+
+
+def test_unwritable_output_fails_before_running(tmp_path, test_plugins, capsys):
+    recipe_path = tmp_path / "tiny.yaml"
+    recipe_path.write_text(TEST_RECIPE)
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    assert main(["run", str(recipe_path), "--out", str(blocker / "out")]) == 2
+    assert "cannot be created" in capsys.readouterr().err
+
+
+def test_failed_write_leaves_nothing_half_written(tmp_path, test_plugins):
+    recipe = parse_recipe(yaml.safe_load(TEST_RECIPE))
+    result = Pipeline.from_recipe(recipe).run(load_scene(recipe.input))
+    result.metrics = {"not serialisable": object()}
+    out = tmp_path / "out"
+    with pytest.raises(TypeError):
+        write_outputs(result, out)
+    assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+def _write_map(tmp_path):
+    path = tmp_path / "map.png"
+    cv2.imwrite(str(path), np.where(two_rooms_with_sofa(), 255, 0).astype(np.uint8))
+    return path
+
+
+def test_segment_command(tmp_path, test_plugins, capsys):
+    out = tmp_path / "labels.png"
+    assert main(["segment", str(_write_map(tmp_path)), "--algorithm", "test-components", "--resolution", "0.05",
+                 "--set", "erosion_px=6", "--out", str(out)]) == 0
+    labels = cv2.imread(str(out), cv2.IMREAD_UNCHANGED)
+    assert labels.dtype == np.uint16 and labels.max() == 3
+    assert (tmp_path / "labels_preview.png").exists()
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--algorithm", "nope", "--resolution", "0.05"], "unknown segmenter plugin 'nope'"),
+    (["--algorithm", "test-components"], "without a resolution"),
+    (["--algorithm", "test-components", "--resolution", "0"], "positive number"),
+])
+def test_segment_bad_input(tmp_path, test_plugins, capsys, args, message):
+    out = tmp_path / "labels.png"
+    assert main(["segment", str(_write_map(tmp_path)), *args, "--out", str(out)]) == 2
+    assert message in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_segment_missing_map(tmp_path, test_plugins, capsys):
+    assert main(["segment", str(tmp_path / "none.png"), "--algorithm", "test-components", "--resolution", "0.05",
+                 "--out", str(tmp_path / "o.png")]) == 2
+    assert "does not exist" in capsys.readouterr().err
+
+
+def test_metrics_command_json(tmp_path, capsys):
+    gt = np.zeros((20, 20), np.uint16)
+    gt[:, :10], gt[:, 10:] = 1, 2
+    pred = np.zeros((20, 20), np.uint16)
+    pred[:, :15], pred[:, 15:] = 1, 2
+    cv2.imwrite(str(tmp_path / "gt.png"), gt)
+    cv2.imwrite(str(tmp_path / "pred.png"), pred)
+    assert main(["metrics", str(tmp_path / "gt.png"), str(tmp_path / "pred.png"), "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    # room 1: best IoU 200/300; room 2: max(100/200, 100/200) = 0.5
+    assert result["iou"] == pytest.approx((2 / 3 + 0.5) / 2)
+    cv2.imwrite(str(tmp_path / "small.png"), gt[:10])
+    assert main(["metrics", str(tmp_path / "gt.png"), str(tmp_path / "small.png")]) == 2
+    assert "same size" in capsys.readouterr().err
+
+
+def test_plugins_command_lists_kinds_with_distribution(test_plugins, capsys):
+    assert main(["plugins", "--json"]) == 0
+    listing = json.loads(capsys.readouterr().out)
+    assert {"name": "room-info", "distribution": "selros-core"}.items() <= listing["plugins"]["interpreter"][0].items()
+    assert any(entry["name"] == "test-components" for entry in listing["plugins"]["segmenter"])

@@ -1,0 +1,67 @@
+import pytest
+
+from selros_core import SelrosError
+from selros_core.recipe import apply_overrides, load_recipe, parse_recipe
+
+
+def test_defaults_are_the_embedded_pipeline():
+    recipe = parse_recipe({"input": {"environment": {"name": "home-simulator"}}})
+    assert (recipe.segmenter.name, recipe.detector.name, recipe.labeler.name, recipe.backend.name,
+            recipe.merger.name, recipe.interpreter.name) == (
+        "vrf", "visibility", "hierarchical", "offline", "adjacency", "room-info")
+    assert recipe.viewpoint.method == "inside"
+
+
+def test_overrides_parse_yaml_scalars_and_create_nested_keys():
+    data = apply_overrides({"segmenter": {"name": "vrf"}},
+                           ["segmenter.params.min_area=2.5", "labeler.params.mode=obj_info", "viewpoint.method=mean",
+                            "detector=null"])
+    assert data["segmenter"]["params"]["min_area"] == 2.5
+    assert data["labeler"]["params"]["mode"] == "obj_info"
+    assert data["detector"] is None
+    recipe = parse_recipe({"input": {"map": {"path": "m.yaml"}}}, overrides=["viewpoint.method=mean"])
+    assert recipe.viewpoint.method == "mean"
+
+
+def test_override_without_equals_is_rejected():
+    with pytest.raises(SelrosError, match="not of the form dotted.key=value"):
+        apply_overrides({}, ["segmenter.name"])
+
+
+def test_unknown_key_names_the_yaml_path_and_valid_keys(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text("input:\n  map: {path: m.yaml, resolutoin: 0.05}\n")
+    with pytest.raises(SelrosError) as error:
+        load_recipe(path)
+    assert "input.map.resolutoin: unknown key; valid keys: path, resolution" in str(error.value)
+
+
+def test_stage_typo_names_valid_stages(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text("segmentor: {name: vrf}\n")
+    with pytest.raises(SelrosError, match="segmentor: unknown key; valid keys: name, description, input, segmenter"):
+        load_recipe(path)
+
+
+def test_input_needs_exactly_one_source():
+    with pytest.raises(SelrosError, match="exactly one of input.map or input.environment"):
+        parse_recipe({"input": {}})
+
+
+def test_missing_and_malformed_recipe_files(tmp_path):
+    with pytest.raises(SelrosError, match="does not exist"):
+        load_recipe(tmp_path / "nope.yaml")
+    broken = tmp_path / "broken.yaml"
+    broken.write_text("segmenter: [unclosed\n")
+    with pytest.raises(SelrosError, match="not valid YAML"):
+        load_recipe(broken)
+    scalar = tmp_path / "scalar.yaml"
+    scalar.write_text("42\n")
+    with pytest.raises(SelrosError, match="must be a YAML mapping"):
+        load_recipe(scalar)
+
+
+def test_name_defaults_to_file_stem(tmp_path):
+    path = tmp_path / "my_method.yaml"
+    path.write_text("segmenter: {name: distance}\n")
+    assert load_recipe(path).name == "my_method"
