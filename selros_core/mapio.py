@@ -198,3 +198,33 @@ def color_of_labels(bgr: np.ndarray, labels: np.ndarray) -> dict[int, tuple[int,
             row, col = np.argwhere(labels == label)[0]
             colors[int(label)] = tuple(int(v) for v in bgr[row, col, :3])
     return colors
+
+
+def from_ros_occupancy_grid(data, width: int, height: int, resolution: float,
+                            origin: tuple[float, float, float] = (0.0, 0.0, 0.0),
+                            occupied_threshold: int = 65, free_threshold: int = 20) -> OccupancyMap:
+    """Build a map from the fields of a ROS ``nav_msgs/OccupancyGrid`` message.
+
+    Parameters
+    ----------
+    data : sequence of int
+        Row-major cell values starting at the origin (bottom-left): -1 unknown,
+        0..100 occupancy probability in percent.
+    width, height : int
+        Grid size in cells.
+    resolution : float
+        Metres per cell.
+    origin : (x, y, yaw)
+        World pose of cell (0, 0).
+    occupied_threshold, free_threshold : int
+        Cells at or above ``occupied_threshold`` are occupied, at or below
+        ``free_threshold`` free, the rest unknown.
+    """
+    grid = np.asarray(data, dtype=np.int16)
+    if grid.size != width * height:
+        raise SelrosError(f"OccupancyGrid data has {grid.size} cells but width x height is {width * height}")
+    grid = grid.reshape(height, width)[::-1]  # ROS rows start at the bottom; ours at the top
+    cells = np.full(grid.shape, UNKNOWN, dtype=np.uint8)
+    cells[(grid >= 0) & (grid <= free_threshold)] = FREE
+    cells[grid >= occupied_threshold] = OCCUPIED
+    return OccupancyMap(cells=cells, resolution=resolution, origin=tuple(float(v) for v in origin))

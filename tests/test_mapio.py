@@ -103,3 +103,16 @@ def test_colour_images_drop_noise_white_and_blue_dots(tmp_path):
     assert sorted(np.unique(labels)) == [0, 1, 2]
     assert labels[5, 5] == 0 and labels[30, 30] == 0 and labels[25, 25] == 0
     assert len(np.unique(labels[:20][labels[:20] > 0])) == 1
+
+
+def test_ros_occupancy_grid_rows_start_at_the_bottom():
+    from selros_core.mapio import from_ros_occupancy_grid
+
+    width, height = 4, 3
+    data = [0] * 4 + [100] * 4 + [-1] * 4  # bottom row free, middle occupied, top unknown
+    occupancy = from_ros_occupancy_grid(data, width, height, 0.5, origin=(1.0, 2.0, 0.0))
+    assert (occupancy.cells[2] == FREE).all() and (occupancy.cells[1] == OCCUPIED).all()
+    assert (occupancy.cells[0] == UNKNOWN).all()
+    assert occupancy.pixel_to_world(2, 0) == pytest.approx((1.25, 2.25))
+    with pytest.raises(SelrosError, match="has 12 cells but width x height is 15"):
+        from_ros_occupancy_grid(data, 5, 3, 0.5)

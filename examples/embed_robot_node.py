@@ -1,0 +1,47 @@
+"""Embedding SeLRoS in robot software: build the pipeline once, feed it maps as they arrive.
+
+In a ROS node, call ``on_map`` from the ``/map`` subscriber with the fields of the
+nav_msgs/OccupancyGrid message; here a synthetic grid stands in for the message.
+
+    .venv/bin/python examples/embed_robot_node.py
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from selros_core.mapio import from_ros_occupancy_grid
+from selros_core.pipeline import Pipeline
+from selros_core.recipe import parse_recipe
+from selros_core.types import Scene
+
+
+class SemanticMapper:
+    """Holds a ready pipeline; each map update returns named rooms."""
+
+    def __init__(self) -> None:
+        recipe = parse_recipe({"segmenter": {"name": "distance"}, "detector": None,
+                               "labeler": {"name": "hierarchical"}, "backend": {"name": "offline"}})
+        self.pipeline = Pipeline.from_recipe(recipe)
+
+    def on_map(self, data, width: int, height: int, resolution: float, origin) -> list[dict]:
+        occupancy = from_ros_occupancy_grid(data, width, height, resolution, origin)
+        result = self.pipeline.run(Scene(id="live", map=occupancy))
+        return [{"id": room, "label": result.improved.room_labels[room],
+                 "area_m2": info.area_m2, "centre_xy": result.scene.map.pixel_to_world(*info.centroid)}
+                for room, info in result.improved.rooms.items()]
+
+
+def synthetic_grid() -> tuple[list[int], int, int]:
+    """Two 4 m x 4 m rooms joined by a 1 m door, at 0.05 m per cell (ROS values 0 / 100)."""
+    grid = np.full((90, 180), 100, dtype=np.int16)
+    grid[5:85, 5:85] = 0
+    grid[5:85, 95:175] = 0
+    grid[40:60, 85:95] = 0
+    return grid.ravel().tolist(), grid.shape[1], grid.shape[0]
+
+
+if __name__ == "__main__":
+    data, width, height = synthetic_grid()
+    for room in SemanticMapper().on_map(data, width, height, 0.05, (0.0, 0.0, 0.0)):
+        print(room)
