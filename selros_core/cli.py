@@ -100,7 +100,8 @@ def _check_output_file(path: Path) -> None:
 
 
 def _run(args: argparse.Namespace) -> None:
-    from .pipeline import Pipeline, check_writable, load_scene, write_outputs
+    from .pipeline import STAGES, Pipeline, check_writable, load_scene, write_outputs
+    from .progress import Progress
     from .recipe import load_recipe
 
     recipe = load_recipe(args.recipe, args.overrides)
@@ -111,7 +112,8 @@ def _run(args: argparse.Namespace) -> None:
     check_writable(out_dir)
     pipeline = Pipeline.from_recipe(recipe)
     scene = load_scene(recipe.input)
-    result = pipeline.run(scene)
+    progress = Progress(len(STAGES), label=f"{recipe.name} {scene.id}")
+    result = pipeline.run(scene, on_stage=lambda stage: progress.advance(stage))
     write_outputs(result, out_dir)
     summary = f"{len(result.segmentation.rooms)} segments -> {len(result.improved.rooms)} rooms"
     if result.metrics:

@@ -45,7 +45,7 @@ from .viewpoints import choose_viewpoint
 
 log = logging.getLogger("selros")
 
-OUTPUT_FILES = ("segmentation.png", "improved.png", "semantic.json", "overview.png", "transcript.jsonl")
+STAGES = ("segment", "interpret", "observe", "label", "merge")
 
 
 class RunResult(BaseModel):
