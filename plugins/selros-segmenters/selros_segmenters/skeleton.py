@@ -1,0 +1,453 @@
+"""Generalized Voronoi diagram (skeleton) of free space, shared by ``voronoi`` and ``vrf``.
+
+The skeleton is computed by topology-preserving thinning of the free-space mask
+(Zhang & Suen, 1984), so every hole in free space (a pillar, a piece of furniture)
+keeps a loop of skeleton around it. Short spurs are pruned. Along the skeleton,
+the clearance (Euclidean distance to the nearest obstacle pixel) is what both
+segmenters read: a local minimum of clearance is a doorway candidate, and the two
+nearest obstacle points of such a point span the *critical line* that closes the
+doorway.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+# 8-neighbourhood in clockwise order starting north: P2 .. P9 of Zhang & Suen.
+_RING = ((-1, 0), (-1, 1), (0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1))
+
+
+def _thinning_tables() -> tuple[np.ndarray, np.ndarray]:
+    """Deletion tables of the two Zhang-Suen sub-iterations, indexed by the 8-bit ring code."""
+    first = np.zeros(256, dtype=bool)
+    second = np.zeros(256, dtype=bool)
+    for code in range(256):
+        p = [(code >> i) & 1 for i in range(8)]  # p[0] = P2 (north) ... p[7] = P9 (north-west)
+        neighbours = sum(p)
+        transitions = sum(1 for i in range(8) if p[i] == 0 and p[(i + 1) % 8] == 1)
+        if not (2 <= neighbours <= 6 and transitions == 1):
+            continue
+        north, east, south, west = p[0], p[2], p[4], p[6]
+        first[code] = north * east * south == 0 and east * south * west == 0
+        second[code] = north * east * west == 0 and north * south * west == 0
+    return first, second
+
+
+_DELETE_FIRST, _DELETE_SECOND = _thinning_tables()
+
+
+def thin(mask: np.ndarray) -> np.ndarray:
+    """Thin a binary mask to a one-pixel-wide, 8-connected skeleton with the same topology.
+
+    Parameters
+    ----------
+    mask : (H, W) bool array
+
+    Returns
+    -------
+    (H, W) bool array, a subset of ``mask``.
+
+    Notes
+    -----
+    Zhang-Suen thinning, evaluated only on the current border pixels so the cost
+    grows with the area of the mask, not with area times thickness.
+    """
+    height, width = mask.shape
+    image = np.zeros((height + 2, width + 2), dtype=np.uint8)
+    image[1:-1, 1:-1] = mask
+    flat = image.ravel()
+    stride = width + 2
+    offsets = np.array([dr * stride + dc for dr, dc in _RING], dtype=np.int64)
+    weights = (1 << np.arange(8)).astype(np.int64)
+    background = (cv2.erode(image, np.ones((3, 3), np.uint8)) == 0) & (image == 1)
+    candidates = np.flatnonzero(background)
+    while candidates.size:
+        removed_any = []
+        for table in (_DELETE_FIRST, _DELETE_SECOND):
+            candidates = candidates[flat[candidates] == 1]
+            codes = (flat[candidates[:, None] + offsets[None, :]].astype(np.int64) * weights).sum(axis=1)
+            doomed = candidates[table[codes]]
+            flat[doomed] = 0
+            removed_any.append(doomed)
+        removed = np.concatenate(removed_any)
+        if removed.size == 0:
+            break
+        touched = np.unique((removed[:, None] + offsets[None, :]).ravel())
+        candidates = touched[flat[touched] == 1]
+    return image[1:-1, 1:-1].astype(bool)
+
+
+def _ring_codes(mask: np.ndarray) -> np.ndarray:
+    """8-bit code of the 8-neighbourhood of every pixel (bit i = neighbour ``_RING[i]``)."""
+    padded = np.pad(mask.astype(np.uint8), 1)
+    height, width = mask.shape
+    codes = np.zeros(mask.shape, dtype=np.uint8)
+    for bit, (dr, dc) in enumerate(_RING):
+        codes |= padded[1 + dr:1 + dr + height, 1 + dc:1 + dc + width] << bit
+    return codes
+
+
+def _branch_table() -> np.ndarray:
+    """Number of skeleton branches leaving a pixel, by ring code (0-to-1 transitions around it)."""
+    table = np.zeros(256, dtype=np.int8)
+    for code in range(256):
+        p = [(code >> i) & 1 for i in range(8)]
+        table[code] = sum(1 for i in range(8) if p[i] == 0 and p[(i + 1) % 8] == 1)
+        if code == 255:
+            table[code] = 0
+    return table
+
+
+_BRANCHES = _branch_table()
+
+
+def skeleton_branches(skeleton: np.ndarray) -> np.ndarray:
+    """Branches leaving every skeleton pixel: 1 at end points, 2 along a curve, 3 or more at junctions."""
+    return np.where(skeleton, _BRANCHES[_ring_codes(skeleton)], 0).astype(np.int8)
+
+
+def _trace_spur(skeleton: np.ndarray, branches: np.ndarray, start: tuple[int, int],
+                max_length: float) -> tuple[list[tuple[int, int]], tuple[int, int] | None]:
+    """Pixels from end point ``start`` up to (not including) the first junction, and that junction.
+
+    The junction is None when the walk ends elsewhere (an isolated curve) or grows
+    longer than ``max_length``.
+    """
+    height, width = skeleton.shape
+    path = [start]
+    visited = {start}
+    current = start
+    while len(path) <= max_length:
+        row, col = current
+        steps = [(row + dr, col + dc) for dr, dc in sorted(_RING, key=lambda d: abs(d[0]) + abs(d[1]))
+                 if 0 <= row + dr < height and 0 <= col + dc < width and skeleton[row + dr, col + dc]
+                 and (row + dr, col + dc) not in visited]
+        if not steps:
+            return path, None
+        junctions = [step for step in steps if branches[step] >= 3]
+        if junctions:
+            return path, junctions[0]
+        current = steps[0]
+        visited.add(current)
+        path.append(current)
+    return path, None
+
+
+def prune_spurs(skeleton: np.ndarray, clearance: np.ndarray, min_length_px: float, rounds: int = 3) -> np.ndarray:
+    """Remove side branches that end in free space and are short relative to the clearance.
+
+    A branch from an end point to the first junction is removed when it is shorter
+    than ``min_length_px`` plus the clearance at the junction (the branches that
+    thinning leaves towards the corners of a room reach about that far). Loops and
+    branches between junctions are never removed, so the skeleton stays connected.
+
+    Parameters
+    ----------
+    skeleton : (H, W) bool array
+    clearance : (H, W) float array, distance to the nearest obstacle in pixels
+    min_length_px : float
+    rounds : int
+        Pruning is repeated this many times (removing a branch can turn a junction
+        into part of a new spur).
+
+    Returns
+    -------
+    (H, W) bool array
+    """
+    skeleton = skeleton.copy()
+    max_length = min_length_px + float(clearance.max(initial=0.0)) + 2
+    for _ in range(rounds):
+        branches = skeleton_branches(skeleton)
+        changed = False
+        for start in map(tuple, np.argwhere(branches == 1)):
+            if not skeleton[start]:
+                continue
+            path, junction = _trace_spur(skeleton, branches, start, max_length)
+            if junction is not None and len(path) < min_length_px + clearance[junction]:
+                rows, cols = zip(*path)
+                skeleton[list(rows), list(cols)] = False
+                changed = True
+        if not changed:
+            break
+        skeleton = thin(skeleton)
+    return skeleton
+
+
+@dataclass
+class FreeSpaceSkeleton:
+    """The skeleton of a free-space mask and what is read along it.
+
+    Attributes
+    ----------
+    free : (H, W) bool array, the free space it was computed on
+    skeleton : (H, W) bool array
+    clearance : (H, W) float32 array, Euclidean distance (pixels) to the nearest non-free pixel
+    nearest : (H, W, 2) int32 array, (row, col) of that nearest non-free pixel
+    """
+
+    free: np.ndarray
+    skeleton: np.ndarray
+    clearance: np.ndarray
+    nearest: np.ndarray
+
+    @property
+    def branches(self) -> np.ndarray:
+        return skeleton_branches(self.skeleton)
+
+
+def nearest_obstacle(free: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Clearance and nearest non-free pixel of every pixel.
+
+    The image border counts as an obstacle, so a map whose free space touches its
+    edge is closed there.
+
+    Returns
+    -------
+    clearance : (H, W) float32, distance in pixels (0 on non-free pixels)
+    nearest : (H, W, 2) int32, (row, col) of the nearest non-free pixel (or border pixel)
+    """
+    height, width = free.shape
+    padded = np.zeros((height + 2, width + 2), dtype=np.uint8)
+    padded[1:-1, 1:-1] = free
+    clearance, labels = cv2.distanceTransformWithLabels(padded, cv2.DIST_L2, cv2.DIST_MASK_5,
+                                                        labelType=cv2.DIST_LABEL_PIXEL)
+    zero_rows, zero_cols = np.nonzero(padded == 0)
+    table = np.zeros((labels.max() + 1, 2), dtype=np.int32)
+    table[labels[zero_rows, zero_cols], 0] = zero_rows - 1
+    table[labels[zero_rows, zero_cols], 1] = zero_cols - 1
+    nearest = table[labels[1:-1, 1:-1]]
+    np.clip(nearest[..., 0], 0, height - 1, out=nearest[..., 0])
+    np.clip(nearest[..., 1], 0, width - 1, out=nearest[..., 1])
+    return clearance[1:-1, 1:-1].astype(np.float32), nearest
+
+
+def free_space_skeleton(free: np.ndarray, spur_length_px: float) -> FreeSpaceSkeleton:
+    """Skeleton (generalized Voronoi diagram) of free space with its clearance.
+
+    Parameters
+    ----------
+    free : (H, W) bool array
+    spur_length_px : float
+        Side branches shorter than this plus the clearance where they join are pruned.
+
+    Returns
+    -------
+    FreeSpaceSkeleton
+    """
+    clearance, nearest = nearest_obstacle(free)
+    skeleton = thin(free)
+    skeleton = prune_spurs(skeleton, clearance, spur_length_px)
+    return FreeSpaceSkeleton(free=free, skeleton=skeleton, clearance=clearance, nearest=nearest)
+
+
+def basis_points(point: tuple[int, int], free: np.ndarray, clearance: np.ndarray,
+                 nearest: np.ndarray, min_angle: float = np.deg2rad(110)) -> tuple[tuple[int, int], tuple[int, int]] | None:
+    """The two nearest obstacle points on opposite sides of a skeleton point.
+
+    The first is the nearest non-free pixel; the second is the nearest non-free
+    pixel whose direction from ``point`` differs from the first by at least
+    ``min_angle``. None when there is no such second point within twice the
+    clearance (the point is not between two walls).
+    """
+    row, col = point
+    first = (int(nearest[row, col, 0]), int(nearest[row, col, 1]))
+    radius = int(np.ceil(2.0 * clearance[row, col])) + 2
+    height, width = free.shape
+    r0, r1 = max(row - radius, 0), min(row + radius + 1, height)
+    c0, c1 = max(col - radius, 0), min(col + radius + 1, width)
+    window = ~free[r0:r1, c0:c1]
+    rows, cols = np.nonzero(window)
+    rows = rows + r0
+    cols = cols + c0
+    # The image border is an obstacle too.
+    border_rows, border_cols = [], []
+    if r0 == 0:
+        border_cols.extend(range(c0, c1)); border_rows.extend([-1] * (c1 - c0))
+    if r1 == height:
+        border_cols.extend(range(c0, c1)); border_rows.extend([height] * (c1 - c0))
+    if c0 == 0:
+        border_rows.extend(range(r0, r1)); border_cols.extend([-1] * (r1 - r0))
+    if c1 == width:
+        border_rows.extend(range(r0, r1)); border_cols.extend([width] * (r1 - r0))
+    if border_rows:
+        rows = np.concatenate([rows, np.array(border_rows)])
+        cols = np.concatenate([cols, np.array(border_cols)])
+    if rows.size == 0:
+        return None
+    d_row, d_col = rows - row, cols - col
+    first_angle = np.arctan2(first[0] - row, first[1] - col)
+    angles = np.arctan2(d_row, d_col)
+    difference = np.abs((angles - first_angle + np.pi) % (2 * np.pi) - np.pi)
+    opposite = difference >= min_angle
+    if not opposite.any():
+        return None
+    distances = np.hypot(d_row, d_col)
+    distances[~opposite] = np.inf
+    best = int(np.argmin(distances))
+    if distances[best] > 2.0 * clearance[row, col] + 2:
+        return None
+    second = (int(np.clip(rows[best], 0, height - 1)), int(np.clip(cols[best], 0, width - 1)))
+    return first, second
+
+
+def draw_critical_line(barrier: np.ndarray, point: tuple[int, int], ends: tuple[tuple[int, int], tuple[int, int]]) -> None:
+    """Draw the critical line ``end0 - point - end1`` into a uint8 barrier image (value 1)."""
+    (r0, c0), (r1, c1) = ends
+    row, col = point
+    cv2.line(barrier, (int(c0), int(r0)), (int(col), int(row)), 1, 1, cv2.LINE_8)
+    cv2.line(barrier, (int(col), int(row)), (int(c1), int(r1)), 1, 1, cv2.LINE_8)
+
+
+def downsample_free(free: np.ndarray, factor: int) -> np.ndarray:
+    """Free-space mask on a grid ``factor`` times coarser: a coarse cell is free when most of it is."""
+    if factor <= 1:
+        return free
+    height, width = free.shape
+    pad_h, pad_w = (-height) % factor, (-width) % factor
+    padded = np.pad(free, ((0, pad_h), (0, pad_w)))
+    blocks = padded.reshape(padded.shape[0] // factor, factor, padded.shape[1] // factor, factor)
+    return blocks.mean(axis=(1, 3)) > 0.5
+
+
+def upsample_labels(labels: np.ndarray, factor: int, shape: tuple[int, int]) -> np.ndarray:
+    """Nearest-neighbour upsampling of a coarse label image back to ``shape``."""
+    if factor <= 1:
+        return labels
+    fine = np.repeat(np.repeat(labels, factor, axis=0), factor, axis=1)
+    return np.ascontiguousarray(fine[: shape[0], : shape[1]])
+
+
+def working_factor(resolution: float, working_resolution: float) -> int:
+    """Integer downsampling factor that brings ``resolution`` closest to, but not coarser than, ``working_resolution``."""
+    if working_resolution <= 0:
+        return 1
+    return max(1, int(np.floor(working_resolution / resolution + 1e-6)))
+
+
+@dataclass
+class SkeletonGraph:
+    """The skeleton cut into chains of pixels between junctions.
+
+    Attributes
+    ----------
+    chains : list of (L, 2) int arrays
+        Ordered (row, col) pixels of each chain (a curve between two junctions or
+        end points, or a closed loop without junction).
+    chain_junctions : list of (int, int)
+        Junction index at the start and at the end of each chain, -1 for a free end.
+    junctions : list of (K, 2) int arrays
+        The pixels of each junction (adjacent junction pixels form one junction).
+    """
+
+    chains: list[np.ndarray]
+    chain_junctions: list[tuple[int, int]]
+    junctions: list[np.ndarray]
+
+
+def skeleton_graph(skeleton: np.ndarray) -> SkeletonGraph:
+    """Decompose a one-pixel-wide skeleton into chains and junctions.
+
+    Parameters
+    ----------
+    skeleton : (H, W) bool array
+
+    Returns
+    -------
+    SkeletonGraph
+    """
+    branches = skeleton_branches(skeleton)
+    # A junction pixel's neighbours often touch each other diagonally, so the
+    # junction takes its 8-neighbourhood on the skeleton to really separate the chains.
+    is_junction = cv2.dilate((branches >= 3).astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool) & skeleton
+    _, junction_labels = cv2.connectedComponents(is_junction.astype(np.uint8), connectivity=8, ltype=cv2.CV_32S)
+    junction_pixels = _pixels_by_label(junction_labels)
+    curve = skeleton & ~is_junction
+    _, curve_labels = cv2.connectedComponents(curve.astype(np.uint8), connectivity=8, ltype=cv2.CV_32S)
+    padded_junctions = np.pad(junction_labels, 1)
+    chains: list[np.ndarray] = []
+    ends: list[tuple[int, int]] = []
+    for pixels in _pixels_by_label(curve_labels):
+        ordered = _order_chain(pixels)
+        chains.append(ordered)
+        first = _touching_junctions(padded_junctions, ordered[0])
+        last = _touching_junctions(padded_junctions, ordered[-1])
+        start = first[0] if first else -1
+        others = [j for j in last if j != start]
+        if others:
+            end = others[0]
+        elif len(ordered) > 1 and start in last:
+            end = start
+        else:
+            end = -1
+        ends.append((start, end))
+    # Two junctions that touch directly are joined by a chain of no pixels.
+    for index, pixels in enumerate(junction_pixels):
+        for row, col in pixels:
+            window = padded_junctions[row:row + 3, col:col + 3]
+            for other in np.unique(window):
+                if other - 1 > index:
+                    chains.append(np.empty((0, 2), dtype=np.int64))
+                    ends.append((index, int(other) - 1))
+    # Keep each direct junction pair once.
+    seen = set()
+    kept_chains, kept_ends = [], []
+    for chain, pair in zip(chains, ends):
+        if len(chain) == 0:
+            if pair in seen:
+                continue
+            seen.add(pair)
+        kept_chains.append(chain)
+        kept_ends.append(pair)
+    return SkeletonGraph(chains=kept_chains, chain_junctions=kept_ends, junctions=junction_pixels)
+
+
+def _pixels_by_label(labels: np.ndarray) -> list[np.ndarray]:
+    """(row, col) pixels of each positive label 1..N, in label order."""
+    flat = labels.ravel()
+    order = np.argsort(flat, kind="stable")
+    counts = np.bincount(flat, minlength=int(labels.max(initial=0)) + 1)
+    bounds = np.cumsum(counts)
+    width = labels.shape[1]
+    groups = []
+    for label in range(1, counts.size):
+        index = order[bounds[label - 1]:bounds[label]]
+        groups.append(np.stack([index // width, index % width], axis=1))
+    return groups
+
+
+def _order_chain(pixels: np.ndarray) -> np.ndarray:
+    """Order the pixels of a simple 8-connected curve from one end to the other."""
+    if len(pixels) <= 2:
+        return pixels
+    lookup = {(int(r), int(c)): i for i, (r, c) in enumerate(pixels)}
+    neighbours = []
+    for r, c in pixels:
+        neighbours.append([lookup[(r + dr, c + dc)] for dr, dc in _RING if (r + dr, c + dc) in lookup])
+    degrees = np.array([len(n) for n in neighbours])
+    start = int(np.argmin(degrees))  # an end, or any pixel of a closed loop
+    order = [start]
+    visited = np.zeros(len(pixels), dtype=bool)
+    visited[start] = True
+    current = start
+    while True:
+        options = [n for n in neighbours[current] if not visited[n]]
+        if not options:
+            break
+        # Prefer the 4-neighbour: on a staircase it is the next pixel of the curve.
+        options.sort(key=lambda n: abs(pixels[n][0] - pixels[current][0]) + abs(pixels[n][1] - pixels[current][1]))
+        current = options[0]
+        visited[current] = True
+        order.append(current)
+    if not visited.all():  # a stray pixel beside the curve: append it at its nearest place
+        order.extend(np.flatnonzero(~visited).tolist())
+    return pixels[order]
+
+
+def _touching_junctions(padded_junctions: np.ndarray, pixel: np.ndarray) -> list[int]:
+    """Indices of the junctions that touch ``pixel`` (8-neighbourhood)."""
+    row, col = int(pixel[0]), int(pixel[1])
+    window = padded_junctions[row:row + 3, col:col + 3]
+    return [int(j) - 1 for j in np.unique(window[window > 0])]

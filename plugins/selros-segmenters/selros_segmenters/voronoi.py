@@ -1,0 +1,282 @@
+"""Voronoi segmentation (Bormann et al., ICRA 2016).
+
+The generalized Voronoi diagram (skeleton) of free space is followed chain by
+chain; where the clearance along it has a local minimum that is clearly narrower
+than the space on both sides, the point is a *critical point* (a doorway or a
+narrow passage). The *critical line* from its nearest obstacle point through the
+point to the nearest obstacle point on the opposite side closes the passage.
+Free space cut along all critical lines falls into pieces; pieces that are too
+small, or that share much of their border with a neighbour (the line crossed open
+space rather than a doorway), are merged. The pieces are then grown back over the
+cut lines so every free pixel lies in one segment.
+"""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+from pydantic import Field
+
+from selros_core.interfaces import Segmenter
+from selros_core.types import OccupancyMap
+
+from .common import (
+    RoomAreaParams,
+    area_limits_px,
+    complete_segmentation,
+    components,
+    free_space,
+    grow_regions,
+    relabel_sequential,
+)
+from .skeleton import (
+    FreeSpaceSkeleton,
+    SkeletonGraph,
+    basis_points,
+    downsample_free,
+    draw_critical_line,
+    free_space_skeleton,
+    skeleton_graph,
+    upsample_labels,
+    working_factor,
+)
+
+
+def chain_clearance(graph: SkeletonGraph, skeleton: FreeSpaceSkeleton, index: int) -> np.ndarray:
+    """Clearance along chain ``index``, with the largest clearance of each end junction added at its end.
+
+    The junction values let a local minimum near the end of a short chain see the
+    wider space beyond the junction.
+    """
+    chain = graph.chains[index]
+    values = skeleton.clearance[chain[:, 0], chain[:, 1]] if len(chain) else np.empty(0, np.float32)
+    start, end = graph.chain_junctions[index]
+    parts = []
+    if start >= 0:
+        pixels = graph.junctions[start]
+        parts.append([skeleton.clearance[pixels[:, 0], pixels[:, 1]].max()])
+    parts.append(values)
+    if end >= 0:
+        pixels = graph.junctions[end]
+        parts.append([skeleton.clearance[pixels[:, 0], pixels[:, 1]].max()])
+    return np.concatenate([np.asarray(p, dtype=np.float32) for p in parts])
+
+
+def critical_points(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, max_passage_px: float,
+                    window_px: float, rise_ratio: float, min_spacing_px: float) -> list[tuple[int, int]]:
+    """Skeleton pixels where the clearance has a pronounced local minimum along the skeleton.
+
+    Parameters
+    ----------
+    skeleton : FreeSpaceSkeleton
+    graph : SkeletonGraph
+    max_passage_px : float
+        Only passages narrower than this (twice the clearance) are critical.
+    window_px : float
+        The clearance must rise by ``rise_ratio`` within this distance along the
+        skeleton on both sides of the point.
+    rise_ratio : float
+        How much wider (factor) the space must become on both sides.
+    min_spacing_px : float
+        Of two critical points closer than this, only the narrower one is kept.
+
+    Returns
+    -------
+    list of (row, col), narrowest first.
+    """
+    candidates: list[tuple[float, int, int]] = []
+    reach = max(1, int(round(window_px)))
+    for index, chain in enumerate(graph.chains):
+        if len(chain) == 0:
+            continue
+        profile = chain_clearance(graph, skeleton, index)
+        offset = 1 if graph.chain_junctions[index][0] >= 0 else 0
+        for position in range(len(chain)):
+            at = position + offset
+            value = profile[at]
+            if 2 * value > max_passage_px:
+                continue
+            before = profile[max(0, at - reach):at]
+            after = profile[at + 1:at + 1 + reach]
+            if before.size == 0 or after.size == 0:
+                continue
+            if value > before.min() or value > after.min():
+                continue
+            if max(before.max(), after.max()) < rise_ratio * value:
+                continue
+            row, col = chain[position]
+            candidates.append((float(value), int(row), int(col)))
+    candidates.sort()
+    kept: list[tuple[int, int]] = []
+    for _, row, col in candidates:
+        if all((row - r) ** 2 + (col - c) ** 2 >= min_spacing_px ** 2 for r, c in kept):
+            kept.append((row, col))
+    return kept
+
+
+def region_borders(labels: np.ndarray) -> dict[tuple[int, int], int]:
+    """Length in pixel edges of the border between every pair of 4-adjacent labels (both > 0)."""
+    borders: dict[tuple[int, int], int] = {}
+    for a, b in ((labels[:, :-1], labels[:, 1:]), (labels[:-1, :], labels[1:, :])):
+        differ = (a != b) & (a > 0) & (b > 0)
+        if not differ.any():
+            continue
+        low = np.minimum(a[differ], b[differ]).astype(np.int64)
+        high = np.maximum(a[differ], b[differ]).astype(np.int64)
+        keys, counts = np.unique(low * (int(labels.max()) + 1) + high, return_counts=True)
+        for key, count in zip(keys, counts):
+            pair = (int(key // (int(labels.max()) + 1)), int(key % (int(labels.max()) + 1)))
+            borders[pair] = borders.get(pair, 0) + int(count)
+    return borders
+
+
+def merge_pieces(labels: np.ndarray, free: np.ndarray, min_area_px: float, max_merge_area_px: float,
+                 border_fraction: float) -> np.ndarray:
+    """Merge pieces that are too small or weakly separated from a neighbour.
+
+    Repeats until nothing changes: the smallest piece below ``min_area_px`` joins the
+    neighbour it shares the longest border with; then a piece not larger than
+    ``max_merge_area_px`` that shares more than ``border_fraction`` of its
+    perimeter with one neighbour joins it.
+
+    Parameters
+    ----------
+    labels : (H, W) int array, pieces tiling ``free`` (0 elsewhere)
+    free : (H, W) bool array
+    min_area_px, max_merge_area_px : float
+    border_fraction : float
+
+    Returns
+    -------
+    (H, W) int32 array, sequential labels.
+    """
+    labels = relabel_sequential(labels)
+    perimeter_kernel = np.array([[0, 1, 0], [1, 0, 1], [0, 1, 0]], np.float32)
+    while True:
+        count = int(labels.max())
+        if count <= 1:
+            return labels
+        areas = np.bincount(labels.ravel(), minlength=count + 1)
+        borders = region_borders(labels)
+        neighbours: dict[int, dict[int, int]] = {}
+        for (a, b), length in borders.items():
+            neighbours.setdefault(a, {})[b] = length
+            neighbours.setdefault(b, {})[a] = length
+        target = _merge_target(labels, areas, neighbours, min_area_px, max_merge_area_px, border_fraction,
+                               perimeter_kernel)
+        if target is None:
+            return labels
+        source, destination = target
+        labels[labels == source] = destination
+        labels = relabel_sequential(labels)
+
+
+def _merge_target(labels, areas, neighbours, min_area_px, max_merge_area_px, border_fraction,
+                  perimeter_kernel) -> tuple[int, int] | None:
+    order = np.argsort(areas[1:], kind="stable") + 1
+    for label in order:
+        if areas[label] >= min_area_px:
+            break
+        if label in neighbours:
+            return int(label), max(neighbours[label], key=lambda n: (neighbours[label][n], -n))
+    for label in order:
+        if areas[label] > max_merge_area_px or label not in neighbours:
+            continue
+        mask = (labels == label).astype(np.uint8)
+        inside = cv2.filter2D(mask, cv2.CV_8U, perimeter_kernel, borderType=cv2.BORDER_CONSTANT)
+        perimeter = int((4 - inside[mask == 1]).sum())
+        best = max(neighbours[label], key=lambda n: (neighbours[label][n], -n))
+        if neighbours[label][best] > border_fraction * perimeter:
+            return int(label), int(best)
+    return None
+
+
+def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: float = 1.5,
+                    max_merge_area_m2: float = 12.0, max_passage_width_m: float = 2.6,
+                    rise_window_m: float = 1.5, rise_ratio: float = 1.35, min_critical_spacing_m: float = 0.8,
+                    merge_border_fraction: float = 0.2, spur_length_m: float = 0.3,
+                    working_resolution_m: float = 0.05) -> np.ndarray:
+    """Voronoi room segmentation of a free-space mask.
+
+    Parameters
+    ----------
+    free : (H, W) bool array
+        Free space (see :func:`selros_segmenters.common.free_space`).
+    resolution : float
+        Metres per pixel.
+    min_room_area_m2 : float
+        Pieces smaller than this are merged into a neighbour.
+    max_merge_area_m2 : float
+        Only pieces up to this area are merged for sharing much of their border.
+    max_passage_width_m : float
+        Passages wider than this are never cut.
+    rise_window_m : float
+        Distance along the skeleton within which the space must widen on both sides
+        of a critical point.
+    rise_ratio : float
+        Factor by which the clearance must grow on both sides.
+    min_critical_spacing_m : float
+        Critical points closer than this keep only the narrowest.
+    merge_border_fraction : float
+        A piece that shares more than this fraction of its perimeter with one
+        neighbour is merged into it.
+    spur_length_m : float
+        Skeleton side branches shorter than this plus the local clearance are pruned.
+    working_resolution_m : float
+        The skeleton is computed on a grid downsampled to about this resolution
+        (never upsampled); labels are grown back at full resolution.
+
+    Returns
+    -------
+    (H, W) int32 array, segments 1..N on free pixels, 0 elsewhere.
+    """
+    factor = working_factor(resolution, working_resolution_m)
+    coarse = downsample_free(free, factor)
+    step = resolution * factor
+    min_area_px, max_merge_px = area_limits_px(min_room_area_m2, max(max_merge_area_m2, min_room_area_m2 * 1.001),
+                                               step)
+    skeleton = free_space_skeleton(coarse, spur_length_m / step)
+    graph = skeleton_graph(skeleton.skeleton)
+    points = critical_points(skeleton, graph, max_passage_width_m / step, rise_window_m / step, rise_ratio,
+                             min_critical_spacing_m / step)
+    pieces = cut_at_critical_points(skeleton, points)
+    pieces = merge_pieces(pieces, coarse, min_area_px, max_merge_px, merge_border_fraction)
+    seeds = upsample_labels(pieces, factor, free.shape)
+    return complete_segmentation(np.where(free, seeds, 0), free)
+
+
+def cut_at_critical_points(skeleton: FreeSpaceSkeleton, points: list[tuple[int, int]]) -> np.ndarray:
+    """Pieces of free space after drawing the critical line of every critical point, grown back over the lines."""
+    barrier = np.zeros(skeleton.free.shape, dtype=np.uint8)
+    for point in points:
+        ends = basis_points(point, skeleton.free, skeleton.clearance, skeleton.nearest)
+        if ends is not None:
+            draw_critical_line(barrier, point, ends)
+    pieces = components(skeleton.free & (barrier == 0))
+    return grow_regions(pieces, skeleton.free)
+
+
+class VoronoiSegmenter(Segmenter):
+    """Voronoi segmentation: split free space at narrow passages of its generalized Voronoi diagram."""
+
+    class Params(RoomAreaParams):
+        min_room_area_m2: float = Field(1.5, gt=0, description="pieces smaller than this are merged into a neighbour, m²")
+        max_room_area_m2: float = Field(1000.0, gt=0, description="not used for splitting: the Voronoi split has no upper area limit, m²")
+        min_free_area_m2: float = Field(0.1, ge=0, description="free-space specks smaller than this are dropped, m²")
+        max_merge_area_m2: float = Field(12.0, gt=0, description="only pieces up to this area merge for sharing much border, m²")
+        max_passage_width_m: float = Field(2.6, gt=0, description="passages wider than this are never cut, m")
+        rise_window_m: float = Field(1.5, gt=0, description="the space must widen within this distance along the skeleton on both sides of a critical point, m")
+        rise_ratio: float = Field(1.35, gt=1, description="factor by which the clearance must grow on both sides of a critical point")
+        min_critical_spacing_m: float = Field(0.8, gt=0, description="of critical points closer than this only the narrowest is kept, m")
+        merge_border_fraction: float = Field(0.2, gt=0, le=1, description="a piece sharing more than this fraction of its perimeter with one neighbour merges into it")
+        spur_length_m: float = Field(0.3, ge=0, description="skeleton side branches shorter than this plus the local clearance are pruned, m")
+        working_resolution_m: float = Field(0.05, gt=0, description="the skeleton is computed on a grid downsampled to about this resolution, m/px")
+
+    def segment(self, occupancy: OccupancyMap) -> np.ndarray:
+        p = self.params
+        free = free_space(occupancy.cells, occupancy.resolution, p.min_free_area_m2)
+        return segment_voronoi(
+            free, occupancy.resolution, min_room_area_m2=p.min_room_area_m2, max_merge_area_m2=p.max_merge_area_m2,
+            max_passage_width_m=p.max_passage_width_m, rise_window_m=p.rise_window_m, rise_ratio=p.rise_ratio,
+            min_critical_spacing_m=p.min_critical_spacing_m, merge_border_fraction=p.merge_border_fraction,
+            spur_length_m=p.spur_length_m, working_resolution_m=p.working_resolution_m)
