@@ -1,0 +1,203 @@
+"""Pure geometry between SeLRoS's map frame and AI2-THOR's (Unity's) world frame.
+
+SeLRoS works in a right-handed 2D world frame: x to the right, y up, headings in
+degrees counter-clockwise from +x. AI2-THOR (Unity) is left-handed with y up; the
+floor is its x/z plane, and an agent's yaw (rotation about y) is measured in
+degrees clockwise, seen from above, from +z (yaw 0 faces +z, yaw 90 faces +x).
+
+SeLRoS map (x, y) is AI2-THOR (x, z): seen from above with +x to the right, +z
+points up the image, so this is a rotation-free, mirror-free identification and
+ProcTHOR floor polygons ((x, z) vertices) keep their shape. A heading ``h`` faces
+the map direction (cos h, sin h) = AI2-THOR (x, z); a yaw ``r`` faces
+(sin r, cos r). Equal directions give ``r = 90 - h`` (mod 360).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from selros_core import OccupancyMap, SelrosError
+
+
+def heading_to_thor_yaw(heading: float) -> float:
+    """AI2-THOR agent yaw (degrees, clockwise from +z) facing a SeLRoS heading.
+
+    Parameters
+    ----------
+    heading : float
+        Degrees counter-clockwise from map +x (= AI2-THOR +x).
+
+    Returns
+    -------
+    float
+        Yaw in [0, 360): heading 0 -> 90, 90 -> 0, 180 -> 270, 270 -> 180.
+    """
+    return float((90.0 - heading) % 360.0)
+
+
+def thor_yaw_to_heading(yaw: float) -> float:
+    """SeLRoS heading (degrees, counter-clockwise from +x) of an AI2-THOR yaw; inverse of :func:`heading_to_thor_yaw`."""
+    return float((90.0 - yaw) % 360.0)
+
+
+def reachable_array(positions: list[dict]) -> np.ndarray:
+    """AI2-THOR reachable positions (``[{"x":, "y":, "z":}, ...]``) as an (N, 3) float array of x, y, z.
+
+    Raises
+    ------
+    SelrosError
+        If the list is empty or an entry lacks x, y or z.
+    """
+    if not positions:
+        raise SelrosError("AI2-THOR returned no reachable positions: the house has no floor the agent can stand on "
+                          "(check that the house loaded and that grid_size is smaller than its rooms)")
+    try:
+        return np.array([[float(p["x"]), float(p["y"]), float(p["z"])] for p in positions], dtype=float)
+    except (KeyError, TypeError, ValueError):
+        raise SelrosError("AI2-THOR reachable positions must be dicts with numeric x, y and z") from None
+
+
+def occupancy_from_reachable(xz: np.ndarray, grid_size: float, resolution: float,
+                             free_margin: float = 0.0, border: float = 0.5) -> OccupancyMap:
+    """Rasterise reachable agent positions into a 2D occupancy map.
+
+    Every reachable position stands for the square grid cell of side ``grid_size``
+    centred on it; those cells are FREE, everything else OCCUPIED. Neighbouring
+    positions therefore tile a connected free area, and a gap in the grid (a wall,
+    a piece of furniture) stays occupied.
+
+    Parameters
+    ----------
+    xz : (N, 2) array
+        Reachable positions, AI2-THOR x and z in metres (= map x, y).
+    grid_size : float
+        Spacing of the reachable-position grid in metres (the controller's gridSize).
+    resolution : float
+        Metres per map pixel.
+    free_margin : float
+        Metres by which each cell is grown on every side, e.g. the agent's radius
+        to approximate the true free space instead of the agent centres' space.
+    border : float
+        Metres of occupied padding around the free area.
+
+    Returns
+    -------
+    OccupancyMap
+        Origin (x, y, 0) at the lower-left corner of the padded extent.
+    """
+    xz = np.asarray(xz, dtype=float).reshape(-1, 2)
+    if xz.size == 0:
+        raise SelrosError("cannot build a map from zero reachable positions")
+    if grid_size <= 0 or resolution <= 0:
+        raise SelrosError(f"grid_size ({grid_size}) and resolution ({resolution}) must be positive metres")
+    half = grid_size / 2.0 + max(free_margin, 0.0)
+    low = xz.min(axis=0) - half - border
+    high = xz.max(axis=0) + half + border
+    width = int(np.ceil((high[0] - low[0]) / resolution - 1e-9))
+    height = int(np.ceil((high[1] - low[1]) / resolution - 1e-9))
+    free = np.zeros((height, width), dtype=bool)
+    col0 = np.rint((xz[:, 0] - half - low[0]) / resolution).astype(int)
+    col1 = np.rint((xz[:, 0] + half - low[0]) / resolution).astype(int)
+    # rows count down from the top edge (y = high[1])
+    row0 = np.rint((high[1] - (xz[:, 1] + half)) / resolution).astype(int)
+    row1 = np.rint((high[1] - (xz[:, 1] - half)) / resolution).astype(int)
+    for r0, r1, c0, c1 in zip(row0, row1, col0, col1):
+        free[max(r0, 0):r1, max(c0, 0):c1] = True
+    origin_y = high[1] - height * resolution
+    return OccupancyMap.from_free(free, resolution, origin=(float(low[0]), float(origin_y), 0.0))
+
+
+@dataclass(frozen=True)
+class ThorPose:
+    """Where the agent is teleported for one view: AI2-THOR position, yaw and camera horizon."""
+
+    x: float
+    y: float
+    z: float
+    yaw: float
+    horizon: float
+    offset_m: float
+    """distance from the requested view position to the reachable position used"""
+
+    def teleport_arguments(self) -> dict:
+        """Keyword arguments of the ``TeleportFull`` action for this pose."""
+        return {
+            "position": {"x": self.x, "y": self.y, "z": self.z},
+            "rotation": {"x": 0.0, "y": self.yaw, "z": 0.0},
+            "horizon": self.horizon,
+            "standing": True,
+        }
+
+    def key(self) -> tuple[float, float, float, float, float]:
+        """Hashable identity of the pose (rounded to millimetres and tenths of a degree)."""
+        return (round(self.x, 3), round(self.y, 3), round(self.z, 3), round(self.yaw, 1), round(self.horizon, 1))
+
+
+def plan_pose(x: float, y: float, heading: float, reachable: np.ndarray, horizon: float = 0.0) -> ThorPose:
+    """The teleport pose for a view at map point (x, y) facing ``heading``.
+
+    The agent can only stand on reachable grid positions, so the view position is
+    moved to the nearest one (ties: the first in ``reachable``); its height is the
+    one AI2-THOR reported for that position.
+
+    Parameters
+    ----------
+    x, y : float
+        View position in map metres (= AI2-THOR x, z).
+    heading : float
+        Degrees counter-clockwise from +x.
+    reachable : (N, 3) array
+        Reachable positions (x, y, z) as from :func:`reachable_array`.
+    horizon : float
+        Camera pitch in degrees, positive looking down (AI2-THOR's convention).
+    """
+    reachable = np.asarray(reachable, dtype=float)
+    offsets = np.hypot(reachable[:, 0] - x, reachable[:, 2] - y)
+    nearest = int(np.argmin(offsets))
+    px, py, pz = reachable[nearest]
+    return ThorPose(x=float(px), y=float(py), z=float(pz), yaw=heading_to_thor_yaw(heading),
+                    horizon=float(horizon), offset_m=float(offsets[nearest]))
+
+
+def orthographic_extent(camera: dict, width: int, height: int) -> tuple[float, float, float, float]:
+    """World extent (x_min, x_max, z_min, z_max) of a top-down orthographic camera's image.
+
+    ``camera`` is what ``GetMapViewCameraProperties`` returns: a camera looking
+    straight down (pitch 90, yaw 0) so the image's right is +x and its top is +z;
+    ``orthographicSize`` is half the image's height in metres, the width follows
+    from the aspect ratio.
+    """
+    try:
+        centre_x = float(camera["position"]["x"])
+        centre_z = float(camera["position"]["z"])
+        half_height = float(camera["orthographicSize"])
+    except (KeyError, TypeError, ValueError):
+        raise SelrosError("map view camera properties must hold position.x, position.z and orthographicSize") from None
+    half_width = half_height * width / height
+    return (centre_x - half_width, centre_x + half_width, centre_z - half_height, centre_z + half_height)
+
+
+def resample_labels(labels: np.ndarray, source: OccupancyMap, target: OccupancyMap) -> np.ndarray:
+    """Nearest-neighbour resampling of a label image from one map's grid onto another's.
+
+    Parameters
+    ----------
+    labels : (H, W) int array
+        Labels on ``source``'s grid (0 = none).
+    source, target : OccupancyMap
+        The grids (resolution, origin, shape) the labels come from and go to.
+
+    Returns
+    -------
+    (H', W') int32 array on ``target``'s grid; pixels outside ``source`` get 0.
+    """
+    rows, cols = np.indices(target.shape)
+    x = target.origin[0] + (cols + 0.5) * target.resolution
+    y = target.origin[1] + (target.shape[0] - rows - 0.5) * target.resolution
+    src_col = np.floor((x - source.origin[0]) / source.resolution).astype(int)
+    src_row = np.floor(source.shape[0] - (y - source.origin[1]) / source.resolution).astype(int)
+    inside = (src_row >= 0) & (src_row < source.shape[0]) & (src_col >= 0) & (src_col < source.shape[1])
+    out = np.zeros(target.shape, dtype=np.int32)
+    out[inside] = labels[src_row[inside], src_col[inside]]
+    return out
