@@ -12,12 +12,11 @@ import math
 import cv2
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
-from scipy import ndimage
 from selros_core.errors import SelrosError
 from selros_core.types import FREE
 
 MAX_PIXELS = 10_000 * 10_000
-_CROSS = ndimage.generate_binary_structure(2, 1)
+_CROSS = cv2.getStructuringElement(cv2.MORPH_CROSS, (3, 3))
 
 
 class RoomAreaParams(BaseModel):
@@ -157,6 +156,52 @@ def area_limits_px(min_m2: float, max_m2: float, resolution: float) -> tuple[flo
     return min_px, max_px
 
 
+def bounding_slices(mask: np.ndarray, margin: int = 0) -> tuple[slice, slice]:
+    """Row and column slices of the bounding box of the True pixels, widened by ``margin``.
+
+    Parameters
+    ----------
+    mask : (H, W) bool array with at least one True pixel
+    margin : int
+        Pixels added on every side (clipped to the image).
+
+    Returns
+    -------
+    (rows, cols) : tuple of slice
+    """
+    rows = np.flatnonzero(mask.any(axis=1))
+    cols = np.flatnonzero(mask.any(axis=0))
+    return (slice(max(rows[0] - margin, 0), min(rows[-1] + 1 + margin, mask.shape[0])),
+            slice(max(cols[0] - margin, 0), min(cols[-1] + 1 + margin, mask.shape[1])))
+
+
+def coarse_free(free: np.ndarray, factor: int) -> np.ndarray:
+    """Free space at ``factor`` times coarser resolution: a block is free only if all its pixels are.
+
+    Parameters
+    ----------
+    free : (H, W) bool array
+    factor : int >= 1
+
+    Returns
+    -------
+    (ceil(H / factor), ceil(W / factor)) bool array; partial blocks at the edges are not free.
+    """
+    if factor == 1:
+        return free
+    height, width = free.shape
+    padded = np.zeros((-(-height // factor) * factor, -(-width // factor) * factor), dtype=bool)
+    padded[:height, :width] = free
+    return padded.reshape(padded.shape[0] // factor, factor, padded.shape[1] // factor, factor).all(axis=(1, 3))
+
+
+def fine_labels(coarse: np.ndarray, factor: int, shape: tuple[int, int]) -> np.ndarray:
+    """Labels of a :func:`coarse_free` grid spread back onto the pixels of a ``shape`` map."""
+    if factor == 1:
+        return coarse
+    return coarse.repeat(factor, axis=0).repeat(factor, axis=1)[:shape[0], :shape[1]]
+
+
 def components(mask: np.ndarray) -> np.ndarray:
     """4-connected components of a boolean mask as int32 labels 1..N (0 outside)."""
     _, labels = cv2.connectedComponents(mask.astype(np.uint8), connectivity=4, ltype=cv2.CV_32S)
@@ -209,25 +254,34 @@ def grow_regions(labels: np.ndarray, free: np.ndarray) -> np.ndarray:
     if seeds.max() <= 0:
         return np.zeros(free.shape, dtype=np.int32)
     # OpenCV's watershed floods from the markers in order of the grey step between
-    # neighbours, first-in first-out within a step: with free = 0 and everything
-    # else = 255 it is a breadth-first wavefront through free space. It draws a -1
-    # frame around the image and -1 where two fronts meet; the frame goes into a
-    # one-pixel pad and the meeting pixels are given a neighbour's label below.
+    # neighbours, first-in first-out within a step. With free = 0 and the non-free
+    # pixels next to free space = 255 it is a breadth-first wavefront through free
+    # space that reaches the walls only after all free space it can reach. Non-free
+    # pixels away from free space are one more marker (grey 0), so the flood does not
+    # wander through solid walls. The watershed draws -1 around the image (kept in a
+    # one-pixel pad) and where two fronts meet (given a neighbour's label below).
+    wall = int(seeds.max()) + 1
+    padded_free = np.pad(free, 1)
+    near_free = cv2.dilate(padded_free.astype(np.uint8), _CROSS).astype(bool)
     markers = np.pad(seeds, 1)
-    grey = np.pad(np.where(free, 0, 255).astype(np.uint8), 1, constant_values=255)
+    markers[~near_free] = wall
+    grey = np.where(padded_free | ~near_free, 0, 255).astype(np.uint8)
     cv2.watershed(cv2.merge([grey, grey, grey]), markers)
     grown = markers[1:-1, 1:-1]
     grown[~free] = 0
     grown[free & ~_seeded(free, seeds)] = 0
-    meeting = grown < 0
-    while meeting.any():
-        neighbour = ndimage.grey_dilation(np.maximum(grown, 0), footprint=_CROSS)
-        filled = meeting & (neighbour > 0)
+    rows, cols = np.nonzero(grown < 0)
+    while rows.size:
+        neighbour = np.zeros(rows.size, dtype=np.int32)
+        for d_row, d_col in ((-1, 0), (1, 0), (0, -1), (0, 1)):
+            r, c = np.clip(rows + d_row, 0, free.shape[0] - 1), np.clip(cols + d_col, 0, free.shape[1] - 1)
+            neighbour = np.maximum(neighbour, grown[r, c])
+        filled = neighbour > 0
         if not filled.any():
+            grown[rows, cols] = 0
             break
-        grown[filled] = neighbour[filled]
-        meeting &= ~filled
-    grown[grown < 0] = 0
+        grown[rows[filled], cols[filled]] = neighbour[filled]
+        rows, cols = rows[~filled], cols[~filled]
     return grown
 
 

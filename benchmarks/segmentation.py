@@ -1,0 +1,267 @@
+"""Benchmark of the geometric segmenters (issue 4) against the IPA C++ reference figures.
+
+Runs every installed segmenter of ``selros-segmenters`` on
+
+* the five Bormann et al. floor plans in ``../shared/data/ipa-maps`` (empty
+  ``NAME.png`` and furnished ``NAME_furnitures.png``; free space = grey > 250;
+  ground truth = the white regions of ``NAME_gt_segmentation.png`` between its
+  black lines), 0.05 m/px;
+* the free space of the SeLRoS release homes in ``../shared/data/selros30-dev``
+  (non-black pixels of ``vrf/NN_segmented.png``; ground truth
+  ``ground_truth/NN_ground_truth.png``), 0.02 m/px;
+
+prints mean IoU / MSIoU over free pixels (SPEC.md section 3) and the median time
+of the segmentation call alone, measures the peak memory of each segmenter on a
+2000 x 2000 pixel map in a fresh process, and writes ``docs/segmentation.md``.
+
+Regenerate the document (from the repository root)::
+
+    nice .venv/bin/python benchmarks/segmentation.py
+
+Options: ``--only NAME`` (repeatable) runs a subset; ``--no-docs`` only prints.
+"""
+
+from __future__ import annotations
+
+import argparse
+import resource
+import statistics
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import cv2
+import numpy as np
+from selros_core.errors import SelrosError
+from selros_core.mapio import read_label_image
+from selros_core.metrics import segmentation_metrics
+from selros_core.registry import default_registry
+from selros_core.types import OccupancyMap
+
+REPO = Path(__file__).resolve().parents[1]
+DATA = REPO.parent / "shared" / "data"
+IPA_MAPS = ("lab_a_scan", "lab_b_scan", "lab_ipa", "office_a", "office_b")
+IPA_RESOLUTION = 0.05
+HOME_RESOLUTION = 0.02
+SEGMENTERS = ("morphological", "distance", "voronoi", "vrf")
+# The IPA C++ ipa_room_segmentation figures quoted in issue 4 (same maps, IoU over
+# free pixels, time of the segmentation call alone): empty IoU, furnished IoU, time.
+IPA_REFERENCE = {
+    "morphological": ("58.7", "53.2", "~0.1 s"),
+    "distance": ("76.2", "63.0", "~0.15 s"),
+    "voronoi": ("82.6", "80.1", "~2.5-3 s"),
+    "vrf": ("78.5", "71.4", "33 s / 112 s median"),
+}
+HOME_REFERENCE = {"distance": "59.8", "voronoi": "61.3", "vrf": "64.8 (authors' VRF output)"}
+MEMORY_MAP_SIZE = 2000
+GT_MIN_PIXELS = 50
+
+
+@dataclass
+class Case:
+    group: str  # "empty", "furnished" or "homes"
+    name: str
+    free: np.ndarray
+    gt: np.ndarray
+    resolution: float
+
+
+def ipa_ground_truth(path: Path) -> np.ndarray:
+    """Rooms of a Bormann ground-truth image: 4-connected white regions between the black lines.
+
+    Regions of fewer than ``GT_MIN_PIXELS`` pixels are specks between anti-aliased line
+    pixels (``lab_ipa`` has 268 of 1-20 pixels beside its 11 rooms), not rooms.
+    """
+    grey = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
+    count, labels, stats, _ = cv2.connectedComponentsWithStats((grey > 250).astype(np.uint8), connectivity=4,
+                                                               ltype=cv2.CV_32S)
+    is_room = stats[:, cv2.CC_STAT_AREA] >= GT_MIN_PIXELS
+    is_room[0] = False
+    new_id = np.zeros(count, dtype=np.int32)
+    new_id[is_room] = np.arange(1, int(is_room.sum()) + 1)
+    return new_id[labels]
+
+
+def ipa_cases(root: Path) -> list[Case]:
+    cases = []
+    for name in IPA_MAPS:
+        gt = ipa_ground_truth(root / f"{name}_gt_segmentation.png")
+        for group, suffix in (("empty", ""), ("furnished", "_furnitures")):
+            free = cv2.imread(str(root / f"{name}{suffix}.png"), cv2.IMREAD_GRAYSCALE) > 250
+            cases.append(Case(group, name, free, gt, IPA_RESOLUTION))
+    return cases
+
+
+def home_cases(root: Path) -> list[Case]:
+    cases = []
+    for image in sorted((root / "vrf").glob("*_segmented.png")):
+        home = image.name.split("_")[0]
+        free = cv2.imread(str(image), cv2.IMREAD_COLOR).max(axis=2) > 0
+        gt = read_label_image(root / "ground_truth" / f"{home}_ground_truth.png", min_pixels=300)
+        cases.append(Case("homes", home, free, gt, HOME_RESOLUTION))
+    return cases
+
+
+def run_segmenter(name: str, cases: list[Case]) -> dict[str, dict]:
+    """Scores and timings of one segmenter per group of cases."""
+    segmenter = default_registry().create("segmenter", name)
+    warm_up = cases[0]
+    segmenter.segment(OccupancyMap.from_free(warm_up.free, warm_up.resolution))
+    results: dict[str, dict] = {}
+    for case in cases:
+        occupancy = OccupancyMap.from_free(case.free, case.resolution)
+        start = time.perf_counter()
+        labels = segmenter.segment(occupancy)
+        seconds = time.perf_counter() - start
+        scores = segmentation_metrics(case.gt, labels, mask=case.free)
+        group = results.setdefault(case.group, {"iou": [], "msiou": [], "seconds": [], "per_map": []})
+        group["iou"].append(scores["iou"])
+        group["msiou"].append(scores["msiou"])
+        group["seconds"].append(seconds)
+        group["per_map"].append((case.name, scores["iou"], scores["msiou"], scores["segments"],
+                                 scores["gt_rooms"], seconds))
+    return results
+
+
+def memory_map() -> tuple[np.ndarray, float]:
+    """A 2000 x 2000 pixel free mask: the furnished office_a floor plan tiled, 0.05 m/px."""
+    free = cv2.imread(str(DATA / "ipa-maps" / "office_a_furnitures.png"), cv2.IMREAD_GRAYSCALE) > 250
+    reps = (-(-MEMORY_MAP_SIZE // free.shape[0]), -(-MEMORY_MAP_SIZE // free.shape[1]))
+    return np.tile(free, reps)[:MEMORY_MAP_SIZE, :MEMORY_MAP_SIZE].copy(), IPA_RESOLUTION
+
+
+def measure_memory_here(name: str) -> None:
+    """Child-process entry: print peak RSS (MiB) before and after one segmentation of the 2000² map."""
+    segmenter = default_registry().create("segmenter", name)
+    free, resolution = memory_map()
+    occupancy = OccupancyMap.from_free(free, resolution)
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    start = time.perf_counter()
+    segmenter.segment(occupancy)
+    seconds = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    print(f"{before:.1f} {after:.1f} {seconds:.3f}")
+
+
+def measure_memory(name: str) -> tuple[float, float, float]:
+    """(peak RSS MiB of the whole process, increase during the call, seconds) in a fresh process."""
+    output = subprocess.run([sys.executable, __file__, "--memory-child", name], check=True,
+                            capture_output=True, text=True).stdout.split()
+    before, after, seconds = (float(value) for value in output[-3:])
+    return after, after - before, seconds
+
+
+def available(names: tuple[str, ...]) -> tuple[list[str], list[str]]:
+    registry = default_registry()
+    found, missing = [], []
+    for name in names:
+        try:
+            registry.load_class("segmenter", name)
+            found.append(name)
+        except SelrosError as error:
+            missing.append(f"`{name}`: not benchmarked ({error})")
+    return found, missing
+
+
+def mean_pct(values: list[float]) -> str:
+    return f"{100 * statistics.fmean(values):.1f}"
+
+
+def median_s(values: list[float]) -> str:
+    return f"{statistics.median(values):.3f} s"
+
+
+def render(results: dict[str, dict], memory: dict[str, tuple], missing: list[str]) -> str:
+    lines = [
+        "# Geometric segmentation benchmark",
+        "",
+        "Generated by `nice .venv/bin/python benchmarks/segmentation.py` (issue 4). Scores are",
+        "mean IoU / MSIoU in % over free pixels (`selros_core.metrics.segmentation_metrics`",
+        "with `mask=free`); times are the median over maps of the `segment()` call alone",
+        "(one warm-up call first), on this machine's shared 2 cores. Default parameters",
+        "throughout: nothing is tuned per map.",
+        "",
+        "Data: the five Bormann et al. (ICRA 2016) floor plans of `../shared/data/ipa-maps`",
+        "at 0.05 m/px (free = grey > 250, ground truth = white regions of",
+        "`NAME_gt_segmentation.png`), empty and furnished; the SeLRoS release homes of",
+        "`../shared/data/selros30-dev` at 0.02 m/px (free = non-black pixels of",
+        "`vrf/NN_segmented.png`, ground truth `ground_truth/NN_ground_truth.png` read with",
+        "`read_label_image(min_pixels=300)`).",
+        "",
+        "## Bormann floor plans",
+        "",
+        "| segmenter | empty IoU / MSIoU | furnished IoU / MSIoU | median time empty / furnished "
+        "| IPA C++ IoU empty / furnished | IPA C++ time |",
+        "|---|---|---|---|---|---|",
+    ]
+    for name, groups in results.items():
+        empty, furnished = groups["empty"], groups["furnished"]
+        ref = IPA_REFERENCE[name]
+        lines.append(
+            f"| `{name}` | {mean_pct(empty['iou'])} / {mean_pct(empty['msiou'])} "
+            f"| {mean_pct(furnished['iou'])} / {mean_pct(furnished['msiou'])} "
+            f"| {median_s(empty['seconds'])} / {median_s(furnished['seconds'])} | {ref[0]} / {ref[1]} | {ref[2]} |")
+    if any("homes" in groups for groups in results.values()):
+        lines += ["", "## SeLRoS release homes", "",
+                  "| segmenter | IoU / MSIoU | median time | reference IoU (IPA C++ / authors) |",
+                  "|---|---|---|---|"]
+        for name, groups in results.items():
+            if "homes" in groups:
+                homes = groups["homes"]
+                lines.append(f"| `{name}` | {mean_pct(homes['iou'])} / {mean_pct(homes['msiou'])} "
+                             f"| {median_s(homes['seconds'])} | {HOME_REFERENCE.get(name, '-')} |")
+    if memory:
+        lines += ["", f"## Peak memory on a {MEMORY_MAP_SIZE} x {MEMORY_MAP_SIZE} pixel map", "",
+                  "The furnished `office_a` plan tiled to 2000 x 2000 pixels at 0.05 m/px, segmented once",
+                  "in a fresh process; peak resident set size (`resource.getrusage`) of the whole",
+                  "process (Python, numpy, OpenCV and the map included) and its increase during the call.",
+                  "", "| segmenter | peak RSS | increase during the call | time |", "|---|---|---|---|"]
+        for name, (peak, increase, seconds) in memory.items():
+            lines.append(f"| `{name}` | {peak:.0f} MiB | {increase:.0f} MiB | {seconds:.2f} s |")
+    lines += ["", "## Per map", ""]
+    for name, groups in results.items():
+        lines += [f"### `{name}`", "", "| group | map | IoU | MSIoU | segments / rooms | time |",
+                  "|---|---|---|---|---|---|"]
+        for group, values in groups.items():
+            for map_name, iou, msiou, segments, rooms, seconds in values["per_map"]:
+                lines.append(f"| {group} | {map_name} | {100 * iou:.1f} | {100 * msiou:.1f} "
+                             f"| {segments} / {rooms} | {seconds:.3f} s |")
+        lines.append("")
+    if missing:
+        lines += ["## Not benchmarked", ""] + [f"- {note}" for note in missing] + [""]
+    return "\n".join(lines)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--only", action="append", choices=SEGMENTERS, help="benchmark only this segmenter")
+    parser.add_argument("--no-docs", action="store_true", help="print only, do not write docs/segmentation.md")
+    parser.add_argument("--memory-child", help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.memory_child:
+        measure_memory_here(args.memory_child)
+        return
+    if not (DATA / "ipa-maps").is_dir():
+        sys.exit(f"benchmark data not found in {DATA}; see ../shared/data/README.md")
+    names, missing = available(tuple(args.only or SEGMENTERS))
+    for note in missing:
+        print("skipping", note)
+    cases = ipa_cases(DATA / "ipa-maps") + home_cases(DATA / "selros30-dev")
+    results, memory = {}, {}
+    for name in names:
+        results[name] = run_segmenter(name, cases)
+        for group, values in results[name].items():
+            print(f"{name:14s} {group:10s} IoU {mean_pct(values['iou'])}  MSIoU {mean_pct(values['msiou'])}  "
+                  f"median {median_s(values['seconds'])}")
+        memory[name] = measure_memory(name)
+        print(f"{name:14s} 2000x2000 map: peak RSS {memory[name][0]:.0f} MiB "
+              f"(+{memory[name][1]:.0f} MiB during the call), {memory[name][2]:.2f} s")
+    if not args.no_docs:
+        (REPO / "docs" / "segmentation.md").write_text(render(results, memory, missing))
+        print("wrote docs/segmentation.md")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,137 @@
+"""Morphological room segmentation (Bormann et al., ICRA 2016, section III-A).
+
+Free space is eroded step by step. After every step the connected components of
+the eroded free space are examined: a component whose area lies within the
+room-area limits has separated from the rest as a room core and is kept as a
+seed (and removed from further erosion); a component smaller than the lower
+limit can never become a room and is dropped; larger components are eroded
+further. Finally every free pixel is given the label of the nearest seed by a
+wavefront through free space.
+"""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+from pydantic import Field
+from selros_core.interfaces import Segmenter
+from selros_core.types import OccupancyMap
+
+from .common import (
+    RoomAreaParams,
+    area_limits_px,
+    bounding_slices,
+    coarse_free,
+    complete_segmentation,
+    components,
+    fine_labels,
+    free_space,
+)
+
+
+def segment_morphological(occupancy: np.ndarray, resolution: float, min_room_area_m2: float = 0.8,
+                          max_room_area_m2: float = 47.0, min_free_area_m2: float = 0.1,
+                          erosion_step_m: float = 0.1) -> np.ndarray:
+    """Segment a map into rooms by repeated erosion of its free space.
+
+    Parameters
+    ----------
+    occupancy : (H, W) array
+        Boolean free mask (True = free) or occupancy cells (``FREE`` = 0,
+        ``OCCUPIED`` = 1, ``UNKNOWN`` = 2); unknown cells are not free.
+    resolution : float
+        Metres per pixel.
+    min_room_area_m2, max_room_area_m2 : float
+        Area limits, in m², of an eroded component that is taken as a room core.
+        The area is measured after erosion, so it is smaller than the room.
+    min_free_area_m2 : float
+        Free-space specks smaller than this (m²) are dropped first.
+    erosion_step_m : float
+        Depth, in metres, eroded between two examinations of the components. The
+        erosion runs on a grid of this cell size (a cell is free if all its pixels
+        are); the seeds it finds are grown back over the full-resolution map.
+
+    Returns
+    -------
+    (H, W) int32 array
+        Segment labels 1..N on every free pixel, 0 elsewhere. A map whose whole
+        free space is smaller than ``min_room_area_m2`` gets one segment per
+        connected free component.
+
+    Raises
+    ------
+    SelrosError
+        For an empty, all-occupied or over-large map, a non-positive resolution,
+        or area limits that are unordered or smaller than one pixel.
+    """
+    free = free_space(occupancy, resolution, min_free_area_m2)
+    min_px, max_px = area_limits_px(min_room_area_m2, max_room_area_m2, resolution)
+    if free.sum() < min_px:
+        return components(free)
+    factor = max(int(round(erosion_step_m / resolution)), 1)
+    window = bounding_slices(free)
+    crop = free[window]
+    coarse_seeds = erosion_seeds(coarse_free(crop, factor), min_px / factor**2, max_px / factor**2)
+    labels = np.zeros(free.shape, dtype=np.int32)
+    labels[window] = complete_segmentation(fine_labels(coarse_seeds, factor, crop.shape), crop)
+    return labels
+
+
+def erosion_seeds(free: np.ndarray, min_px: float, max_px: float) -> np.ndarray:
+    """Room cores: components that fall within the area limits while free space is eroded pixel by pixel.
+
+    Parameters
+    ----------
+    free : (H, W) bool array
+    min_px, max_px : float
+        Area limits of a room core, in pixels.
+
+    Returns
+    -------
+    (H, W) int32 array
+        Room cores labelled 1..N (each the component as it was when it first fell
+        within the limits), 0 elsewhere.
+    """
+    # Eroding k times with a 3x3 square keeps exactly the pixels whose chessboard
+    # distance to the nearest non-free pixel (outside the map counts as such) exceeds k.
+    distance = cv2.distanceTransform(np.pad(free, 1).astype(np.uint8), cv2.DIST_C, 3)[1:-1, 1:-1]
+    seeds = np.zeros(free.shape, dtype=np.int32)
+    remaining = free.copy()
+    top, left, bottom, right = 0, 0, free.shape[0], free.shape[1]
+    next_label = 1
+    for depth in range(int(distance.max()) + 1):
+        window = (slice(top, bottom), slice(left, right))
+        eroded = remaining[window] & (distance[window] > depth)
+        count, labels, stats, _ = cv2.connectedComponentsWithStats(eroded.astype(np.uint8), connectivity=8)
+        area = stats[:, cv2.CC_STAT_AREA]
+        is_room = (area >= min_px) & (area <= max_px)
+        is_room[0] = False
+        if is_room.any():
+            new_label = np.zeros(count, dtype=np.int32)
+            new_label[is_room] = np.arange(next_label, next_label + int(is_room.sum()), dtype=np.int32)
+            next_label += int(is_room.sum())
+            room_pixels = is_room[labels]
+            seeds[window][room_pixels] = new_label[labels[room_pixels]]
+        is_large = area > max_px
+        is_large[0] = False
+        if not is_large.any():
+            break
+        remaining[window] = is_large[labels]
+        large = stats[is_large]
+        rows, cols = large[:, cv2.CC_STAT_TOP], large[:, cv2.CC_STAT_LEFT]
+        top, bottom = top + rows.min(), top + (rows + large[:, cv2.CC_STAT_HEIGHT]).max()
+        left, right = left + cols.min(), left + (cols + large[:, cv2.CC_STAT_WIDTH]).max()
+    return seeds
+
+
+class MorphologicalSegmenter(Segmenter):
+    """Rooms as the components that separate under repeated erosion of free space."""
+
+    class Params(RoomAreaParams):
+        min_room_area_m2: float = Field(0.8, gt=0, description="smallest area of an eroded room core, m²")
+        max_room_area_m2: float = Field(47.0, gt=0, description="largest area of an eroded room core, m²")
+        erosion_step_m: float = Field(0.1, gt=0, description="depth eroded between two examinations "
+                                      "(cell size of the erosion grid), m")
+
+    def segment(self, occupancy: OccupancyMap) -> np.ndarray:
+        return segment_morphological(occupancy.cells, occupancy.resolution, **self.params.model_dump())
