@@ -1,0 +1,1 @@
+"""SeLRoS environments: ProcTHOR houses, an embedded home simulator and visibility-based observations."""
