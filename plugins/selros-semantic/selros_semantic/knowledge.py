@@ -1,0 +1,111 @@
+"""The offline reasoner's commonsense knowledge: object evidence and room priors from YAML files."""
+
+from __future__ import annotations
+
+import re
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from selros_core import ROOM_TYPES, SelrosError
+from selros_core.registry import describe_validation_error
+
+RoomType = str
+
+
+class ObjectKnowledge(BaseModel):
+    """``objects``: name -> {room type: weight}; ``aliases``: other spelling -> entry name."""
+
+    model_config = ConfigDict(extra="forbid")
+    objects: dict[str, dict[RoomType, float]]
+    aliases: dict[str, str] = Field(default_factory=dict)
+
+    @model_validator(mode="after")
+    def _check(self) -> "ObjectKnowledge":
+        for name, weights in self.objects.items():
+            unknown = set(weights) - set(ROOM_TYPES)
+            if unknown:
+                raise ValueError(f"object {name!r} names unknown room types {sorted(unknown)}; "
+                                 f"valid: {', '.join(ROOM_TYPES)}")
+        for alias, target in self.aliases.items():
+            if target not in self.objects:
+                raise ValueError(f"alias {alias!r} points to {target!r}, which is not an object entry")
+        return self
+
+
+class RoomKnowledge(BaseModel):
+    """Priors about whole rooms: type shares, typical areas, counts per home, boundary kinds."""
+
+    model_config = ConfigDict(extra="forbid")
+    type_prior: dict[RoomType, float]
+    typical_area_m2: dict[RoomType, float]
+    area_log_sd: float = Field(gt=0)
+    minimum_room_area_m2: float = Field(ge=0)
+    count_probabilities: dict[RoomType, list[float]]
+    boundary_log_odds: dict[str, float]
+
+    @model_validator(mode="after")
+    def _check(self) -> "RoomKnowledge":
+        for field in ("type_prior", "typical_area_m2", "count_probabilities"):
+            if set(getattr(self, field)) != set(ROOM_TYPES):
+                raise ValueError(f"{field} must give exactly the room types {', '.join(ROOM_TYPES)}")
+        missing = {"opening", "passage", "corner"} - set(self.boundary_log_odds)
+        if missing:
+            raise ValueError(f"boundary_log_odds lacks {sorted(missing)}")
+        return self
+
+
+class Knowledge(BaseModel):
+    objects: ObjectKnowledge
+    rooms: RoomKnowledge
+
+    def weights(self, name: str) -> np.ndarray | None:
+        """Evidence vector (in ROOM_TYPES order) of an object label, or None when it carries none."""
+        return _weights_of(self.objects, normalise_object_name(name))
+
+    def log_count_probability(self, room_type: str, count: int) -> float:
+        probabilities = self.rooms.count_probabilities[room_type]
+        return float(np.log(max(probabilities[min(count, len(probabilities) - 1)], 1e-9)))
+
+
+def normalise_object_name(name: str) -> str:
+    """``'StoveBurner'`` -> ``'stove_burner'``, ``'Bath Mat'`` -> ``'bath_mat'``; LVIS names are kept."""
+    name = name.strip()
+    name = re.sub(r"(?<=[a-z0-9])(?=[A-Z])|(?<=[A-Z])(?=[A-Z][a-z])", "_", name)
+    name = re.sub(r"[\s\-]+", "_", name.lower())
+    return name
+
+
+def _weights_of(knowledge: ObjectKnowledge, key: str) -> np.ndarray | None:
+    for candidate in (key, re.sub(r"_\(.*\)$", "", key)):
+        candidate = knowledge.aliases.get(candidate, candidate)
+        entry = knowledge.objects.get(candidate)
+        if entry is not None:
+            return np.array([entry.get(t, 0.0) for t in ROOM_TYPES], dtype=float)
+    return None
+
+
+def _read_yaml(path: Path, model: type[BaseModel]) -> BaseModel:
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError) as error:
+        raise SelrosError(f"cannot read knowledge file {path}: {error}") from None
+    try:
+        return model.model_validate(data)
+    except ValidationError as error:
+        raise SelrosError(f"knowledge file {path} is invalid: "
+                          f"{describe_validation_error(error, model=model)}") from None
+
+
+@lru_cache(maxsize=8)
+def load_knowledge(objects_path: str = "", rooms_path: str = "") -> Knowledge:
+    """The packaged knowledge files, or replacements given by path."""
+    packaged = resources.files("selros_semantic") / "knowledge"
+    objects_file = Path(objects_path) if objects_path else Path(str(packaged / "objects.yaml"))
+    rooms_file = Path(rooms_path) if rooms_path else Path(str(packaged / "rooms.yaml"))
+    return Knowledge(objects=_read_yaml(objects_file, ObjectKnowledge),
+                     rooms=_read_yaml(rooms_file, RoomKnowledge))

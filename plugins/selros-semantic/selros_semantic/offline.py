@@ -1,0 +1,111 @@
+"""The offline reasoner: an LLMBackend that answers from the structured facts with explicit rules.
+
+It is not a language model. It reads ``request.query`` (the facts behind the
+prompt), applies the commonsense knowledge of ``knowledge/*.yaml`` through the
+functions of :mod:`selros_semantic.reasoner`, and replies with JSON text in the
+requested schema, so the labeler treats it like any other backend.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import ClassVar
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from selros_core import ROOM_TYPES, Completion, CompletionRequest, LLMBackend, Query, SelrosError
+
+from .answers import EnvironmentAnswer, RoomGuess, RoomLabel
+from .knowledge import load_knowledge
+from .prompts import room_name
+from .reasoner import Evidence, ReasonerSettings, Room, group_rooms, room_labels, room_level_type, segment_evidence
+
+NAME = "offline-reasoner"
+
+
+class OfflineReasoner(LLMBackend):
+    """Rule-based commonsense reasoner over the query's facts (no network, no model weights)."""
+
+    supports_schema: ClassVar[bool] = True
+
+    class Params(BaseModel):
+        model_config = ConfigDict(extra="forbid")
+        objects_knowledge: str = Field("", description="path of an object-evidence YAML file replacing the "
+                                                       "packaged knowledge/objects.yaml")
+        rooms_knowledge: str = Field("", description="path of a room-priors YAML file replacing the packaged "
+                                                     "knowledge/rooms.yaml")
+        evidence_scale: float = Field(1.0, gt=0, description="log-odds per unit of object evidence weight")
+        discount_from_share: float = Field(0.5, ge=0, le=1, description="objects seen from more than this share "
+                                           "of a home's segments count less, down to nothing when seen from all")
+        fragment_penalty: float = Field(3.0, ge=0, description="log-odds against a room far smaller than the "
+                                        "minimum room area (it is more likely part of a neighbour)")
+        guess_weight: float = Field(0.5, ge=0, description="log-odds bonus, per segment, for keeping the "
+                                    "room-level first guess at the environment level")
+
+    def __init__(self, params: BaseModel | None = None) -> None:
+        super().__init__(params)
+        p = self.params
+        self.knowledge = load_knowledge(p.objects_knowledge, p.rooms_knowledge)
+        self.settings = ReasonerSettings(evidence_scale=p.evidence_scale, discount_from_share=p.discount_from_share,
+                                         fragment_penalty=p.fragment_penalty, guess_weight=p.guess_weight)
+
+    def complete(self, request: CompletionRequest) -> Completion:
+        query = request.query
+        if query is None:
+            raise SelrosError("the offline reasoner answers only requests that carry a structured query "
+                              "(CompletionRequest.query), as the hierarchical labeler sends; this request has none")
+        unknown = set(query.room_types) - set(ROOM_TYPES)
+        if unknown:
+            raise SelrosError(f"the offline reasoner knows the room types {', '.join(ROOM_TYPES)}; "
+                              f"the query asks for {', '.join(sorted(unknown))}")
+        if not query.segments:
+            raise SelrosError("the query has no segments to label")
+        if query.level == "room":
+            answer: BaseModel = self._room_level(query)
+        else:
+            answer = self._environment_level(query)
+        return Completion(text=json.dumps(answer.model_dump(), ensure_ascii=False), model=NAME)
+
+    def _room_level(self, query: Query) -> RoomGuess:
+        segment = query.segments[0]
+        room_type, support = room_level_type(segment, self.knowledge, self.settings,
+                                             use_area=query.mode != "obj_info")
+        return RoomGuess(room=segment.info.id, room_type=room_type, reason=_support_text(support, room_type))
+
+    def _environment_level(self, query: Query) -> EnvironmentAnswer:
+        if query.mode == "obj_info":
+            return self._objects_only(query)
+        guesses = query.guesses if query.mode == "selros" else {}
+        rooms, evidence = group_rooms(query.segments, self.knowledge, self.settings, guesses)
+        labels = room_labels(rooms)
+        room_of = {seg: room for room in rooms for seg in room.segments}
+        return EnvironmentAnswer(rooms=[
+            RoomLabel(room=s.info.id, label=labels[s.info.id], reason=_room_reason(room_of[s.info.id], s.info.id,
+                                                                                  evidence))
+            for s in query.segments])
+
+    def _objects_only(self, query: Query) -> EnvironmentAnswer:
+        """Objects only: each segment's type from its (home-wide discounted) objects, each its own room."""
+        evidence = segment_evidence(query.segments, self.knowledge, self.settings)
+        rooms = [Room((s.info.id,), ROOM_TYPES[int(evidence.log_q[s.info.id].argmax())], 0.0)
+                 for s in query.segments]
+        labels = room_labels(rooms)
+        return EnvironmentAnswer(rooms=[
+            RoomLabel(room=s.info.id, label=labels[s.info.id],
+                      reason=_support_text(evidence.support[s.info.id], room_type))
+            for s, room_type in ((r_s, room.room_type) for r_s, room in zip(query.segments, rooms))])
+
+
+def _support_text(support: list[tuple[str, str, float]], room_type: str) -> str:
+    names = [name for name, kind, _ in support if kind == room_type][:4]
+    if names:
+        return f"objects pointing to {room_type}: {', '.join(names)}"
+    return f"no object points clearly to a room type; {room_type} is the most likely from the other facts"
+
+
+def _room_reason(room: Room, segment_id: int, evidence: Evidence) -> str:
+    text = _support_text([r for seg in room.segments for r in evidence.support[seg]], room.room_type)
+    others = [room_name(seg) for seg in room.segments if seg != segment_id]
+    if others:
+        text += f"; one room together with {', '.join(others)}"
+    return text

@@ -1,0 +1,101 @@
+"""Prompt texts of the hierarchical query, rendered from versioned template files.
+
+Templates live in ``selros_semantic/prompts/<version>/*.txt`` and use
+``string.Template`` placeholders (``${name}``), so JSON examples need no escaping.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from importlib import resources
+from string import Template
+
+from selros_core import ROOM_TYPES, SegmentFacts, SelrosError
+
+TEMPLATE_NAMES = (
+    "role", "segment_objects", "segment_facts", "segment_with_guess", "room_query", "environment_query",
+    "single_query", "answer_room_json", "answer_room_lines", "answer_environment_json",
+    "answer_environment_lines", "reask", "reask_room",
+)
+
+
+def prompt_versions() -> list[str]:
+    root = resources.files("selros_semantic") / "prompts"
+    return sorted(p.name for p in root.iterdir() if p.is_dir() and re.fullmatch(r"v\d+", p.name))
+
+
+def room_name(segment_id: int) -> str:
+    """How prompts name a segment: ``Room 007``."""
+    return f"Room {segment_id:03d}"
+
+
+class PromptSet:
+    """The templates of one prompt version and the functions that fill them."""
+
+    def __init__(self, version: str = "v1") -> None:
+        versions = prompt_versions()
+        if version not in versions:
+            raise SelrosError(f"unknown prompt version {version!r}; available: {', '.join(versions)}")
+        folder = resources.files("selros_semantic") / "prompts" / version
+        self.version = version
+        self.templates: dict[str, Template] = {}
+        for name in TEMPLATE_NAMES:
+            path = folder / f"{name}.txt"
+            if not path.is_file():
+                raise SelrosError(f"prompt version {version!r} lacks the template {name}.txt")
+            self.templates[name] = Template(path.read_text(encoding="utf-8").strip())
+
+    def fill(self, name: str, **values: object) -> str:
+        try:
+            return self.templates[name].substitute({k: str(v) for k, v in values.items()})
+        except KeyError as error:
+            raise SelrosError(f"prompt template {self.version}/{name}.txt uses ${{{error.args[0]}}}, "
+                              f"which the labeler does not provide") from None
+
+    def role(self) -> str:
+        return self.fill("role", room_types=", ".join(ROOM_TYPES))
+
+    def segment(self, segment: SegmentFacts, with_room_info: bool, guess: str | None = None,
+                show_guess: bool = False) -> str:
+        info = segment.info
+        objects = ", ".join(segment.objects) if segment.objects else "none"
+        if not with_room_info:
+            text = self.fill("segment_objects", room_name=room_name(info.id), objects=objects)
+        else:
+            text = self.fill("segment_facts", room_name=room_name(info.id), area_m2=f"{info.area_m2:.2f}",
+                             area_pct=f"{info.area_pct:.2f}", length_m=f"{info.length_m:.2f}",
+                             width_m=f"{info.width_m:.2f}", neighbours=describe_neighbours(segment),
+                             objects=objects)
+        if show_guess:
+            text = self.fill("segment_with_guess", facts=text, guess=guess or "none")
+        return text
+
+    def answer_format(self, level: str, structured: bool, schema: dict, segment_ids: list[int]) -> str:
+        if structured:
+            return self.fill(f"answer_{level}_json", schema=json.dumps(schema, separators=(",", ":")))
+        if level == "room":
+            return self.fill("answer_room_lines", room_name=room_name(segment_ids[0]))
+        examples = "\n".join(f"{room_name(i)}: <Type><n>" for i in segment_ids[:3])
+        if len(segment_ids) > 3:
+            examples += "\n..."
+        return self.fill("answer_environment_lines", example_lines=examples)
+
+    def examples(self, segment_ids: list[int]) -> dict[str, str]:
+        a, b = (segment_ids + segment_ids)[:2] if len(segment_ids) < 2 else segment_ids[:2]
+        return {"same_example": f"{room_name(a)}: Bedroom1, {room_name(b)}: Bedroom1",
+                "different_example": f"{room_name(a)}: Bedroom1, {room_name(b)}: Bedroom2"}
+
+
+def describe_neighbours(segment: SegmentFacts) -> str:
+    """``Room 003 (wide opening, 2.1 m), Room 005 (narrow passage, 0.8 m)`` or ``none``."""
+    kinds = {"opening": "wide opening", "passage": "narrow passage", "corner": "touching at a corner"}
+    by_neighbour = {b.neighbour: b for b in segment.info.boundaries}
+    parts = []
+    for neighbour in segment.info.adjacent:
+        boundary = by_neighbour.get(neighbour)
+        if boundary is None:
+            parts.append(room_name(neighbour))
+        else:
+            parts.append(f"{room_name(neighbour)} ({kinds[boundary.kind]}, {boundary.length_m:.1f} m)")
+    return ", ".join(parts) if parts else "none"

@@ -1,0 +1,250 @@
+"""The offline reasoner's algorithms: object evidence, room typing and grouping of segments into rooms.
+
+Plain functions on the structured facts of a home (no text, no model). The model
+behind them, in log-probability units:
+
+* each segment's objects give a type likelihood ``log q_s(t)`` — the sum of the
+  objects' evidence weights (``knowledge/objects.yaml``), each object discounted
+  when it is seen from most segments of the home, turned into probabilities with
+  the type prior;
+* a room (a connected group of segments) of type ``t`` and area ``A`` scores
+  ``sum_s log q_s(t) + log N(ln A; ln m_t, sd)`` (typical areas ``m_t``), minus a
+  penalty when it is smaller than the smallest plausible room (a fragment);
+* a home scores the sum of its rooms plus ``log P(count of rooms of type t)``
+  for every type, plus the log-odds of the borders across which segments were
+  joined (``knowledge/rooms.yaml``).
+
+Rooms are formed greedily: starting from one room per segment, the pair of
+neighbouring rooms whose union raises the home's score most is joined, until no
+union raises it. Types are then the best joint assignment found by coordinate ascent.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from selros_core import ROOM_TYPES, SegmentFacts
+
+from .knowledge import Knowledge
+
+TYPES = list(ROOM_TYPES)
+
+
+@dataclass(frozen=True)
+class ReasonerSettings:
+    """Knobs of the reasoner (see :class:`selros_semantic.offline.OfflineReasoner.Params`)."""
+
+    evidence_scale: float = 1.0
+    discount_from_share: float = 0.5
+    fragment_penalty: float = 3.0
+    guess_weight: float = 0.5
+
+
+@dataclass
+class Evidence:
+    """Per-segment type log-likelihoods and the objects behind them."""
+
+    log_q: dict[int, np.ndarray]
+    support: dict[int, list[tuple[str, str, float]]] = field(default_factory=dict)
+
+
+def object_discounts(object_sets: list[set[str]], discount_from_share: float) -> dict[str, float]:
+    """Weight factor of each object: 1, falling linearly to 0 as the share of segments seeing it goes to 1.
+
+    The fall starts above ``discount_from_share`` of the segments; with fewer than
+    three segments nothing is discounted (two segments seeing the same bed may well
+    be one bedroom).
+    """
+    count = len(object_sets)
+    seen: dict[str, int] = {}
+    for objects in object_sets:
+        for name in objects:
+            seen[name] = seen.get(name, 0) + 1
+    if count < 3 or discount_from_share >= 1:
+        return {name: 1.0 for name in seen}
+    return {name: float(np.clip((1 - n / count) / (1 - discount_from_share), 0.0, 1.0))
+            for name, n in seen.items()}
+
+
+def segment_evidence(segments: list[SegmentFacts], knowledge: Knowledge, settings: ReasonerSettings,
+                     home_wide: bool = True) -> Evidence:
+    """Type log-likelihoods ``log q_s`` of every segment from its objects.
+
+    ``home_wide`` discounts objects seen from most segments; a room-level question
+    sees one segment and cannot.
+    """
+    object_sets = [set(s.objects) for s in segments]
+    discounts = object_discounts(object_sets, settings.discount_from_share) if home_wide else {}
+    log_prior = np.log(np.array([knowledge.rooms.type_prior[t] for t in TYPES]))
+    log_q, support = {}, {}
+    for segment, objects in zip(segments, object_sets):
+        score = np.zeros(len(TYPES))
+        reasons = []
+        for name in sorted(objects):
+            weights = knowledge.weights(name)
+            if weights is None:
+                continue
+            factor = discounts.get(name, 1.0)
+            score += weights * factor
+            best = int(np.argmax(weights))
+            if weights[best] * factor > 0:
+                reasons.append((name, TYPES[best], float(weights[best] * factor)))
+        logits = settings.evidence_scale * score + log_prior
+        log_q[segment.info.id] = logits - _logsumexp(logits)
+        support[segment.info.id] = sorted(reasons, key=lambda r: -r[2])
+    return Evidence(log_q, support)
+
+
+def area_log_likelihood(area_m2: float, knowledge: Knowledge, fragment_penalty: float) -> np.ndarray:
+    """``log P(area | type)`` of a whole room, per type, with the fragment penalty for tiny spaces.
+
+    A space below the minimum room area is scored as a fragment: the same
+    penalty for every type (its type is what its objects say), growing as it shrinks.
+    """
+    rooms = knowledge.rooms
+    if area_m2 < rooms.minimum_room_area_m2:
+        shortfall = 1 - area_m2 / rooms.minimum_room_area_m2 if rooms.minimum_room_area_m2 else 0.0
+        return np.full(len(TYPES), -fragment_penalty * shortfall)
+    typical = np.log(np.array([rooms.typical_area_m2[t] for t in TYPES]))
+    return -((np.log(area_m2) - typical) ** 2) / (2 * rooms.area_log_sd**2)
+
+
+def room_level_type(segment: SegmentFacts, knowledge: Knowledge, settings: ReasonerSettings,
+                    use_area: bool = True) -> tuple[str, list[tuple[str, str, float]]]:
+    """The most likely type of one segment seen on its own, and the objects that support it."""
+    evidence = segment_evidence([segment], knowledge, settings, home_wide=False)
+    score = evidence.log_q[segment.info.id].copy()
+    if use_area and segment.info.area_m2 >= knowledge.rooms.minimum_room_area_m2:
+        score += area_log_likelihood(segment.info.area_m2, knowledge, settings.fragment_penalty)
+    return TYPES[int(np.argmax(score))], evidence.support[segment.info.id]
+
+
+@dataclass
+class Room:
+    segments: tuple[int, ...]
+    room_type: str
+    score: float
+
+
+def group_rooms(segments: list[SegmentFacts], knowledge: Knowledge, settings: ReasonerSettings,
+                guesses: dict[int, str] | None = None) -> tuple[list[Room], Evidence]:
+    """Group the segments of a home into rooms and type them (see the module docstring).
+
+    Parameters
+    ----------
+    segments : facts of every segment (area, adjacency with boundary kinds, objects).
+    guesses : optional first guesses per segment (room-level answers); each segment of a
+        room whose type equals its guess adds ``settings.guess_weight``.
+
+    Returns
+    -------
+    rooms : list of :class:`Room`, ordered by their smallest segment id.
+    evidence : the per-segment evidence used.
+    """
+    evidence = segment_evidence(segments, knowledge, settings)
+    by_id = {s.info.id: s for s in segments}
+    guess_vectors = {}
+    for seg, guess in (guesses or {}).items():
+        if seg in by_id and guess in TYPES:
+            guess_vectors[seg] = settings.guess_weight * (np.array(TYPES) == guess)
+    link = _links(segments, knowledge)
+
+    cache: dict[tuple[int, ...], np.ndarray] = {}
+
+    def room_scores(members: tuple[int, ...]) -> np.ndarray:
+        if members not in cache:
+            area = sum(by_id[m].info.area_m2 for m in members)
+            total = area_log_likelihood(area, knowledge, settings.fragment_penalty)
+            for m in members:
+                total = total + evidence.log_q[m] + guess_vectors.get(m, 0.0)
+            cache[members] = total
+        return cache[members]
+
+    groups = [(s.info.id,) for s in sorted(segments, key=lambda s: s.info.id)]
+    joined_bonus = 0.0
+    current, _ = _best_typing([room_scores(g) for g in groups], knowledge)
+    while True:
+        best = None
+        for i in range(len(groups)):
+            for j in range(i + 1, len(groups)):
+                bonus = max((link.get((a, b), -np.inf) for a in groups[i] for b in groups[j]), default=-np.inf)
+                if bonus == -np.inf:
+                    continue
+                merged = tuple(sorted(groups[i] + groups[j]))
+                trial = [g for k, g in enumerate(groups) if k not in (i, j)] + [merged]
+                value, _ = _best_typing([room_scores(g) for g in trial], knowledge)
+                gain = value + bonus - current
+                if gain > 1e-9 and (best is None or gain > best[0]):
+                    best = (gain, i, j, merged, value, bonus)
+        if best is None:
+            break
+        _, i, j, merged, current, bonus = best
+        joined_bonus += bonus
+        groups = sorted([g for k, g in enumerate(groups) if k not in (i, j)] + [merged])
+    _, typing = _best_typing([room_scores(g) for g in groups], knowledge)
+    rooms = [Room(g, TYPES[t], float(room_scores(g)[t])) for g, t in zip(groups, typing)]
+    return rooms, evidence
+
+
+def _links(segments: list[SegmentFacts], knowledge: Knowledge) -> dict[tuple[int, int], float]:
+    """Log-odds of joining each pair of neighbouring segments, from the kind of their border."""
+    odds = knowledge.rooms.boundary_log_odds
+    ids = {s.info.id for s in segments}
+    link: dict[tuple[int, int], float] = {}
+    for segment in segments:
+        a = segment.info.id
+        kinds = {b.neighbour: b.kind for b in segment.info.boundaries}
+        for neighbour in segment.info.adjacent:
+            if neighbour in ids and neighbour != a:
+                value = odds[kinds.get(neighbour, "passage")]
+                for pair in ((a, neighbour), (neighbour, a)):
+                    link[pair] = max(link.get(pair, -np.inf), value)
+    return link
+
+
+def _best_typing(scores: list[np.ndarray], knowledge: Knowledge) -> tuple[float, list[int]]:
+    """Types of the rooms maximising ``sum of room scores + sum_t log P(count_t)`` (coordinate ascent)."""
+    typing = [int(np.argmax(s)) for s in scores]
+    counts = np.bincount(typing, minlength=len(TYPES)) if typing else np.zeros(len(TYPES), int)
+    count_term = [[knowledge.log_count_probability(t, n) for n in range(len(scores) + 2)] for t in TYPES]
+    for _ in range(len(scores) + 1):
+        changed = False
+        for k, s in enumerate(scores):
+            old = typing[k]
+            best_delta, best_type = 0.0, old
+            for new in range(len(TYPES)):
+                if new == old:
+                    continue
+                delta = (s[new] - s[old]
+                         + count_term[old][counts[old] - 1] - count_term[old][counts[old]]
+                         + count_term[new][counts[new] + 1] - count_term[new][counts[new]])
+                if delta > best_delta + 1e-12:
+                    best_delta, best_type = delta, new
+            if best_type != old:
+                counts[old] -= 1
+                counts[best_type] += 1
+                typing[k] = best_type
+                changed = True
+        if not changed:
+            break
+    value = float(sum(s[t] for s, t in zip(scores, typing)))
+    value += sum(count_term[t][counts[t]] for t in range(len(TYPES)))
+    return value, typing
+
+
+def room_labels(rooms: list[Room]) -> dict[int, str]:
+    """``<Type><n>`` per segment: rooms numbered per type in order of their smallest segment id."""
+    numbers: dict[str, int] = {}
+    labels = {}
+    for room in sorted(rooms, key=lambda r: min(r.segments)):
+        numbers[room.room_type] = numbers.get(room.room_type, 0) + 1
+        for seg in room.segments:
+            labels[seg] = f"{room.room_type}{numbers[room.room_type]}"
+    return labels
+
+
+def _logsumexp(values: np.ndarray) -> float:
+    top = float(values.max())
+    return top + float(np.log(np.exp(values - top).sum()))

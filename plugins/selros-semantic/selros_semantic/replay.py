@@ -1,0 +1,122 @@
+"""Record completions to a cassette file and replay them exactly, with no network."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from selros_core import Completion, CompletionRequest, LLMBackend, SelrosError
+from selros_core.registry import default_registry
+
+CASSETTE_FORMAT = 1
+
+
+def request_key(request: CompletionRequest) -> str:
+    """Stable hash of everything that defines a request (messages, schema, structured query)."""
+    canonical = json.dumps(request.model_dump(mode="json"), sort_keys=True, ensure_ascii=False,
+                           separators=(",", ":"))
+    return hashlib.sha256(canonical.encode("utf-8")).hexdigest()
+
+
+def describe_request(request: CompletionRequest) -> str:
+    level = f"{request.query.level}-level " if request.query else ""
+    prompt = request.messages[-1].content if request.messages else ""
+    start = " ".join(prompt.split())[:80]
+    return f"{level}request {request.schema_name!r} starting {start!r}"
+
+
+class InnerBackend(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    name: str = Field("offline", description="backend plugin to record through")
+    params: dict[str, Any] = Field(default_factory=dict, description="that backend's params")
+
+
+class ReplayBackend(LLMBackend):
+    """Records every request/answer of an inner backend to a cassette, or replays a cassette exactly."""
+
+    class Params(BaseModel):
+        model_config = ConfigDict(extra="forbid")
+        path: str = Field("cassette.json", description="cassette file (JSON)")
+        mode: Literal["record", "replay"] = Field("replay", description="record: ask the inner backend and "
+                                                  "store its answers; replay: answer only from the cassette")
+        inner: InnerBackend = Field(default_factory=InnerBackend, description="backend used in record mode")
+
+    def __init__(self, params: BaseModel | None = None) -> None:
+        super().__init__(params)
+        self.path = Path(self.params.path)
+        self.entries: dict[str, dict[str, Any]] = {}
+        self.inner: LLMBackend | None = None
+        if self.params.mode == "replay":
+            if not self.path.is_file():
+                raise SelrosError(f"replay cassette {self.path} does not exist; record it first with "
+                                  f"backend replay, mode: record")
+            cassette = self._read()
+            self.supports_schema = bool(cassette.get("supports_schema", False))
+        else:
+            inner = default_registry().create("backend", self.params.inner.name, self.params.inner.params,
+                                              where="backend.params.inner.params")
+            if not isinstance(inner, LLMBackend):
+                raise SelrosError(f"backend.params.inner must name an LLM backend, not {self.params.inner.name!r}")
+            self.inner = inner
+            self.supports_schema = bool(getattr(inner, "supports_schema", False))
+            if self.path.is_file():
+                cassette = self._read()
+                if bool(cassette.get("supports_schema", False)) != self.supports_schema:
+                    raise SelrosError(f"cassette {self.path} was recorded through a backend "
+                                      f"{'with' if cassette.get('supports_schema') else 'without'} structured "
+                                      f"output; record into a new file")
+
+    def _read(self) -> dict[str, Any]:
+        try:
+            cassette = json.loads(self.path.read_text(encoding="utf-8"))
+        except (OSError, json.JSONDecodeError) as error:
+            raise SelrosError(f"cannot read replay cassette {self.path}: {error}") from None
+        if not isinstance(cassette, dict) or cassette.get("format") != CASSETTE_FORMAT \
+                or not isinstance(cassette.get("entries"), dict):
+            raise SelrosError(f"{self.path} is not a SeLRoS replay cassette (format {CASSETTE_FORMAT})")
+        self.entries = cassette["entries"]
+        return cassette
+
+    def _write(self) -> None:
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        data = {"format": CASSETTE_FORMAT, "supports_schema": self.supports_schema,
+                "recorded_through": self.params.inner.name, "entries": self.entries}
+        handle, temporary = tempfile.mkstemp(dir=self.path.parent, prefix=self.path.name, suffix=".tmp")
+        with os.fdopen(handle, "w", encoding="utf-8") as stream:
+            json.dump(data, stream, indent=1, ensure_ascii=False)
+        os.replace(temporary, self.path)
+
+    def _record(self, request: CompletionRequest, completion: Completion) -> None:
+        self.entries[request_key(request)] = {"request": describe_request(request),
+                                              "completion": completion.model_dump(mode="json")}
+
+    def _replay(self, request: CompletionRequest) -> Completion:
+        entry = self.entries.get(request_key(request))
+        if entry is None:
+            raise SelrosError(f"replay cassette {self.path} has no answer for the {describe_request(request)}; "
+                              f"record it with mode: record")
+        return Completion.model_validate(entry["completion"])
+
+    def complete(self, request: CompletionRequest) -> Completion:
+        if self.inner is None:
+            return self._replay(request)
+        completion = self.inner.complete(request)
+        self._record(request, completion)
+        self._write()
+        return completion
+
+    def complete_many(self, requests: list[CompletionRequest]) -> list[Completion | Exception]:
+        if self.inner is None:
+            return super().complete_many(requests)
+        results = self.inner.complete_many(requests)
+        for request, result in zip(requests, results):
+            if isinstance(result, Completion):
+                self._record(request, result)
+        self._write()
+        return results
