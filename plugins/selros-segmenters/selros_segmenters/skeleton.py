@@ -301,25 +301,6 @@ def draw_critical_line(barrier: np.ndarray, point: tuple[int, int], ends: tuple[
     cv2.line(barrier, (int(col), int(row)), (int(c1), int(r1)), 1, 1, cv2.LINE_8)
 
 
-def downsample_free(free: np.ndarray, factor: int) -> np.ndarray:
-    """Free-space mask on a grid ``factor`` times coarser: a coarse cell is free when most of it is."""
-    if factor <= 1:
-        return free
-    height, width = free.shape
-    pad_h, pad_w = (-height) % factor, (-width) % factor
-    padded = np.pad(free, ((0, pad_h), (0, pad_w)))
-    blocks = padded.reshape(padded.shape[0] // factor, factor, padded.shape[1] // factor, factor)
-    return blocks.mean(axis=(1, 3)) > 0.5
-
-
-def upsample_labels(labels: np.ndarray, factor: int, shape: tuple[int, int]) -> np.ndarray:
-    """Nearest-neighbour upsampling of a coarse label image back to ``shape``."""
-    if factor <= 1:
-        return labels
-    fine = np.repeat(np.repeat(labels, factor, axis=0), factor, axis=1)
-    return np.ascontiguousarray(fine[: shape[0], : shape[1]])
-
-
 def working_factor(resolution: float, working_resolution: float) -> int:
     """Integer downsampling factor that brings ``resolution`` closest to, but not coarser than, ``working_resolution``."""
     if working_resolution <= 0:
@@ -366,11 +347,12 @@ def skeleton_graph(skeleton: np.ndarray) -> SkeletonGraph:
     junction_pixels = _pixels_by_label(junction_labels)
     curve = skeleton & ~is_junction
     _, curve_labels = cv2.connectedComponents(curve.astype(np.uint8), connectivity=8, ltype=cv2.CV_32S)
+    neighbour_table, index_of = _curve_neighbours(curve)
     padded_junctions = np.pad(junction_labels, 1)
     chains: list[np.ndarray] = []
     ends: list[tuple[int, int]] = []
     for pixels in _pixels_by_label(curve_labels):
-        ordered = _order_chain(pixels)
+        ordered = _order_chain(pixels, neighbour_table, index_of)
         chains.append(ordered)
         first = _touching_junctions(padded_junctions, ordered[0])
         last = _touching_junctions(padded_junctions, ordered[-1])
@@ -383,25 +365,7 @@ def skeleton_graph(skeleton: np.ndarray) -> SkeletonGraph:
         else:
             end = -1
         ends.append((start, end))
-    # Two junctions that touch directly are joined by a chain of no pixels.
-    for index, pixels in enumerate(junction_pixels):
-        for row, col in pixels:
-            window = padded_junctions[row:row + 3, col:col + 3]
-            for other in np.unique(window):
-                if other - 1 > index:
-                    chains.append(np.empty((0, 2), dtype=np.int64))
-                    ends.append((index, int(other) - 1))
-    # Keep each direct junction pair once.
-    seen = set()
-    kept_chains, kept_ends = [], []
-    for chain, pair in zip(chains, ends):
-        if len(chain) == 0:
-            if pair in seen:
-                continue
-            seen.add(pair)
-        kept_chains.append(chain)
-        kept_ends.append(pair)
-    return SkeletonGraph(chains=kept_chains, chain_junctions=kept_ends, junctions=junction_pixels)
+    return SkeletonGraph(chains=chains, chain_junctions=ends, junctions=junction_pixels)
 
 
 def _pixels_by_label(labels: np.ndarray) -> list[np.ndarray]:
@@ -418,31 +382,46 @@ def _pixels_by_label(labels: np.ndarray) -> list[np.ndarray]:
     return groups
 
 
-def _order_chain(pixels: np.ndarray) -> np.ndarray:
+# Ring order with the four 4-neighbours first: on a staircase the 4-neighbour is the next pixel.
+_WALK = tuple(sorted(_RING, key=lambda d: abs(d[0]) + abs(d[1])))
+
+
+def _curve_neighbours(curve: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For every curve pixel, the indices of its 8-neighbours on the curve (-1 where none).
+
+    Returns the (N, 8) neighbour table (columns in ``_WALK`` order) and the (H, W)
+    image of pixel indices (-1 off the curve); pixels are indexed in row-major order.
+    """
+    height, width = curve.shape
+    index_of = np.full((height + 2, width + 2), -1, dtype=np.int64)
+    rows, cols = np.nonzero(curve)
+    index_of[rows + 1, cols + 1] = np.arange(rows.size)
+    table = np.stack([index_of[rows + 1 + dr, cols + 1 + dc] for dr, dc in _WALK], axis=1)
+    return table, index_of[1:-1, 1:-1]
+
+
+def _order_chain(pixels: np.ndarray, neighbour_table: np.ndarray, index_of: np.ndarray) -> np.ndarray:
     """Order the pixels of a simple 8-connected curve from one end to the other."""
     if len(pixels) <= 2:
         return pixels
-    lookup = {(int(r), int(c)): i for i, (r, c) in enumerate(pixels)}
-    neighbours = []
-    for r, c in pixels:
-        neighbours.append([lookup[(r + dr, c + dc)] for dr, dc in _RING if (r + dr, c + dc) in lookup])
-    degrees = np.array([len(n) for n in neighbours])
+    ids = index_of[pixels[:, 0], pixels[:, 1]]
+    local = {int(g): i for i, g in enumerate(ids)}
+    neighbours = [[local[int(n)] for n in neighbour_table[g] if n >= 0] for g in ids]
+    degrees = [len(n) for n in neighbours]
     start = int(np.argmin(degrees))  # an end, or any pixel of a closed loop
     order = [start]
-    visited = np.zeros(len(pixels), dtype=bool)
+    visited = [False] * len(pixels)
     visited[start] = True
     current = start
     while True:
-        options = [n for n in neighbours[current] if not visited[n]]
-        if not options:
+        step = next((n for n in neighbours[current] if not visited[n]), None)
+        if step is None:
             break
-        # Prefer the 4-neighbour: on a staircase it is the next pixel of the curve.
-        options.sort(key=lambda n: abs(pixels[n][0] - pixels[current][0]) + abs(pixels[n][1] - pixels[current][1]))
-        current = options[0]
-        visited[current] = True
-        order.append(current)
-    if not visited.all():  # a stray pixel beside the curve: append it at its nearest place
-        order.extend(np.flatnonzero(~visited).tolist())
+        visited[step] = True
+        order.append(step)
+        current = step
+    if len(order) < len(pixels):  # a stray pixel beside the curve: keep it at the end
+        order.extend(i for i in range(len(pixels)) if not visited[i])
     return pixels[order]
 
 

@@ -23,8 +23,11 @@ from selros_core.types import OccupancyMap
 from .common import (
     RoomAreaParams,
     area_limits_px,
+    bounding_slices,
+    coarse_free,
     complete_segmentation,
     components,
+    fine_labels,
     free_space,
     grow_regions,
     relabel_sequential,
@@ -33,11 +36,9 @@ from .skeleton import (
     FreeSpaceSkeleton,
     SkeletonGraph,
     basis_points,
-    downsample_free,
     draw_critical_line,
     free_space_skeleton,
     skeleton_graph,
-    upsample_labels,
     working_factor,
 )
 
@@ -63,7 +64,8 @@ def chain_clearance(graph: SkeletonGraph, skeleton: FreeSpaceSkeleton, index: in
 
 
 def critical_points(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, max_passage_px: float,
-                    window_px: float, rise_ratio: float, min_spacing_px: float) -> list[tuple[int, int]]:
+                    window_px: float, rise_ratio: float, min_spacing_px: float,
+                    tolerance_px: float = 0.0) -> list[tuple[int, int]]:
     """Skeleton pixels where the clearance has a pronounced local minimum along the skeleton.
 
     Parameters
@@ -79,6 +81,9 @@ def critical_points(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, max_passa
         How much wider (factor) the space must become on both sides.
     min_spacing_px : float
         Of two critical points closer than this, only the narrower one is kept.
+    tolerance_px : float
+        A point counts as a minimum when no clearance within the window is smaller
+        by more than this (a doorway as wide as the corridor it opens onto).
 
     Returns
     -------
@@ -91,26 +96,28 @@ def critical_points(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, max_passa
             continue
         profile = chain_clearance(graph, skeleton, index)
         offset = 1 if graph.chain_junctions[index][0] >= 0 else 0
-        for position in range(len(chain)):
-            at = position + offset
-            value = profile[at]
-            if 2 * value > max_passage_px:
-                continue
-            before = profile[max(0, at - reach):at]
-            after = profile[at + 1:at + 1 + reach]
-            if before.size == 0 or after.size == 0:
-                continue
-            if value > before.min() or value > after.min():
-                continue
-            if max(before.max(), after.max()) < rise_ratio * value:
-                continue
-            row, col = chain[position]
-            candidates.append((float(value), int(row), int(col)))
+        # Windows of ``reach`` values just before / just after every position.
+        low = np.concatenate([np.full(reach, np.inf), profile, np.full(reach, np.inf)])
+        high = np.concatenate([np.full(reach, -np.inf), profile, np.full(reach, -np.inf)])
+        low_windows = np.lib.stride_tricks.sliding_window_view(low, reach)
+        high_windows = np.lib.stride_tricks.sliding_window_view(high, reach)
+        at = np.arange(len(chain)) + offset
+        before_min, after_min = low_windows[at].min(axis=1), low_windows[at + reach + 1].min(axis=1)
+        before_max, after_max = high_windows[at].max(axis=1), high_windows[at + reach + 1].max(axis=1)
+        value = profile[at]
+        critical = ((2 * value <= max_passage_px) & (at > 0) & (at < len(profile) - 1)
+                    & (value <= before_min + tolerance_px) & (value <= after_min + tolerance_px)
+                    & (np.maximum(before_max, after_max) >= rise_ratio * value))
+        for position in np.flatnonzero(critical):
+            candidates.append((float(value[position]), int(chain[position, 0]), int(chain[position, 1])))
     candidates.sort()
+    blocked = np.zeros(skeleton.free.shape, dtype=np.uint8)
+    radius = max(0, int(np.ceil(min_spacing_px)) - 1)
     kept: list[tuple[int, int]] = []
     for _, row, col in candidates:
-        if all((row - r) ** 2 + (col - c) ** 2 >= min_spacing_px ** 2 for r, c in kept):
+        if not blocked[row, col]:
             kept.append((row, col))
+            cv2.circle(blocked, (col, row), radius, 1, -1)
     return kept
 
 
@@ -130,7 +137,59 @@ def region_borders(labels: np.ndarray) -> dict[tuple[int, int], int]:
     return borders
 
 
-def merge_pieces(labels: np.ndarray, free: np.ndarray, min_area_px: float, max_merge_area_px: float,
+def piece_perimeters(labels: np.ndarray) -> np.ndarray:
+    """Perimeter in pixel edges of every label (edges to another label, to non-free space or to the image border)."""
+    padded = np.pad(labels, 1)
+    centre = padded[1:-1, 1:-1]
+    perimeter = np.zeros(int(labels.max(initial=0)) + 1, dtype=np.int64)
+    for dr, dc in ((-1, 0), (1, 0), (0, -1), (0, 1)):
+        shifted = padded[1 + dr:1 + dr + labels.shape[0], 1 + dc:1 + dc + labels.shape[1]]
+        differ = (centre != shifted) & (centre > 0)
+        perimeter += np.bincount(centre[differ], minlength=perimeter.size)
+    return perimeter
+
+
+class PieceGraph:
+    """Region adjacency graph of pieces with areas, perimeters and shared border lengths, merged in place."""
+
+    def __init__(self, labels: np.ndarray) -> None:
+        self.labels = relabel_sequential(labels)
+        count = int(self.labels.max(initial=0))
+        self.area = np.bincount(self.labels.ravel(), minlength=count + 1).astype(np.int64)
+        self.perimeter = piece_perimeters(self.labels)
+        self.neighbours: dict[int, dict[int, int]] = {label: {} for label in range(1, count + 1)}
+        for (a, b), length in region_borders(self.labels).items():
+            self.neighbours[a][b] = length
+            self.neighbours[b][a] = length
+        self.owner = np.arange(count + 1)
+
+    def alive(self) -> list[int]:
+        return sorted(self.neighbours, key=lambda label: (self.area[label], label))
+
+    def longest_border(self, label: int) -> tuple[int, int] | None:
+        """The neighbour sharing the longest border with ``label`` and that length, or None."""
+        if not self.neighbours[label]:
+            return None
+        best = max(self.neighbours[label], key=lambda n: (self.neighbours[label][n], -n))
+        return best, self.neighbours[label][best]
+
+    def merge(self, source: int, destination: int) -> None:
+        """Merge piece ``source`` into ``destination``."""
+        shared = self.neighbours[source].pop(destination, 0)
+        self.neighbours[destination].pop(source, None)
+        for other, length in self.neighbours.pop(source).items():
+            del self.neighbours[other][source]
+            self.neighbours[destination][other] = self.neighbours[destination].get(other, 0) + length
+            self.neighbours[other][destination] = self.neighbours[destination][other]
+        self.area[destination] += self.area[source]
+        self.perimeter[destination] += self.perimeter[source] - 2 * shared
+        self.owner[self.owner == source] = destination
+
+    def result(self) -> np.ndarray:
+        return relabel_sequential(self.owner[self.labels])
+
+
+def merge_pieces(labels: np.ndarray, min_area_px: float, max_merge_area_px: float,
                  border_fraction: float) -> np.ndarray:
     """Merge pieces that are too small or weakly separated from a neighbour.
 
@@ -141,8 +200,7 @@ def merge_pieces(labels: np.ndarray, free: np.ndarray, min_area_px: float, max_m
 
     Parameters
     ----------
-    labels : (H, W) int array, pieces tiling ``free`` (0 elsewhere)
-    free : (H, W) bool array
+    labels : (H, W) int array, pieces tiling free space (0 elsewhere)
     min_area_px, max_merge_area_px : float
     border_fraction : float
 
@@ -150,51 +208,36 @@ def merge_pieces(labels: np.ndarray, free: np.ndarray, min_area_px: float, max_m
     -------
     (H, W) int32 array, sequential labels.
     """
-    labels = relabel_sequential(labels)
-    perimeter_kernel = np.array([[0, 1, 0], [1, 0, 1], [0, 1, 0]], np.float32)
+    graph = PieceGraph(labels)
     while True:
-        count = int(labels.max())
-        if count <= 1:
-            return labels
-        areas = np.bincount(labels.ravel(), minlength=count + 1)
-        borders = region_borders(labels)
-        neighbours: dict[int, dict[int, int]] = {}
-        for (a, b), length in borders.items():
-            neighbours.setdefault(a, {})[b] = length
-            neighbours.setdefault(b, {})[a] = length
-        target = _merge_target(labels, areas, neighbours, min_area_px, max_merge_area_px, border_fraction,
-                               perimeter_kernel)
+        target = _merge_target(graph, min_area_px, max_merge_area_px, border_fraction)
         if target is None:
-            return labels
-        source, destination = target
-        labels[labels == source] = destination
-        labels = relabel_sequential(labels)
+            return graph.result()
+        graph.merge(*target)
 
 
-def _merge_target(labels, areas, neighbours, min_area_px, max_merge_area_px, border_fraction,
-                  perimeter_kernel) -> tuple[int, int] | None:
-    order = np.argsort(areas[1:], kind="stable") + 1
+def _merge_target(graph: PieceGraph, min_area_px: float, max_merge_area_px: float,
+                  border_fraction: float) -> tuple[int, int] | None:
+    order = graph.alive()
     for label in order:
-        if areas[label] >= min_area_px:
+        if graph.area[label] >= min_area_px:
             break
-        if label in neighbours:
-            return int(label), max(neighbours[label], key=lambda n: (neighbours[label][n], -n))
+        best = graph.longest_border(label)
+        if best is not None:
+            return label, best[0]
     for label in order:
-        if areas[label] > max_merge_area_px or label not in neighbours:
-            continue
-        mask = (labels == label).astype(np.uint8)
-        inside = cv2.filter2D(mask, cv2.CV_8U, perimeter_kernel, borderType=cv2.BORDER_CONSTANT)
-        perimeter = int((4 - inside[mask == 1]).sum())
-        best = max(neighbours[label], key=lambda n: (neighbours[label][n], -n))
-        if neighbours[label][best] > border_fraction * perimeter:
-            return int(label), int(best)
+        if graph.area[label] > max_merge_area_px:
+            break
+        best = graph.longest_border(label)
+        if best is not None and best[1] > border_fraction * graph.perimeter[label]:
+            return label, best[0]
     return None
 
 
 def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: float = 1.5,
                     max_merge_area_m2: float = 12.0, max_passage_width_m: float = 2.6,
                     rise_window_m: float = 1.5, rise_ratio: float = 1.35, min_critical_spacing_m: float = 0.8,
-                    merge_border_fraction: float = 0.2, spur_length_m: float = 0.3,
+                    merge_border_fraction: float = 0.2, clearance_tolerance_m: float = 0.05, spur_length_m: float = 0.3,
                     working_resolution_m: float = 0.05) -> np.ndarray:
     """Voronoi room segmentation of a free-space mask.
 
@@ -220,6 +263,9 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
     merge_border_fraction : float
         A piece that shares more than this fraction of its perimeter with one
         neighbour is merged into it.
+    clearance_tolerance_m : float
+        A point is a clearance minimum when nothing within the window is narrower by
+        more than this.
     spur_length_m : float
         Skeleton side branches shorter than this plus the local clearance are pruned.
     working_resolution_m : float
@@ -230,18 +276,30 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
     -------
     (H, W) int32 array, segments 1..N on free pixels, 0 elsewhere.
     """
+    window = bounding_slices(free, margin=1)
+    labels = np.zeros(free.shape, dtype=np.int32)
+    labels[window] = _segment_voronoi_crop(
+        free[window], resolution, min_room_area_m2, max_merge_area_m2, max_passage_width_m, rise_window_m,
+        rise_ratio, min_critical_spacing_m, merge_border_fraction, clearance_tolerance_m, spur_length_m,
+        working_resolution_m)
+    return labels
+
+
+def _segment_voronoi_crop(free, resolution, min_room_area_m2, max_merge_area_m2, max_passage_width_m,
+                          rise_window_m, rise_ratio, min_critical_spacing_m, merge_border_fraction,
+                          clearance_tolerance_m, spur_length_m, working_resolution_m) -> np.ndarray:
     factor = working_factor(resolution, working_resolution_m)
-    coarse = downsample_free(free, factor)
+    coarse = coarse_free(free, factor)
     step = resolution * factor
     min_area_px, max_merge_px = area_limits_px(min_room_area_m2, max(max_merge_area_m2, min_room_area_m2 * 1.001),
                                                step)
     skeleton = free_space_skeleton(coarse, spur_length_m / step)
     graph = skeleton_graph(skeleton.skeleton)
     points = critical_points(skeleton, graph, max_passage_width_m / step, rise_window_m / step, rise_ratio,
-                             min_critical_spacing_m / step)
+                             min_critical_spacing_m / step, clearance_tolerance_m / step)
     pieces = cut_at_critical_points(skeleton, points)
-    pieces = merge_pieces(pieces, coarse, min_area_px, max_merge_px, merge_border_fraction)
-    seeds = upsample_labels(pieces, factor, free.shape)
+    pieces = merge_pieces(pieces, min_area_px, max_merge_px, merge_border_fraction)
+    seeds = fine_labels(pieces, factor, free.shape)
     return complete_segmentation(np.where(free, seeds, 0), free)
 
 
@@ -269,6 +327,7 @@ class VoronoiSegmenter(Segmenter):
         rise_ratio: float = Field(1.35, gt=1, description="factor by which the clearance must grow on both sides of a critical point")
         min_critical_spacing_m: float = Field(0.8, gt=0, description="of critical points closer than this only the narrowest is kept, m")
         merge_border_fraction: float = Field(0.2, gt=0, le=1, description="a piece sharing more than this fraction of its perimeter with one neighbour merges into it")
+        clearance_tolerance_m: float = Field(0.05, ge=0, description="a point is a clearance minimum when nothing within the window is narrower by more than this, m")
         spur_length_m: float = Field(0.3, ge=0, description="skeleton side branches shorter than this plus the local clearance are pruned, m")
         working_resolution_m: float = Field(0.05, gt=0, description="the skeleton is computed on a grid downsampled to about this resolution, m/px")
 
@@ -279,4 +338,4 @@ class VoronoiSegmenter(Segmenter):
             free, occupancy.resolution, min_room_area_m2=p.min_room_area_m2, max_merge_area_m2=p.max_merge_area_m2,
             max_passage_width_m=p.max_passage_width_m, rise_window_m=p.rise_window_m, rise_ratio=p.rise_ratio,
             min_critical_spacing_m=p.min_critical_spacing_m, merge_border_fraction=p.merge_border_fraction,
-            spur_length_m=p.spur_length_m, working_resolution_m=p.working_resolution_m)
+            clearance_tolerance_m=p.clearance_tolerance_m, spur_length_m=p.spur_length_m, working_resolution_m=p.working_resolution_m)
