@@ -9,4 +9,6 @@ def selros_plugins() -> list[PluginSpec]:
     return [
         PluginSpec("dataset", "selros-release", "selros_datasets.release:SelrosReleaseReader",
                    "the SeLRoS authors' release layout (VRF colour segmentations, object lists, colour ground truth)"),
+        PluginSpec("dataset", "map-folder", "selros_datasets.mapfolder:MapFolderReader",
+                   "a folder of NAME.png + NAME_gt_segmentation.png pairs (Bormann et al.'s floor plans)"),
     ]
