@@ -11,4 +11,8 @@ def selros_plugins() -> list[PluginSpec]:
                    "the SeLRoS authors' release layout (VRF colour segmentations, object lists, colour ground truth)"),
         PluginSpec("dataset", "map-folder", "selros_datasets.mapfolder:MapFolderReader",
                    "a folder of NAME.png + NAME_gt_segmentation.png pairs (Bormann et al.'s floor plans)"),
+        PluginSpec("dataset", "generated", "selros_datasets.generated:GeneratedHomes",
+                   "generated:COUNT furnished homes of the embedded home simulator, seeded"),
+        PluginSpec("dataset", "procthor", "selros_datasets.procthor:ProcthorHouses",
+                   "ProcTHOR houses from a .json / .jsonl / .jsonl.gz file or a folder of them"),
     ]
