@@ -39,7 +39,7 @@ class OfflineReasoner(LLMBackend):
                                            "of a home's segments count less, down to nothing when seen from all")
         fragment_penalty: float = Field(3.0, ge=0, description="log-odds against a room far smaller than the "
                                         "minimum room area (it is more likely part of a neighbour)")
-        guess_weight: float = Field(0.5, ge=0, description="log-odds bonus, per segment, for keeping the "
+        guess_weight: float = Field(2.0, ge=0, description="log-odds bonus, per segment, for keeping the "
                                     "room-level first guess at the environment level")
 
     def __init__(self, params: BaseModel | None = None) -> None:

@@ -39,7 +39,7 @@ class ReasonerSettings:
     evidence_scale: float = 1.0
     discount_from_share: float = 0.5
     fragment_penalty: float = 3.0
-    guess_weight: float = 0.5
+    guess_weight: float = 2.0
 
 
 @dataclass

@@ -7,6 +7,7 @@
 #   2    strong sign of that room type (bath towel, pillow, kettle)
 #   1    typical there, but also seen elsewhere (sink, sofa, cup)
 #   0.5  weak hint
+# Food is counted as kitchen evidence: in homes it is kept and prepared there.
 # Types not listed get 0. Objects found everywhere (chair, painting, door parts)
 # have no entry: they carry no evidence. The reasoner also discounts, per home,
 # an object seen from most segments (Detic hallucinates some labels everywhere).
@@ -113,8 +114,8 @@ objects:
   fork: {Kitchen: 1}
   plate: {Kitchen: 1, LivingRoom: 0.5}
   dish: {Kitchen: 1}
-  bowl: {Kitchen: 1}
-  cup: {Kitchen: 0.5, LivingRoom: 0.5}
+  bowl: {Kitchen: 1.5}
+  cup: {Kitchen: 1}
   mug: {Kitchen: 1}
   wineglass: {Kitchen: 0.5, LivingRoom: 0.5}
   wine_bottle: {Kitchen: 1}
@@ -142,8 +143,8 @@ objects:
   tray: {Kitchen: 0.5}
   dining_table: {Kitchen: 1, LivingRoom: 1}
   high_chair: {Kitchen: 1}
-  apple: {Kitchen: 1}
-  banana: {Kitchen: 1}
+  apple: {Kitchen: 2}
+  banana: {Kitchen: 2}
   bread: {Kitchen: 2}
   egg: {Kitchen: 2}
   lettuce: {Kitchen: 2}
@@ -152,18 +153,18 @@ objects:
   onion: {Kitchen: 2}
   carrot: {Kitchen: 2}
   cabbage: {Kitchen: 2}
-  lemon: {Kitchen: 1}
-  orange_(fruit): {Kitchen: 1}
-  melon: {Kitchen: 1}
-  watermelon: {Kitchen: 1}
-  pizza: {Kitchen: 1}
-  cake: {Kitchen: 1}
-  cookie: {Kitchen: 0.5}
-  doughnut: {Kitchen: 0.5}
-  sandwich: {Kitchen: 1}
+  lemon: {Kitchen: 2}
+  orange_(fruit): {Kitchen: 2}
+  melon: {Kitchen: 2}
+  watermelon: {Kitchen: 2}
+  pizza: {Kitchen: 2}
+  cake: {Kitchen: 2}
+  cookie: {Kitchen: 1}
+  doughnut: {Kitchen: 1}
+  sandwich: {Kitchen: 2}
   milk: {Kitchen: 2}
-  pumpkin: {Kitchen: 0.5}
-  gourd: {Kitchen: 0.5}
+  pumpkin: {Kitchen: 1}
+  gourd: {Kitchen: 1}
 
   # --- living room --------------------------------------------------------
   sofa: {LivingRoom: 2}

@@ -23,8 +23,8 @@ minimum_room_area_m2: 2.5
 count_probabilities:
   Kitchen: [0.05, 0.9, 0.04, 0.01]
   LivingRoom: [0.15, 0.8, 0.04, 0.01]
-  Bedroom: [0.15, 0.4, 0.3, 0.15]
-  Bathroom: [0.05, 0.55, 0.3, 0.1]
+  Bedroom: [0.15, 0.35, 0.35, 0.15]
+  Bathroom: [0.05, 0.5, 0.35, 0.1]
 
 # Log-odds of "two neighbouring segments are one room", by the kind of their
 # shared border (opening: long shared border; passage: narrow, doorway-like;
