@@ -118,6 +118,10 @@ class PixelFrame:
     def __init__(self, origin_x: float, origin_y: float, height: int, resolution: float) -> None:
         self.origin_x, self.origin_y, self.height, self.resolution = origin_x, origin_y, height, resolution
 
+    @classmethod
+    def of_map(cls, occupancy: OccupancyMap) -> "PixelFrame":
+        return cls(occupancy.origin[0], occupancy.origin[1], occupancy.shape[0], occupancy.resolution)
+
     def points(self, polygon: np.ndarray) -> np.ndarray:
         cols = (polygon[:, 0] - self.origin_x) / self.resolution - 0.5
         rows = self.height - (polygon[:, 1] - self.origin_y) / self.resolution - 0.5

@@ -1,0 +1,232 @@
+"""Observations without images: the scene's objects visible from a view, by ray casting on the map.
+
+An object is seen from a view when one of its sample points (footprint centre and
+corners pulled towards the centre) lies inside the view's field of view and range
+and the straight line to it crosses no occluder before reaching it. Occluders are
+walls, everything outside the home, and furniture at least ``occluding_height``
+tall (lower furniture is seen over); the object's own footprint and the furniture
+it stands on do not hide it. A noise model then drops objects, swaps labels for
+look-alikes and adds false positives, reproducibly from a seed.
+"""
+
+from __future__ import annotations
+
+import zlib
+
+import cv2
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+from selros_core import FREE, DetectedObject, ObjectDetector, Scene, View, WorldObject
+
+from .floorplan import SUBPIXEL_BITS, PixelFrame
+from .furniture import CATALOGUE, CHAIR
+
+SEE_THROUGH = 0
+WALL = -1
+CORNER_PULL = 0.25
+
+VOCABULARY: tuple[str, ...] = tuple(sorted(
+    {item.type for items in CATALOGUE.values() for item in items}
+    | {small for items in CATALOGUE.values() for item in items for small in item.small}
+    | {CHAIR.type}))
+
+LOOK_ALIKES: dict[str, str] = {
+    "ArmChair": "Sofa", "Sofa": "ArmChair", "Chair": "Stool", "Stool": "Chair", "SideTable": "Desk",
+    "Desk": "DiningTable", "DiningTable": "Desk", "CoffeeTable": "SideTable", "Dresser": "ShelvingUnit",
+    "ShelvingUnit": "Dresser", "Bathtub": "Sink", "Television": "Laptop", "Laptop": "Television", "Cup": "Mug",
+    "Mug": "Cup", "Bowl": "Plate", "Plate": "Bowl", "Pen": "Pencil", "Pencil": "Pen", "FloorLamp": "DeskLamp",
+    "DeskLamp": "FloorLamp", "Pillow": "Cloth", "Cloth": "Pillow", "Pot": "Kettle", "Kettle": "Pot",
+    "SoapBottle": "SprayBottle", "SprayBottle": "SoapBottle", "GarbageCan": "LaundryHamper",
+    "LaundryHamper": "GarbageCan", "Painting": "Mirror", "Mirror": "Painting",
+}
+
+
+def occluder_owners(scene: Scene, occluding_height: float) -> np.ndarray:
+    """Who blocks the line of sight at each cell.
+
+    Returns
+    -------
+    (H, W) int32 array: 0 where the view passes, -1 for walls and cells outside the
+    home (occupied or unknown cells no object covers, and the wall bands along the
+    ``meta["room_polygons"]`` of the scene when it has them), ``i + 1`` where the
+    footprint of ``scene.world_objects[i]``, an obstacle at least ``occluding_height``
+    tall, lies. Low obstacles' footprints are see-through.
+    """
+    occupancy = scene.map
+    owners = np.where(occupancy.cells == FREE, SEE_THROUGH, WALL).astype(np.int32)
+    footprint_owner = np.zeros(occupancy.shape, np.float32)  # object index + 1 (exact in float32)
+    frame = PixelFrame.of_map(occupancy)
+    tall = np.zeros(len(scene.world_objects) + 1, bool)
+    for index, obj in enumerate(scene.world_objects):
+        if not obj.obstacle or len(obj.footprint) < 3:
+            continue
+        tall[index + 1] = obj.height >= occluding_height
+        frame.fill(footprint_owner, [np.asarray(obj.footprint, dtype=float)], index + 1)
+    # one pixel more all round: the map's obstacle may be rounded differently from this footprint
+    footprint_owner = cv2.dilate(footprint_owner, np.ones((3, 3), np.uint8)).astype(np.int32)
+    near_wall = np.zeros(occupancy.shape, np.uint8)
+    wall_pixels = int(np.ceil(float(scene.meta.get("wall_thickness_m", 0.0)) / occupancy.resolution)) + 2
+    for polygon in (scene.meta.get("room_polygons") or {}).values():
+        cv2.polylines(near_wall, [frame.points(np.asarray(polygon, dtype=float))], True, 1, wall_pixels,
+                      shift=SUBPIXEL_BITS)
+    # furniture standing against a wall must not make the wall see-through
+    covered = (footprint_owner != 0) & (owners == WALL) & (near_wall == 0)
+    owners[covered] = np.where(tall[footprint_owner[covered]], footprint_owner[covered], SEE_THROUGH)
+    return owners
+
+
+def sample_points(obj: WorldObject) -> np.ndarray:
+    """Points ((K, 2) world metres) at which an object can be seen: its centre and pulled-in footprint corners."""
+    centre = np.array([[obj.x, obj.y]])
+    if len(obj.footprint) < 3:
+        return centre
+    corners = np.asarray(obj.footprint, dtype=float)
+    return np.concatenate([centre, corners + (centre - corners) * CORNER_PULL])
+
+
+def _free_target(owners: np.ndarray, row: int, col: int, radius: int) -> tuple[int, int]:
+    """For a point inside a wall (a painting, a mirror), the nearest see-through cell within ``radius``."""
+    r0, c0 = max(row - radius, 0), max(col - radius, 0)
+    window = owners[r0:row + radius + 1, c0:col + radius + 1]
+    free = np.argwhere(window == SEE_THROUGH)
+    if free.size == 0:
+        return row, col
+    nearest = free[np.argmin(((free - [row - r0, col - c0]) ** 2).sum(axis=1))]
+    return int(nearest[0] + r0), int(nearest[1] + c0)
+
+
+def visible_objects(scene: Scene, view: View, fov_deg: float = 90.0, range_m: float = 10.0,
+                    occluding_height: float = 1.2, owners: np.ndarray | None = None) -> list[int]:
+    """Indices into ``scene.world_objects`` of the objects seen from one view.
+
+    Parameters
+    ----------
+    scene : Scene
+        Map and world objects.
+    view : View
+        Camera position (world metres) and heading (degrees, 0 = +x, counter-clockwise).
+    fov_deg : float
+        Horizontal field of view in degrees.
+    range_m : float
+        Objects farther than this (metres) are not seen.
+    occluding_height : float
+        Furniture at least this tall (metres) hides what is behind it.
+    owners : ndarray, optional
+        :func:`occluder_owners` of the scene, when already computed.
+
+    Returns
+    -------
+    Sorted list of object indices.
+    """
+    if not scene.world_objects:
+        return []
+    occupancy = scene.map
+    res = occupancy.resolution
+    if owners is None:
+        owners = occluder_owners(scene, occluding_height)
+    height, width = owners.shape
+    wall_radius = int(np.ceil(float(scene.meta.get("wall_thickness_m", 0.1)) / res)) + 1
+
+    samples, object_index = [], []
+    for index, obj in enumerate(scene.world_objects):
+        points = sample_points(obj)
+        samples.append(points)
+        object_index.extend([index] * len(points))
+    points = np.concatenate(samples)
+    object_index = np.array(object_index)
+
+    offsets = points - [view.x, view.y]
+    distance = np.hypot(offsets[:, 0], offsets[:, 1])
+    bearing = np.degrees(np.arctan2(offsets[:, 1], offsets[:, 0]))
+    off_axis = (bearing - view.heading + 180.0) % 360.0 - 180.0
+    candidate = (distance <= range_m) & (np.abs(off_axis) <= fov_deg / 2.0)
+    if not candidate.any():
+        return []
+    points, object_index, distance = points[candidate], object_index[candidate], distance[candidate]
+
+    ox, oy = occupancy.origin[0], occupancy.origin[1]
+    target_rows = np.clip(np.floor(height - (points[:, 1] - oy) / res).astype(int), 0, height - 1)
+    target_cols = np.clip(np.floor((points[:, 0] - ox) / res).astype(int), 0, width - 1)
+    for k in np.nonzero(owners[target_rows, target_cols] == WALL)[0]:
+        target_rows[k], target_cols[k] = _free_target(owners, target_rows[k], target_cols[k], wall_radius)
+    support = owners[target_rows, target_cols]
+    own = np.array([i + 1 if scene.world_objects[i].obstacle else 0 for i in object_index])
+
+    view_row, view_col = occupancy.world_to_pixel(view.x, view.y)
+    step = 0.5
+    pixel_distance = np.hypot(target_rows - view_row, target_cols - view_col)
+    steps = np.maximum(np.ceil(pixel_distance / step).astype(int), 1)
+    fractions = np.arange(1, steps.max() + 1)[None, :] / steps[:, None]
+    inside_ray = fractions <= 1.0
+    rows = np.rint(view_row + (target_rows - view_row)[:, None] * np.minimum(fractions, 1.0)).astype(int)
+    cols = np.rint(view_col + (target_cols - view_col)[:, None] * np.minimum(fractions, 1.0)).astype(int)
+    np.clip(rows, 0, height - 1, out=rows)
+    np.clip(cols, 0, width - 1, out=cols)
+    along = owners[rows, cols]
+    blocking = (along != SEE_THROUGH) & inside_ray
+    first = np.argmax(blocking, axis=1)
+    blocked = blocking[np.arange(len(first)), first]
+    first_owner = along[np.arange(len(first)), first]
+    accepted = (first_owner > 0) & ((first_owner == own) | (first_owner == support))
+    seen = ~blocked | accepted
+    return sorted(set(object_index[seen].tolist()))
+
+
+def _view_rng(seed: int, scene_id: str, view: View) -> np.random.Generator:
+    key = f"{seed}|{scene_id}|{view.x:.3f}|{view.y:.3f}|{view.heading % 360.0:.1f}"
+    return np.random.default_rng(zlib.crc32(key.encode()))
+
+
+def apply_noise(labels: list[str], rng: np.random.Generator, miss_rate: float, false_positive_rate: float,
+                confusion_rate: float, vocabulary: tuple[str, ...]) -> list[str]:
+    """Noisy detections of the labels truly seen in one view.
+
+    Each true label is dropped with probability ``miss_rate``; a kept one is
+    replaced with probability ``confusion_rate`` by its look-alike (or a random
+    vocabulary word); then ``Binomial(max(1, len(labels)), false_positive_rate)``
+    false positives drawn uniformly from ``vocabulary`` are added.
+    """
+    noisy = []
+    for label in labels:
+        if rng.random() < miss_rate:
+            continue
+        if rng.random() < confusion_rate:
+            label = LOOK_ALIKES.get(label) or str(rng.choice(vocabulary))
+        noisy.append(label)
+    if vocabulary and false_positive_rate > 0:
+        count = rng.binomial(max(1, len(labels)), false_positive_rate)
+        noisy.extend(str(word) for word in rng.choice(vocabulary, size=count))
+    return noisy
+
+
+class VisibilityDetector(ObjectDetector):
+    """Objects of the scene visible from each view (ray casting on the map), with a seeded noise model."""
+
+    class Params(BaseModel):
+        model_config = ConfigDict(extra="forbid")
+        fov_deg: float = Field(default=90.0, gt=0, le=360, description="horizontal field of view in degrees")
+        range_m: float = Field(default=10.0, gt=0, description="objects farther than this (metres) are not seen")
+        occluding_height: float = Field(
+            default=1.2, ge=0, description="furniture at least this tall (metres) hides what is behind it")
+        miss_rate: float = Field(default=0.0, ge=0, le=1, description="probability of missing a visible object")
+        false_positive_rate: float = Field(
+            default=0.0, ge=0, le=1, description="false positives per truly visible object (at least one trial a view)")
+        confusion_rate: float = Field(
+            default=0.0, ge=0, le=1, description="probability that a detected object gets a look-alike's label")
+        vocabulary: list[str] = Field(
+            default_factory=lambda: list(VOCABULARY),
+            description="labels false positives and confusions are drawn from (default: the household object types)")
+        seed: int = Field(default=0, description="seed of the noise model")
+
+    def detect(self, scene: Scene, views: list[View]) -> list[list[DetectedObject]]:
+        p = self.params
+        owners = occluder_owners(scene, p.occluding_height) if scene.world_objects else None
+        vocabulary = tuple(p.vocabulary)
+        results = []
+        for view in views:
+            seen = visible_objects(scene, view, p.fov_deg, p.range_m, p.occluding_height, owners) if owners is not None else []
+            labels = [scene.world_objects[i].type for i in seen]
+            labels = apply_noise(labels, _view_rng(p.seed, scene.id, view), p.miss_rate, p.false_positive_rate,
+                                 p.confusion_rate, vocabulary)
+            results.append([DetectedObject(label=label) for label in labels])
+        return results
