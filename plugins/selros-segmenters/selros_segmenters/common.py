@@ -8,6 +8,8 @@ pixels never joins two rooms.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import Callable
 
 import cv2
 import numpy as np
@@ -200,6 +202,137 @@ def fine_labels(coarse: np.ndarray, factor: int, shape: tuple[int, int]) -> np.n
     if factor == 1:
         return coarse
     return coarse.repeat(factor, axis=0).repeat(factor, axis=1)[:shape[0], :shape[1]]
+
+
+def segment_on_grid(free: np.ndarray, factor: int,
+                    find_seeds: Callable[[np.ndarray], np.ndarray]) -> np.ndarray:
+    """Find seeds on a coarser grid, then grow them over the full-resolution free space.
+
+    The free space is cropped to its bounding box (aligned to the grid, so results do
+    not depend on where the free space lies), reduced by :func:`coarse_free`, seeded
+    by ``find_seeds``, spread back by :func:`fine_labels` and completed by
+    :func:`complete_segmentation`.
+
+    Parameters
+    ----------
+    free : (H, W) bool array with at least one True pixel
+    factor : int >= 1
+        Grid cell size in pixels.
+    find_seeds : callable
+        Coarse free mask -> seed labels of the same shape (int, 0 = none).
+
+    Returns
+    -------
+    (H, W) int32 array, labels 1..N on every free pixel, 0 elsewhere.
+    """
+    rows, cols = bounding_slices(free)
+    window = (slice(rows.start - rows.start % factor, rows.stop), slice(cols.start - cols.start % factor, cols.stop))
+    crop = free[window]
+    seeds = fine_labels(find_seeds(coarse_free(crop, factor)), factor, crop.shape)
+    labels = np.zeros(free.shape, dtype=np.int32)
+    labels[window] = complete_segmentation(seeds, crop)
+    return labels
+
+
+@dataclass
+class ComponentLevel:
+    """The components of ``distance > threshold`` inside a window of the map (see :func:`threshold_levels`)."""
+
+    threshold: int
+    window: tuple[slice, slice]
+    labels: np.ndarray
+    """(h, w) int32 labels of the components inside ``window``, 0 = none."""
+    area: np.ndarray
+    """Pixel count per label (index 0 = background)."""
+    parent: np.ndarray
+    """Per label, the label of the component containing it at the previous threshold (0 on the first level)."""
+    followed: np.ndarray
+    """Per label, whether the component is examined at the next threshold."""
+
+
+def threshold_levels(distance: np.ndarray, min_followed_px: float) -> list[ComponentLevel]:
+    """The tree of 8-connected components of ``distance > t`` for t = 0, 1, 2, ...
+
+    Every level holds the components at one whole-pixel threshold, restricted to the
+    bounding box of the components followed from the level before (those of at least
+    ``min_followed_px`` pixels); the sweep ends at the first threshold that leaves no
+    component to follow. A component's ``parent`` links it to the component that
+    contains it one threshold lower.
+
+    Parameters
+    ----------
+    distance : (H, W) float32 array
+        Distance of every pixel to the nearest non-free pixel (0 on non-free pixels).
+    min_followed_px : float
+        Components of at least this many pixels are examined at the next threshold.
+
+    Returns
+    -------
+    list of ComponentLevel
+        The levels, lowest threshold first; the last one may follow nothing.
+    """
+    levels: list[ComponentLevel] = []
+    distance = np.ascontiguousarray(distance, dtype=np.float32)
+    window = (slice(0, distance.shape[0]), slice(0, distance.shape[1]))
+    for threshold in range(int(distance.max()) + 1):
+        above = cv2.compare(distance[window], float(threshold), cv2.CMP_GT)
+        count, labels, stats, _ = cv2.connectedComponentsWithStats(above, connectivity=8, ltype=cv2.CV_32S)
+        top, left = stats[:, cv2.CC_STAT_TOP], stats[:, cv2.CC_STAT_LEFT]
+        parent = np.zeros(count, dtype=np.int64)
+        if levels and count > 1:
+            previous = levels[-1]
+            # Every component has a pixel in the top row of its bounding box; the parent
+            # is the previous level's label under that pixel.
+            first_col = _first_column(labels, top[1:], left[1:], stats[1:, cv2.CC_STAT_WIDTH])
+            rows = top[1:] + window[0].start - previous.window[0].start
+            cols = first_col + window[1].start - previous.window[1].start
+            parent[1:] = previous.labels[rows, cols]
+        followed = stats[:, cv2.CC_STAT_AREA] >= min_followed_px
+        followed[0] = False
+        levels.append(ComponentLevel(threshold, window, labels, stats[:, cv2.CC_STAT_AREA], parent, followed))
+        if not followed.any():
+            break
+        kept = stats[followed]
+        bottom = (kept[:, cv2.CC_STAT_TOP] + kept[:, cv2.CC_STAT_HEIGHT]).max()
+        right = (kept[:, cv2.CC_STAT_LEFT] + kept[:, cv2.CC_STAT_WIDTH]).max()
+        window = (slice(window[0].start + kept[:, cv2.CC_STAT_TOP].min(), window[0].start + bottom),
+                  slice(window[1].start + kept[:, cv2.CC_STAT_LEFT].min(), window[1].start + right))
+    return levels
+
+
+def _first_column(labels: np.ndarray, top: np.ndarray, left: np.ndarray, width: np.ndarray) -> np.ndarray:
+    """Column of the leftmost pixel of each component 1..N in the top row of its bounding box."""
+    span = np.arange(int(width.max()))
+    cols = np.minimum(left[:, None] + span[None, :], labels.shape[1] - 1)
+    hits = labels[top[:, None], cols] == np.arange(1, top.size + 1)[:, None]
+    return left + np.argmax(hits, axis=1)
+
+
+def paint_levels(shape: tuple[int, int], levels: list[ComponentLevel], chosen: list[np.ndarray]) -> np.ndarray:
+    """Label image of the chosen components of every level, numbered 1..N level by level.
+
+    Parameters
+    ----------
+    shape : (H, W)
+        Shape of the map the levels were computed on.
+    levels : list of ComponentLevel
+    chosen : list of bool arrays
+        Per level, which labels to paint; chosen components must not overlap.
+
+    Returns
+    -------
+    (H, W) int32 array, 0 outside the chosen components.
+    """
+    painted = np.zeros(shape, dtype=np.int32)
+    next_label = 1
+    for level, keep in zip(levels, chosen):
+        if keep.any():
+            new_label = np.zeros(keep.size, dtype=np.int32)
+            new_label[keep] = np.arange(next_label, next_label + int(keep.sum()), dtype=np.int32)
+            next_label += int(keep.sum())
+            pixels = keep[level.labels]
+            painted[level.window][pixels] = new_label[level.labels[pixels]]
+    return painted
 
 
 def components(mask: np.ndarray) -> np.ndarray:

@@ -11,6 +11,8 @@ wavefront through free space.
 
 from __future__ import annotations
 
+import math
+
 import cv2
 import numpy as np
 from pydantic import Field
@@ -20,12 +22,11 @@ from selros_core.types import OccupancyMap
 from .common import (
     RoomAreaParams,
     area_limits_px,
-    bounding_slices,
-    coarse_free,
-    complete_segmentation,
     components,
-    fine_labels,
     free_space,
+    paint_levels,
+    segment_on_grid,
+    threshold_levels,
 )
 
 
@@ -69,12 +70,7 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, min_room_are
     if free.sum() < min_px:
         return components(free)
     factor = max(int(round(erosion_step_m / resolution)), 1)
-    window = bounding_slices(free)
-    crop = free[window]
-    coarse_seeds = erosion_seeds(coarse_free(crop, factor), min_px / factor**2, max_px / factor**2)
-    labels = np.zeros(free.shape, dtype=np.int32)
-    labels[window] = complete_segmentation(fine_labels(coarse_seeds, factor, crop.shape), crop)
-    return labels
+    return segment_on_grid(free, factor, lambda coarse: erosion_seeds(coarse, min_px / factor**2, max_px / factor**2))
 
 
 def erosion_seeds(free: np.ndarray, min_px: float, max_px: float) -> np.ndarray:
@@ -95,33 +91,15 @@ def erosion_seeds(free: np.ndarray, min_px: float, max_px: float) -> np.ndarray:
     # Eroding k times with a 3x3 square keeps exactly the pixels whose chessboard
     # distance to the nearest non-free pixel (outside the map counts as such) exceeds k.
     distance = cv2.distanceTransform(np.pad(free, 1).astype(np.uint8), cv2.DIST_C, 3)[1:-1, 1:-1]
-    seeds = np.zeros(free.shape, dtype=np.int32)
-    remaining = free.copy()
-    top, left, bottom, right = 0, 0, free.shape[0], free.shape[1]
-    next_label = 1
-    for depth in range(int(distance.max()) + 1):
-        window = (slice(top, bottom), slice(left, right))
-        eroded = remaining[window] & (distance[window] > depth)
-        count, labels, stats, _ = cv2.connectedComponentsWithStats(eroded.astype(np.uint8), connectivity=8)
-        area = stats[:, cv2.CC_STAT_AREA]
-        is_room = (area >= min_px) & (area <= max_px)
-        is_room[0] = False
-        if is_room.any():
-            new_label = np.zeros(count, dtype=np.int32)
-            new_label[is_room] = np.arange(next_label, next_label + int(is_room.sum()), dtype=np.int32)
-            next_label += int(is_room.sum())
-            room_pixels = is_room[labels]
-            seeds[window][room_pixels] = new_label[labels[room_pixels]]
-        is_large = area > max_px
-        is_large[0] = False
-        if not is_large.any():
-            break
-        remaining[window] = is_large[labels]
-        large = stats[is_large]
-        rows, cols = large[:, cv2.CC_STAT_TOP], large[:, cv2.CC_STAT_LEFT]
-        top, bottom = top + rows.min(), top + (rows + large[:, cv2.CC_STAT_HEIGHT]).max()
-        left, right = left + cols.min(), left + (cols + large[:, cv2.CC_STAT_WIDTH]).max()
-    return seeds
+    levels = threshold_levels(distance, math.floor(max_px) + 1)
+    chosen = []
+    still_eroded = np.ones(levels[0].area.size, dtype=bool)
+    for index, level in enumerate(levels):
+        if index:
+            still_eroded = (still_eroded & levels[index - 1].followed)[level.parent]
+        chosen.append(still_eroded & (level.area >= min_px) & (level.area <= max_px))
+        chosen[-1][0] = False
+    return paint_levels(free.shape, levels, chosen)
 
 
 class MorphologicalSegmenter(Segmenter):
