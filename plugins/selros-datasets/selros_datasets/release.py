@@ -20,6 +20,7 @@ import json
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Literal
 
 import cv2
 import numpy as np
@@ -228,7 +229,7 @@ def release_home_ids(directory: str | Path) -> list[str]:
 
 def read_release_home(directory: str | Path, home_id: str, resolution: float = 0.02,
                       min_segment_pixels: int = 50, min_gt_pixels: int = 300,
-                      fill_centre_dots: bool = True) -> Scene:
+                      fill_centre_dots: bool = True, segmentation: str = "vrf") -> Scene:
     """Read one home of a release directory.
 
     Parameters
@@ -239,6 +240,11 @@ def read_release_home(directory: str | Path, home_id: str, resolution: float = 0
     min_segment_pixels : colours of the VRF image outside the centres file with fewer pixels are noise
     min_gt_pixels : ground-truth colours with fewer pixels are anti-aliasing noise
     fill_centre_dots : see :func:`release_segmentation`
+    segmentation : which segmentation the scene is given
+        ``vrf``: the VRF segmentation with the object lists (the paper's input);
+        ``selros-output``: the authors' final SeLRoS output, to score it (no object
+        lists: they describe the VRF segments); ``none``: no segmentation and no
+        objects, so the recipe's segmenter runs on the map.
 
     Returns
     -------
@@ -310,6 +316,17 @@ def read_release_home(directory: str | Path, home_id: str, resolution: float = 0
     output_path = directory / "selros" / f"{home_id}_output.png"
     if output_path.is_file():
         meta["selros_output"] = str(output_path)
+    if segmentation == "selros-output":
+        output = _read_colour_image(output_path, "the authors' SeLRoS output")
+        if output.shape != bgr.shape:
+            raise SelrosError(f"{output_path} is {output.shape[1]}x{output.shape[0]} pixels but the VRF segmentation "
+                              f"{vrf_path} is {bgr.shape[1]}x{bgr.shape[0]}; they must have the same size")
+        labels, _ = release_segmentation(output, [], min_segment_pixels, fill_centre_dots)
+        objects = None
+    elif segmentation == "none":
+        labels, objects = None, None
+    elif segmentation != "vrf":
+        raise SelrosError(f"segmentation must be vrf, selros-output or none, not {segmentation!r}")
     free = _colour_keys(bgr) != 0
     return Scene(id=home_id, map=OccupancyMap.from_free(free, resolution), ground_truth=ground_truth,
                  segmentation=labels, objects=objects, skipped=skipped, meta=meta)
@@ -327,6 +344,9 @@ class SelrosReleaseReader(DatasetReader):
                                    "anti-aliasing noise")
         fill_centre_dots: bool = Field(True, description="give the blue centre-dot pixels the label of the nearest "
                                        "segment pixel (false: they stay unlabelled)")
+        segmentation: Literal["vrf", "selros-output", "none"] = Field(
+            "vrf", description="given segmentation: vrf (with the object lists), selros-output (the authors' "
+            "result, to score it) or none (the recipe's segmenter runs on the map)")
 
     def home_ids(self, location: str) -> list[str]:
         return release_home_ids(location)
@@ -334,4 +354,4 @@ class SelrosReleaseReader(DatasetReader):
     def load(self, location: str, home_id: str) -> Scene:
         p = self.params
         return read_release_home(location, home_id, p.resolution, p.min_segment_pixels, p.min_gt_pixels,
-                                 p.fill_centre_dots)
+                                 p.fill_centre_dots, p.segmentation)

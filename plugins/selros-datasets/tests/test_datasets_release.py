@@ -48,7 +48,9 @@ def write_release(root: Path, home: str = "01", gt_size: tuple[int, int] = (40, 
     gt[5:35, 25:55] = GT_B
     gt[5, 25:29] = (200, 100, 100)  # an anti-aliased edge colour: 4 pixels, noise
     cv2.imwrite(str(root / "ground_truth" / f"{home}_ground_truth.png"), gt)
-    cv2.imwrite(str(root / "selros" / f"{home}_output.png"), vrf)
+    output = vrf.copy()
+    output[5:35, 30:52] = RED       # the authors' SeLRoS merged both segments
+    cv2.imwrite(str(root / "selros" / f"{home}_output.png"), output)
     types = {home: [{"rgb": [147, 24, 211], "type": "Bedroom"}, {"rgb": [52, 211, 24], "type": "Bathroom"}]}
     (root / "room_types.json").write_text(json.dumps(types))
     return root
@@ -91,6 +93,17 @@ def test_ground_truth_drops_edge_noise_and_gets_types(tmp_path):
     # red (30x25 px) holds GT_A (30x20): 600/750; green (30x22) lies in GT_B (30x30 less 4 noise px): 660/896
     result = segmentation_metrics(gt.labels, scene.segmentation)
     assert result["iou"] == pytest.approx((600 / 750 + 660 / 896) / 2)
+
+
+def test_given_segmentation_can_be_the_authors_output_or_none(tmp_path):
+    write_release(tmp_path)
+    output = read_release_home(tmp_path, "01", segmentation="selros-output")
+    assert sorted(np.unique(output.segmentation).tolist()) == [0, 1]
+    assert (output.segmentation[19:21, 14:16] == 1).all() and (output.segmentation[5:35, 52:55] == 0).all()
+    assert output.objects is None
+    bare = read_release_home(tmp_path, "01", segmentation="none")
+    assert bare.segmentation is None and bare.objects is None
+    assert np.array_equal(bare.map.cells, output.map.cells) and bare.ground_truth is not None
 
 
 def test_missing_room_types_is_reported_not_fatal(tmp_path):
