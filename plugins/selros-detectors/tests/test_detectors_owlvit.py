@@ -1,0 +1,207 @@
+"""The owlvit detector end to end with a tiny randomly initialised OWL-ViT saved to a local directory.
+
+No weights are downloaded: the model is built from a small OwlViTConfig, the
+tokenizer from a character vocabulary written here, and both are saved with
+save_pretrained and loaded back through the plugin from that path.
+"""
+
+import json
+import string
+
+import numpy as np
+import pytest
+from selros_core import OccupancyMap, Registry, Scene, SelrosError, View
+from selros_detectors.boxes import box_iou, non_max_suppression
+from selros_detectors.owlvit import OwlVitDetector
+
+torch = pytest.importorskip("torch")
+transformers = pytest.importorskip("transformers")
+
+IMAGE_SIZE, PATCH_SIZE = 32, 8
+PATCHES = (IMAGE_SIZE // PATCH_SIZE) ** 2
+
+
+@pytest.fixture(scope="module")
+def tiny_model(tmp_path_factory):
+    """Directory holding a tiny OWL-ViT (2 layers, width 32, 32 px images, 16 patches) and its processor."""
+    from transformers import CLIPTokenizer, OwlViTConfig, OwlViTForObjectDetection, OwlViTImageProcessor, \
+        OwlViTProcessor
+
+    folder = tmp_path_factory.mktemp("tiny-owlvit")
+    symbols = string.ascii_lowercase + string.digits + "()_-,.'"
+    vocab = {}
+    for suffix in ("", "</w>"):
+        for symbol in symbols:
+            vocab[symbol + suffix] = len(vocab)
+    vocab["<|startoftext|>"] = len(vocab)
+    vocab["<|endoftext|>"] = len(vocab)
+    (folder / "vocab.json").write_text(json.dumps(vocab))
+    (folder / "merges.txt").write_text("#version: 0.2\n")
+    tokenizer = CLIPTokenizer(str(folder / "vocab.json"), str(folder / "merges.txt"), model_max_length=16)
+    image_processor = OwlViTImageProcessor(size={"height": IMAGE_SIZE, "width": IMAGE_SIZE},
+                                           crop_size={"height": IMAGE_SIZE, "width": IMAGE_SIZE})
+    config = OwlViTConfig(
+        text_config={"vocab_size": len(vocab), "hidden_size": 32, "intermediate_size": 37, "num_hidden_layers": 2,
+                     "num_attention_heads": 4, "max_position_embeddings": 16,
+                     "bos_token_id": vocab["<|startoftext|>"], "eos_token_id": vocab["<|endoftext|>"],
+                     "pad_token_id": vocab["<|endoftext|>"]},
+        vision_config={"hidden_size": 32, "intermediate_size": 37, "num_hidden_layers": 2, "num_attention_heads": 4,
+                       "image_size": IMAGE_SIZE, "patch_size": PATCH_SIZE},
+        projection_dim=32)
+    torch.manual_seed(0)
+    model = OwlViTForObjectDetection(config).eval()
+    with torch.no_grad():
+        # random heads give degenerate boxes and saturated scores; keep the boxes near the patch grid, grown so
+        # that neighbours overlap (NMS has work to do), and the logits unscaled (scores spread around 0.5)
+        model.box_head.dense2.weight.mul_(0.002)
+        model.box_head.dense2.bias.copy_(torch.tensor([0.0, 0.0, 1.5, 1.5]))
+        for layer in (model.class_head.logit_scale, model.class_head.logit_shift):
+            layer.weight.zero_()
+            layer.bias.zero_()
+    model_dir = folder / "model"
+    model.save_pretrained(model_dir)
+    OwlViTProcessor(image_processor=image_processor, tokenizer=tokenizer).save_pretrained(model_dir)
+    vocabulary = folder / "vocabulary.txt"
+    vocabulary.write_text("Bed\nSofa\nToilet\nfridge = refrigerator\n")
+    return {"model": str(model_dir), "vocabulary": str(vocabulary)}
+
+
+def frames(count=4, seed=1, height=40, width=60):
+    rng = np.random.default_rng(seed)
+    return [rng.integers(0, 256, (height, width, 3), dtype=np.uint8) for _ in range(count)]
+
+
+def detector(tiny_model, **params):
+    """The plugin on the tiny model; bare label phrases keep the character-level queries within 16 tokens."""
+    options = {"query_template": "{}"} | params
+    return OwlVitDetector(OwlVitDetector.Params(model=tiny_model["model"], vocabulary=tiny_model["vocabulary"],
+                                                device="cpu", **options))
+
+
+def forward_batches(owl):
+    """Batch sizes of the model's forward passes, recorded with a torch forward hook on the loaded model."""
+    sizes = []
+    owl._load()
+    owl._model.register_forward_hook(lambda module, args, kwargs, output: sizes.append(kwargs["pixel_values"].shape[0]),
+                                     with_kwargs=True)
+    return sizes
+
+
+def test_detections_have_vocabulary_labels_scores_above_threshold_and_boxes_inside(tiny_model):
+    # the default template makes queries longer than the text model's 16 positions: they are truncated
+    owl = detector(tiny_model, query_template="a photo of a {}", score_threshold=0.0, nms_iou=1.0,
+                   max_detections=1000)
+    results = owl.detect_frames(frames(2) + frames(1, seed=5, height=30, width=80))
+    assert len(results) == 3
+    for per_view, (height, width) in zip(results, [(40, 60), (40, 60), (30, 80)]):
+        # threshold 0 and no suppression: one detection per image patch
+        assert len(per_view) == PATCHES
+        for detection in per_view:
+            assert detection.label in {"Bed", "Sofa", "Toilet", "fridge"}
+            assert 0.0 <= detection.score <= 1.0
+            x0, y0, x1, y1 = detection.box
+            assert 0 <= x0 <= x1 <= width and 0 <= y0 <= y1 <= height
+        scores = [d.score for d in per_view]
+        assert scores == sorted(scores, reverse=True)
+
+
+def test_threshold_and_nms_parameters_filter_the_model_s_boxes(tiny_model):
+    image = frames(1)
+    everything = detector(tiny_model, score_threshold=0.0, nms_iou=1.0, max_detections=1000).detect_frames(image)[0]
+    scores = np.array([d.score for d in everything])
+    threshold = float(np.median(scores))
+    above = detector(tiny_model, score_threshold=threshold, nms_iou=1.0, max_detections=1000).detect_frames(image)[0]
+    assert len(above) == int((scores >= threshold).sum())
+    assert all(d.score >= threshold for d in above)
+    strict = detector(tiny_model, score_threshold=0.0, nms_iou=0.0, max_detections=1000).detect_frames(image)[0]
+    assert 0 < len(strict) < len(everything)
+    boxes = np.array([d.box for d in strict])
+    for index in range(len(boxes)):
+        assert (box_iou(boxes[index], np.delete(boxes, index, axis=0)) <= 0.0).all()
+    assert strict[0].score == pytest.approx(everything[0].score)
+    boxes_all, scores_all = np.array([d.box for d in everything]), np.array([d.score for d in everything])
+    labels_all = np.array([d.label for d in everything])
+    for across in (True, False):
+        kept = detector(tiny_model, score_threshold=0.0, nms_iou=0.4, nms_across_labels=across,
+                        max_detections=1000).detect_frames(image)[0]
+        expected = non_max_suppression(boxes_all, scores_all, 0.4, None if across else labels_all)
+        assert [(d.label, d.score) for d in kept] == [(labels_all[i], scores_all[i]) for i in expected]
+    capped = detector(tiny_model, score_threshold=0.0, nms_iou=1.0, max_detections=3).detect_frames(image)[0]
+    assert [d.score for d in capped] == [d.score for d in everything[:3]]
+
+
+def test_four_views_go_through_one_forward_pass_and_batching_does_not_change_results(tiny_model):
+    params = {"score_threshold": 0.0, "nms_iou": 0.5}
+    batched = detector(tiny_model, **params)
+    sizes = forward_batches(batched)
+    together = batched.detect_frames(frames(4))
+    assert sizes == [4]
+    split = detector(tiny_model, batch_size=3, **params)
+    split_sizes = forward_batches(split)
+    apart = split.detect_frames(frames(4))
+    assert split_sizes == [3, 1]
+    for a, b in zip(together, apart):
+        assert [d.label for d in a] == [d.label for d in b]
+        np.testing.assert_allclose([d.box for d in a], [d.box for d in b], atol=0.05)
+        np.testing.assert_allclose([d.score for d in a], [d.score for d in b], atol=1e-4)
+
+
+def test_detect_renders_each_view_through_the_scene(tiny_model):
+    rendered = []
+
+    def render(view):
+        rendered.append(view)
+        return np.full((24, 36, 3), int(view.heading) % 256, np.uint8)
+
+    scene = Scene(id="rendering", map=OccupancyMap(cells=np.zeros((4, 4), np.uint8), resolution=0.05),
+                  render=render)
+    views = [View(x=1.0, y=2.0, heading=h) for h in (0.0, 90.0, 180.0, 270.0)]
+    owl = detector(tiny_model, score_threshold=0.0, nms_iou=1.0, max_detections=1000)
+    results = owl.detect(scene, views)
+    assert rendered == views
+    assert [len(per_view) for per_view in results] == [PATCHES] * 4
+    assert all(0 <= d.box[2] <= 36 and 0 <= d.box[3] <= 24 for per_view in results for d in per_view)
+
+
+def test_a_scene_without_renderer_and_bad_frames_are_clear_errors(tiny_model):
+    owl = detector(tiny_model)
+    scene = Scene(id="map-only", map=OccupancyMap(cells=np.zeros((4, 4), np.uint8), resolution=0.05))
+    with pytest.raises(SelrosError, match="scene map-only cannot render views"):
+        owl.detect(scene, [View(x=0, y=0, heading=0)])
+    with pytest.raises(SelrosError, match=r"frame 1 for owlvit must be an \(H, W, 3\) uint8 RGB array"):
+        owl.detect_frames([frames(1)[0], np.zeros((8, 8), np.uint8)])
+
+
+def test_missing_models_name_where_they_were_looked_for(tiny_model, tmp_path):
+    with pytest.raises(SelrosError, match=f"owlvit model directory {tmp_path / 'absent'} does not exist"):
+        OwlVitDetector(OwlVitDetector.Params(model=str(tmp_path / "absent"))).detect_frames(frames(1))
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    with pytest.raises(SelrosError, match=f"{empty} does not hold an OWL-ViT model"):
+        OwlVitDetector(OwlVitDetector.Params(model=str(empty))).detect_frames(frames(1))
+    cache = tmp_path / "hf-cache"
+    with pytest.raises(SelrosError, match=rf"'google/owlvit-base-patch32' is not a local directory .*"
+                                          rf"Hugging Face cache {cache}.*allow_download: true"):
+        OwlVitDetector(OwlVitDetector.Params(cache_dir=str(cache))).detect_frames(frames(1))
+    assert not cache.exists() or not any(cache.rglob("*.safetensors"))
+
+
+def test_a_cuda_device_without_a_gpu_is_a_clear_error(tiny_model):
+    if torch.cuda.is_available():
+        pytest.skip("this machine has a CUDA GPU")
+    with pytest.raises(SelrosError, match="no CUDA GPU"):
+        OwlVitDetector(OwlVitDetector.Params(model=tiny_model["model"], device="cuda")).detect_frames(frames(1))
+    with pytest.raises(SelrosError, match="is not a torch device"):
+        OwlVitDetector(OwlVitDetector.Params(model=tiny_model["model"], device="gpu0")).detect_frames(frames(1))
+
+
+def test_recipe_parameters_are_validated_by_the_registry(tiny_model, tmp_path):
+    registry = Registry()
+    with pytest.raises(SelrosError, match="query_template must contain {} exactly once"):
+        registry.create("detector", "owlvit", {"query_template": "a photo"})
+    with pytest.raises(SelrosError, match="score_threshold"):
+        registry.create("detector", "owlvit", {"score_threshold": 1.5})
+    with pytest.raises(SelrosError, match="vocabulary file .* does not exist"):
+        registry.create("detector", "owlvit", {"vocabulary": str(tmp_path / "none.txt")})
+    owl = registry.create("detector", "owlvit", {"model": tiny_model["model"], "device": "cpu"})
+    assert len(owl.queries) > 100 and owl.queries[0] == "a photo of a alarm clock"
