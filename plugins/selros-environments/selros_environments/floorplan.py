@@ -78,10 +78,10 @@ def polygon_problem(polygon: np.ndarray) -> str | None:
         return "has fewer than 3 points"
     if not np.isfinite(polygon).all():
         return "has non-numeric coordinates"
-    if polygon_area(polygon) < 1e-6:
-        return "has no area"
     if is_self_intersecting(polygon):
         return "is self-intersecting"
+    if polygon_area(polygon) < 1e-6:
+        return "has no area"
     return None
 
 

@@ -136,20 +136,20 @@ def _read_rooms(house: dict, skipped: list[str]) -> list[PlanRoom]:
     for index, room in enumerate(house.get("rooms") or []):
         key = str(room.get("id", f"room#{index}")) if isinstance(room, dict) else f"room#{index}"
         if not isinstance(room, dict) or not room.get("floorPolygon"):
-            skipped.append(f"room {key}: no floorPolygon; room left out")
+            skipped.append(f"{key}: no floorPolygon; room left out")
             continue
         try:
             polygon = np.array([_xz(p) for p in room["floorPolygon"]], dtype=float)
         except (KeyError, TypeError, ValueError):
-            skipped.append(f"room {key}: floorPolygon points need numeric x and z; room left out")
+            skipped.append(f"{key}: floorPolygon points need numeric x and z; room left out")
             continue
         problem = polygon_problem(polygon)
         if problem:
-            skipped.append(f"room {key}: floorPolygon {problem}; room left out")
+            skipped.append(f"{key}: floorPolygon {problem}; room left out")
             continue
         room_type = str(room.get("roomType", ""))
         if room_type not in ROOM_TYPES:
-            skipped.append(f"room {key}: room type {room_type!r} is none of {', '.join(ROOM_TYPES)}; its floor is in "
+            skipped.append(f"{key}: room type {room_type!r} is none of {', '.join(ROOM_TYPES)}; its floor is in "
                            "the map but not in the ground truth")
         rooms.append(PlanRoom(key, room_type, polygon))
     return rooms

@@ -1,0 +1,16 @@
+# The full offline chain on real ProcTHOR houses (read without AI2-THOR):
+#   selros eval examples/procthor.yaml --dataset procthor:../shared/data/procthor/tiny-val.jsonl.gz --out out/procthor
+# Each house becomes a 0.02 m/px map with its furniture, ground-truth rooms and
+# objects; VRF over-segments it, the visibility detector observes each segment from
+# a point inside it in four directions, the offline reasoner labels the segments
+# (hierarchical query) and the adjacency merger joins segments of one room.
+# With noise: --set detector.params.miss_rate=0.2 --set detector.params.false_positive_rate=0.2
+name: procthor-offline
+description: ProcTHOR house -> VRF -> visibility observations -> offline reasoner (hierarchical) -> merge
+segmenter: {name: vrf}
+viewpoint: {method: inside}
+detector: {name: visibility, params: {fov_deg: 90, range_m: 10}}
+interpreter: {name: room-info}
+labeler: {name: hierarchical, params: {mode: selros}}
+backend: {name: offline}
+merger: {name: adjacency}
