@@ -430,3 +430,39 @@ def _touching_junctions(padded_junctions: np.ndarray, pixel: np.ndarray) -> list
     row, col = int(pixel[0]), int(pixel[1])
     window = padded_junctions[row:row + 3, col:col + 3]
     return [int(j) - 1 for j in np.unique(window[window > 0])]
+
+
+def chain_clearance(graph: "SkeletonGraph", skeleton: FreeSpaceSkeleton, index: int) -> np.ndarray:
+    """Clearance along chain ``index``, with the largest clearance of each end junction added at its end.
+
+    The junction values let a local minimum near the end of a short chain see the
+    wider space beyond the junction.
+    """
+    chain = graph.chains[index]
+    values = skeleton.clearance[chain[:, 0], chain[:, 1]] if len(chain) else np.empty(0, np.float32)
+    start, end = graph.chain_junctions[index]
+    parts = []
+    if start >= 0:
+        pixels = graph.junctions[start]
+        parts.append([skeleton.clearance[pixels[:, 0], pixels[:, 1]].max()])
+    parts.append(values)
+    if end >= 0:
+        pixels = graph.junctions[end]
+        parts.append([skeleton.clearance[pixels[:, 0], pixels[:, 1]].max()])
+    return np.concatenate([np.asarray(p, dtype=np.float32) for p in parts])
+
+
+def window_extremes(profile: np.ndarray, reach: int, at: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Minimum and maximum of the ``reach`` values just before and just after positions ``at`` of a profile.
+
+    Returns
+    -------
+    before_min, after_min, before_max, after_max : float arrays like ``at``
+        +inf / -inf where a window is empty (at the ends of the profile).
+    """
+    low = np.concatenate([np.full(reach, np.inf), profile, np.full(reach, np.inf)])
+    high = np.concatenate([np.full(reach, -np.inf), profile, np.full(reach, -np.inf)])
+    low_windows = np.lib.stride_tricks.sliding_window_view(low, reach)
+    high_windows = np.lib.stride_tricks.sliding_window_view(high, reach)
+    return (low_windows[at].min(axis=1), low_windows[at + reach + 1].min(axis=1),
+            high_windows[at].max(axis=1), high_windows[at + reach + 1].max(axis=1))

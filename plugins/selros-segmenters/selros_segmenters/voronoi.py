@@ -36,31 +36,13 @@ from .skeleton import (
     FreeSpaceSkeleton,
     SkeletonGraph,
     basis_points,
+    chain_clearance,
     draw_critical_line,
     free_space_skeleton,
     skeleton_graph,
+    window_extremes,
     working_factor,
 )
-
-
-def chain_clearance(graph: SkeletonGraph, skeleton: FreeSpaceSkeleton, index: int) -> np.ndarray:
-    """Clearance along chain ``index``, with the largest clearance of each end junction added at its end.
-
-    The junction values let a local minimum near the end of a short chain see the
-    wider space beyond the junction.
-    """
-    chain = graph.chains[index]
-    values = skeleton.clearance[chain[:, 0], chain[:, 1]] if len(chain) else np.empty(0, np.float32)
-    start, end = graph.chain_junctions[index]
-    parts = []
-    if start >= 0:
-        pixels = graph.junctions[start]
-        parts.append([skeleton.clearance[pixels[:, 0], pixels[:, 1]].max()])
-    parts.append(values)
-    if end >= 0:
-        pixels = graph.junctions[end]
-        parts.append([skeleton.clearance[pixels[:, 0], pixels[:, 1]].max()])
-    return np.concatenate([np.asarray(p, dtype=np.float32) for p in parts])
 
 
 def critical_points(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, max_passage_px: float,
@@ -95,15 +77,8 @@ def critical_points(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, max_passa
         if len(chain) == 0:
             continue
         profile = chain_clearance(graph, skeleton, index)
-        offset = 1 if graph.chain_junctions[index][0] >= 0 else 0
-        # Windows of ``reach`` values just before / just after every position.
-        low = np.concatenate([np.full(reach, np.inf), profile, np.full(reach, np.inf)])
-        high = np.concatenate([np.full(reach, -np.inf), profile, np.full(reach, -np.inf)])
-        low_windows = np.lib.stride_tricks.sliding_window_view(low, reach)
-        high_windows = np.lib.stride_tricks.sliding_window_view(high, reach)
-        at = np.arange(len(chain)) + offset
-        before_min, after_min = low_windows[at].min(axis=1), low_windows[at + reach + 1].min(axis=1)
-        before_max, after_max = high_windows[at].max(axis=1), high_windows[at + reach + 1].max(axis=1)
+        at = np.arange(len(chain)) + (1 if graph.chain_junctions[index][0] >= 0 else 0)
+        before_min, after_min, before_max, after_max = window_extremes(profile, reach, at)
         value = profile[at]
         critical = ((2 * value <= max_passage_px) & (at > 0) & (at < len(profile) - 1)
                     & (value <= before_min + tolerance_px) & (value <= after_min + tolerance_px)

@@ -1,0 +1,212 @@
+"""Voronoi Random Field segmentation (Friedman, Pasula & Fox, IJCAI 2007).
+
+The free-space skeleton becomes a graph of nodes (:mod:`.vrf_features`); a
+conditional random field over that graph labels every node room, hallway or
+doorway from its geometric features (:mod:`.vrf_model`, weights shipped in
+``data/vrf_weights.json``, trained by :mod:`.vrf_train`); loopy belief
+propagation gives each node's doorway probability. Along every run of doorway
+nodes the narrowest one closes its passage with a critical line (its two nearest
+obstacle points on opposite sides); the pieces of free space are merged where
+they are too small and grown back over the lines, so every free pixel lies in one
+segment. VRF over-segments somewhat on purpose: the semantic stage merges.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+
+import cv2
+import numpy as np
+from pydantic import Field
+
+from selros_core.errors import SelrosError
+from selros_core.interfaces import Segmenter
+from selros_core.types import OccupancyMap
+
+from .common import (
+    RoomAreaParams,
+    area_limits_px,
+    bounding_slices,
+    coarse_free,
+    complete_segmentation,
+    fine_labels,
+    free_space,
+)
+from .skeleton import FreeSpaceSkeleton, SkeletonGraph, free_space_skeleton, skeleton_graph, working_factor
+from .voronoi import cut_at_critical_points, merge_pieces
+from .vrf_features import VoronoiGraph, node_features, voronoi_graph
+from .vrf_model import DOORWAY, VRFModel
+
+SHIPPED_WEIGHTS = "vrf_weights.json"
+
+
+@lru_cache(maxsize=4)
+def _load_model(path: str) -> VRFModel:
+    return VRFModel.load(path)
+
+
+def shipped_weights_path() -> Path:
+    """Path of the weights shipped with the plugin."""
+    return Path(str(resources.files("selros_segmenters") / "data" / SHIPPED_WEIGHTS))
+
+
+def load_model(path: str | Path | None = None) -> VRFModel:
+    """The VRF model from ``path``, or the shipped weights when None."""
+    return _load_model(str(Path(path) if path else shipped_weights_path()))
+
+
+@dataclass
+class VRFGraph:
+    """What the VRF sees of one map: skeleton, node graph and node features, on the working grid."""
+
+    skeleton: FreeSpaceSkeleton
+    chains: SkeletonGraph
+    nodes: VoronoiGraph
+    features: np.ndarray
+
+
+def build_vrf_graph(free: np.ndarray, resolution: float, node_spacing_m: float = 0.3,
+                    spur_length_m: float = 0.3) -> VRFGraph:
+    """Skeleton, Voronoi node graph and node features of a free-space mask.
+
+    Parameters
+    ----------
+    free : (H, W) bool array, free space on the working grid
+    resolution : float, metres per pixel of that grid
+    node_spacing_m : float, distance between nodes along the skeleton
+    spur_length_m : float, skeleton side branches shorter than this plus the clearance are pruned
+    """
+    skeleton = free_space_skeleton(free, spur_length_m / resolution)
+    chains = skeleton_graph(skeleton.skeleton)
+    nodes = voronoi_graph(skeleton, chains, node_spacing_m / resolution)
+    features = node_features(skeleton, chains, nodes, resolution)
+    return VRFGraph(skeleton=skeleton, chains=chains, nodes=nodes, features=features)
+
+
+def doorway_cuts(vrf: VRFGraph, doorway: np.ndarray, min_spacing_px: float) -> list[tuple[int, int]]:
+    """Where to cut: the doorway nodes narrower than every doorway neighbour, narrowest first, spaced out.
+
+    Parameters
+    ----------
+    vrf : VRFGraph
+    doorway : (N,) bool array, nodes labelled doorway
+    min_spacing_px : float
+        Of two cuts closer than this only the narrower is kept.
+    """
+    nodes = vrf.nodes
+    clearance = vrf.skeleton.clearance[nodes.rows, nodes.cols]
+    is_minimum = doorway.copy()
+    for a, b in nodes.edges:
+        if doorway[a] and doorway[b]:
+            if clearance[a] > clearance[b]:
+                is_minimum[a] = False
+            elif clearance[b] > clearance[a]:
+                is_minimum[b] = False
+    order = sorted(np.flatnonzero(is_minimum & ~nodes.is_junction), key=lambda i: (clearance[i], i))
+    blocked = np.zeros(vrf.skeleton.free.shape, dtype=np.uint8)
+    radius = max(0, int(np.ceil(min_spacing_px)) - 1)
+    cuts = []
+    for index in order:
+        row, col = int(nodes.rows[index]), int(nodes.cols[index])
+        if not blocked[row, col]:
+            cuts.append((row, col))
+            cv2.circle(blocked, (col, row), radius, 1, -1)
+    return cuts
+
+
+def segment_vrf(free: np.ndarray, resolution: float, model: VRFModel | None = None, *,
+                doorway_threshold: float = 0.5, min_room_area_m2: float = 1.0, max_merge_area_m2: float = 4.0,
+                merge_border_fraction: float = 0.3, node_spacing_m: float = 0.3, min_cut_spacing_m: float = 0.6,
+                spur_length_m: float = 0.3, working_resolution_m: float = 0.05,
+                bp_iterations: int = 30) -> np.ndarray:
+    """VRF room segmentation of a free-space mask.
+
+    Parameters
+    ----------
+    free : (H, W) bool array
+        Free space (see :func:`selros_segmenters.common.free_space`).
+    resolution : float
+        Metres per pixel.
+    model : VRFModel, optional
+        Trained weights; the shipped ones when omitted.
+    doorway_threshold : float
+        A node is a doorway when its doorway marginal is at least this.
+    min_room_area_m2 : float
+        Pieces smaller than this merge into the neighbour with the longest shared border.
+    max_merge_area_m2, merge_border_fraction : float
+        A piece up to ``max_merge_area_m2`` sharing more than ``merge_border_fraction``
+        of its perimeter with one neighbour merges into it.
+    node_spacing_m : float
+        Distance between graph nodes along the skeleton.
+    min_cut_spacing_m : float
+        Of two doorway cuts closer than this only the narrower is kept.
+    spur_length_m : float
+        Skeleton side branches shorter than this plus the local clearance are pruned.
+    working_resolution_m : float
+        The graph is built on a grid downsampled to about this resolution; labels
+        are grown back at full resolution.
+    bp_iterations : int
+        Loopy belief propagation iterations.
+
+    Returns
+    -------
+    (H, W) int32 array, segments 1..N on free pixels, 0 elsewhere.
+    """
+    model = model if model is not None else load_model()
+    window = bounding_slices(free, margin=1)
+    crop = free[window]
+    factor = working_factor(resolution, working_resolution_m)
+    coarse = coarse_free(crop, factor)
+    step = resolution * factor
+    min_area_px, max_merge_px = area_limits_px(min_room_area_m2, max(max_merge_area_m2, min_room_area_m2 * 1.001),
+                                               step)
+    labels = np.zeros(free.shape, dtype=np.int32)
+    if not coarse.any():
+        labels[window] = complete_segmentation(np.zeros(crop.shape, np.int32), crop)
+        return labels
+    vrf = build_vrf_graph(coarse, step, node_spacing_m, spur_length_m)
+    if vrf.nodes.size:
+        marginals = model.marginals(vrf.features, vrf.nodes.edges, iterations=bp_iterations)
+        doorway = marginals[:, DOORWAY] >= doorway_threshold
+    else:
+        doorway = np.zeros(0, dtype=bool)
+    cuts = doorway_cuts(vrf, doorway, min_cut_spacing_m / step)
+    pieces = cut_at_critical_points(vrf.skeleton, cuts)
+    pieces = merge_pieces(pieces, min_area_px, max_merge_px, merge_border_fraction)
+    labels[window] = complete_segmentation(np.where(crop, fine_labels(pieces, factor, crop.shape), 0), crop)
+    return labels
+
+
+class VRFSegmenter(Segmenter):
+    """Voronoi random field: learned room / hallway / doorway labels of Voronoi graph nodes cut the map."""
+
+    class Params(RoomAreaParams):
+        min_room_area_m2: float = Field(1.0, gt=0, description="pieces smaller than this merge into a neighbour, m²")
+        max_room_area_m2: float = Field(1000.0, gt=0, description="not used for splitting: VRF has no upper area limit, m²")
+        min_free_area_m2: float = Field(0.1, ge=0, description="free-space specks smaller than this are dropped, m²")
+        weights: str | None = Field(None, description="path of a VRF weights JSON file; the shipped weights when unset")
+        doorway_threshold: float = Field(0.5, gt=0, lt=1, description="a node is a doorway when its doorway marginal is at least this")
+        max_merge_area_m2: float = Field(4.0, gt=0, description="only pieces up to this area merge for sharing much border, m²")
+        merge_border_fraction: float = Field(0.3, gt=0, le=1, description="a piece sharing more than this fraction of its perimeter with one neighbour merges into it")
+        node_spacing_m: float = Field(0.3, gt=0, description="distance between Voronoi graph nodes along the skeleton, m")
+        min_cut_spacing_m: float = Field(0.6, gt=0, description="of two doorway cuts closer than this only the narrower is kept, m")
+        spur_length_m: float = Field(0.3, ge=0, description="skeleton side branches shorter than this plus the local clearance are pruned, m")
+        working_resolution_m: float = Field(0.05, gt=0, description="the graph is built on a grid downsampled to about this resolution, m/px")
+        bp_iterations: int = Field(30, ge=1, le=500, description="loopy belief propagation iterations")
+
+    def __init__(self, params=None) -> None:
+        super().__init__(params)
+        self.model = load_model(self.params.weights)
+
+    def segment(self, occupancy: OccupancyMap) -> np.ndarray:
+        p = self.params
+        free = free_space(occupancy.cells, occupancy.resolution, p.min_free_area_m2)
+        return segment_vrf(
+            free, occupancy.resolution, self.model, doorway_threshold=p.doorway_threshold,
+            min_room_area_m2=p.min_room_area_m2, max_merge_area_m2=p.max_merge_area_m2,
+            merge_border_fraction=p.merge_border_fraction, node_spacing_m=p.node_spacing_m,
+            min_cut_spacing_m=p.min_cut_spacing_m, spur_length_m=p.spur_length_m,
+            working_resolution_m=p.working_resolution_m, bp_iterations=p.bp_iterations)

@@ -1,0 +1,225 @@
+"""The Voronoi graph of the Voronoi Random Field and the geometric features of its nodes.
+
+Nodes are placed along the free-space skeleton (:mod:`selros_segmenters.skeleton`):
+one per junction, and along every chain one per ``spacing`` stretch, at the
+narrowest pixel of that stretch, so a doorway always carries a node. Edges join
+consecutive nodes of a chain and the end nodes of a chain to its junctions.
+
+Every feature is in metres, square metres or a ratio, so a model trained at one
+resolution applies at another. The features follow Friedman, Pasula & Fox (2007):
+the clearance of the node and how it compares with the clearance along the graph
+on both sides (a doorway is a pronounced minimum), the node's degree, and the
+shape of a simulated 360° range scan from the node (area, perimeter, compactness,
+the narrowest width through the node, the number of gaps).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .skeleton import FreeSpaceSkeleton, SkeletonGraph, chain_clearance, window_extremes
+
+FEATURE_NAMES = (
+    "clearance_m",
+    "rise_near_min",      # min over both sides of the largest clearance within 0.75 m, / clearance
+    "rise_near_max",      # max over both sides, within 0.75 m
+    "rise_far_min",       # same within 2 m
+    "rise_far_max",
+    "dip_near",           # smallest clearance within 0.75 m on either side, / clearance
+    "dip_far",            # within 2 m
+    "degree",
+    "is_junction",
+    "scan_mean_m",
+    "scan_std_m",
+    "scan_min_m",
+    "scan_max_m",
+    "scan_width_m",       # smallest sum of two opposite rays
+    "scan_width_ratio",   # scan width / (2 clearance)
+    "scan_area_m2",
+    "scan_perimeter_m",
+    "scan_compactness",   # 4 pi area / perimeter^2
+    "scan_gaps",          # jumps of more than 0.5 m between neighbouring rays
+    "scan_elongation",    # longest / shortest axis of the scan's second moments
+    "neighbour_clearance_ratio",  # mean clearance of graph neighbours / clearance
+)
+
+NEAR_WINDOW_M = 0.75
+FAR_WINDOW_M = 2.0
+SCAN_RAYS = 32
+SCAN_RANGE_M = 6.0
+GAP_JUMP_M = 0.5
+
+
+@dataclass
+class VoronoiGraph:
+    """Nodes on the skeleton and the edges between them.
+
+    Attributes
+    ----------
+    rows, cols : (N,) int arrays, node pixels
+    edges : (E, 2) int array, node index pairs (i < j, no duplicates)
+    is_junction : (N,) bool array
+    """
+
+    rows: np.ndarray
+    cols: np.ndarray
+    edges: np.ndarray
+    is_junction: np.ndarray
+
+    @property
+    def size(self) -> int:
+        return int(self.rows.size)
+
+    def degree(self) -> np.ndarray:
+        return np.bincount(self.edges.ravel(), minlength=self.size) if self.edges.size else np.zeros(self.size, int)
+
+
+def voronoi_graph(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, spacing_px: float) -> VoronoiGraph:
+    """Place nodes along the skeleton and connect them.
+
+    Parameters
+    ----------
+    skeleton : FreeSpaceSkeleton
+    graph : SkeletonGraph
+    spacing_px : float
+        Distance between consecutive nodes of a chain, in pixels.
+
+    Returns
+    -------
+    VoronoiGraph
+    """
+    clearance = skeleton.clearance
+    rows: list[int] = []
+    cols: list[int] = []
+    junction_flags: list[bool] = []
+    edges: list[tuple[int, int]] = []
+    junction_node = []
+    for pixels in graph.junctions:
+        best = int(np.argmax(clearance[pixels[:, 0], pixels[:, 1]]))
+        junction_node.append(len(rows))
+        rows.append(int(pixels[best, 0]))
+        cols.append(int(pixels[best, 1]))
+        junction_flags.append(True)
+    step = max(1, int(round(spacing_px)))
+    for chain, (start, end) in zip(graph.chains, graph.chain_junctions):
+        if len(chain) == 0:
+            continue
+        values = clearance[chain[:, 0], chain[:, 1]]
+        nodes = []
+        for begin in range(0, len(chain), step):
+            best = begin + int(np.argmin(values[begin:begin + step]))
+            nodes.append(len(rows))
+            rows.append(int(chain[best, 0]))
+            cols.append(int(chain[best, 1]))
+            junction_flags.append(False)
+        edges.extend(zip(nodes[:-1], nodes[1:]))
+        if start >= 0:
+            edges.append((junction_node[start], nodes[0]))
+        if end >= 0:
+            edges.append((nodes[-1], junction_node[end]))
+    pairs = np.array(sorted({(min(a, b), max(a, b)) for a, b in edges if a != b}), dtype=np.int64).reshape(-1, 2)
+    return VoronoiGraph(rows=np.array(rows, dtype=np.int64), cols=np.array(cols, dtype=np.int64),
+                        edges=pairs, is_junction=np.array(junction_flags, dtype=bool))
+
+
+def _profile_features(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, nodes: VoronoiGraph,
+                      resolution: float) -> np.ndarray:
+    """Clearance-profile features (rise and dip ratios on both sides) of every node; columns 1-6."""
+    out = np.ones((nodes.size, 6), dtype=np.float64)
+    index_of = {(int(r), int(c)): i for i, (r, c) in enumerate(zip(nodes.rows, nodes.cols)) if not nodes.is_junction[i]}
+    near = max(1, int(round(NEAR_WINDOW_M / resolution)))
+    far = max(1, int(round(FAR_WINDOW_M / resolution)))
+    for index, chain in enumerate(graph.chains):
+        if len(chain) == 0:
+            continue
+        positions = [p for p, (r, c) in enumerate(chain) if (int(r), int(c)) in index_of]
+        if not positions:
+            continue
+        profile = chain_clearance(graph, skeleton, index)
+        at = np.array(positions) + (1 if graph.chain_junctions[index][0] >= 0 else 0)
+        value = np.maximum(profile[at], 0.5)
+        columns = []
+        for reach in (near, far):
+            before_min, after_min, before_max, after_max = window_extremes(profile, reach, at)
+            before_max = np.where(np.isfinite(before_max), before_max, value)
+            after_max = np.where(np.isfinite(after_max), after_max, value)
+            before_min = np.where(np.isfinite(before_min), before_min, value)
+            after_min = np.where(np.isfinite(after_min), after_min, value)
+            columns.append((np.minimum(before_max, after_max) / value, np.maximum(before_max, after_max) / value,
+                            np.minimum(before_min, after_min) / value))
+        (near_lo, near_hi, near_dip), (far_lo, far_hi, far_dip) = columns
+        node_ids = [index_of[(int(chain[p, 0]), int(chain[p, 1]))] for p in positions]
+        out[node_ids] = np.stack([near_lo, near_hi, far_lo, far_hi, near_dip, far_dip], axis=1)
+    return out
+
+
+def scan_features(free: np.ndarray, rows: np.ndarray, cols: np.ndarray, resolution: float) -> np.ndarray:
+    """Features of a simulated range scan from every node; columns in ``FEATURE_NAMES`` from scan_mean_m.
+
+    Rays are cast on the free-space grid in ``SCAN_RAYS`` directions up to
+    ``SCAN_RANGE_M``; the image border stops a ray.
+    """
+    height, width = free.shape
+    steps = max(2, int(np.ceil(SCAN_RANGE_M / resolution)))
+    angles = np.arange(SCAN_RAYS) * (2 * np.pi / SCAN_RAYS)
+    distance = np.arange(1, steps + 1, dtype=np.float64)
+    d_row = np.outer(-np.sin(angles), distance)  # (rays, steps)
+    d_col = np.outer(np.cos(angles), distance)
+    ranges = np.empty((rows.size, SCAN_RAYS), dtype=np.float64)
+    chunk = max(1, 2_000_000 // (SCAN_RAYS * steps))
+    for begin in range(0, rows.size, chunk):
+        r = np.rint(rows[begin:begin + chunk, None, None] + d_row[None]).astype(np.int64)
+        c = np.rint(cols[begin:begin + chunk, None, None] + d_col[None]).astype(np.int64)
+        inside = (r >= 0) & (r < height) & (c >= 0) & (c < width)
+        hit = ~inside
+        hit[inside] = ~free[r[inside], c[inside]]
+        first = np.where(hit.any(axis=2), hit.argmax(axis=2), steps - 1)
+        ranges[begin:begin + chunk] = distance[first]
+    ranges *= resolution
+    x = ranges * np.cos(angles)
+    y = ranges * np.sin(angles)
+    x_next, y_next = np.roll(x, -1, axis=1), np.roll(y, -1, axis=1)
+    area = 0.5 * np.abs((x * y_next - x_next * y).sum(axis=1))
+    perimeter = np.hypot(x_next - x, y_next - y).sum(axis=1)
+    half = SCAN_RAYS // 2
+    scan_width = (ranges[:, :half] + ranges[:, half:]).min(axis=1)
+    gaps = (np.abs(ranges - np.roll(ranges, -1, axis=1)) > GAP_JUMP_M).sum(axis=1)
+    xx, yy, xy = (x * x).mean(axis=1), (y * y).mean(axis=1), (x * y).mean(axis=1)
+    spread = np.sqrt(((xx - yy) / 2) ** 2 + xy ** 2)
+    major, minor = (xx + yy) / 2 + spread, np.maximum((xx + yy) / 2 - spread, 1e-9)
+    return np.stack([ranges.mean(axis=1), ranges.std(axis=1), ranges.min(axis=1), ranges.max(axis=1), scan_width,
+                     area, perimeter, 4 * np.pi * area / np.maximum(perimeter, 1e-9) ** 2, gaps,
+                     np.sqrt(major / minor)], axis=1)
+
+
+def node_features(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, nodes: VoronoiGraph,
+                  resolution: float) -> np.ndarray:
+    """The (N, len(FEATURE_NAMES)) feature matrix of the graph's nodes.
+
+    Parameters
+    ----------
+    skeleton, graph : the skeleton the nodes were placed on
+    nodes : VoronoiGraph
+    resolution : float
+        Metres per pixel of the grid the skeleton was computed on.
+    """
+    clearance_px = np.maximum(skeleton.clearance[nodes.rows, nodes.cols].astype(np.float64), 0.5)
+    clearance_m = clearance_px * resolution
+    profile = _profile_features(skeleton, graph, nodes, resolution)
+    degree = nodes.degree().astype(np.float64)
+    scan = scan_features(skeleton.free, nodes.rows, nodes.cols, resolution)
+    width_ratio = scan[:, 4] / (2 * clearance_m)
+    neighbour_sum = np.zeros(nodes.size)
+    if nodes.edges.size:
+        np.add.at(neighbour_sum, nodes.edges[:, 0], clearance_m[nodes.edges[:, 1]])
+        np.add.at(neighbour_sum, nodes.edges[:, 1], clearance_m[nodes.edges[:, 0]])
+    neighbour_ratio = np.where(degree > 0, neighbour_sum / np.maximum(degree, 1) / clearance_m, 1.0)
+    features = np.column_stack([
+        clearance_m, profile[:, 0], profile[:, 1], profile[:, 2], profile[:, 3], profile[:, 4], profile[:, 5],
+        degree, nodes.is_junction.astype(np.float64),
+        scan[:, 0], scan[:, 1], scan[:, 2], scan[:, 3], scan[:, 4], width_ratio, scan[:, 5], scan[:, 6],
+        scan[:, 7], scan[:, 8], scan[:, 9], neighbour_ratio,
+    ])
+    return features
