@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import re
+from functools import lru_cache
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
@@ -40,8 +41,14 @@ class EnvironmentAnswer(BaseModel):
     rooms: list[RoomLabel]
 
 
+@lru_cache(maxsize=None)
+def _schema_text(model: type[BaseModel]) -> str:
+    return json.dumps(model.model_json_schema())
+
+
 def response_schema(model: type[BaseModel]) -> dict[str, Any]:
-    return model.model_json_schema()
+    """The JSON schema of an answer model (built once per model)."""
+    return json.loads(_schema_text(model))
 
 
 _FENCE = re.compile(r"```(?:json|JSON)?\s*(.*?)```", re.DOTALL)

@@ -173,7 +173,7 @@ class HierarchicalLabeler(SemanticLabeler):
             if not check.problems:
                 return check
             request = _follow_up(request, completion.text, prompts.fill(
-                "reask", problems="; ".join(check.problems), count=len(ids),
+                "reask", problems="; ".join(check.problems + check.repairs), count=len(ids),
                 room_list=", ".join(room_name(i) for i in ids), room_types=", ".join(ROOM_TYPES),
                 answer_format=prompts.answer_format("environment", structured, request.response_schema or {}, ids)))
         return best

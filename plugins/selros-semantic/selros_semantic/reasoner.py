@@ -163,8 +163,8 @@ def group_rooms(segments: list[SegmentFacts], knowledge: Knowledge, settings: Re
         return cache[members]
 
     groups = [(s.info.id,) for s in sorted(segments, key=lambda s: s.info.id)]
-    joined_bonus = 0.0
-    current, _ = _best_typing([room_scores(g) for g in groups], knowledge)
+    count_term = np.array([[knowledge.log_count_probability(t, n) for n in range(len(groups) + 2)] for t in TYPES])
+    current, _ = _best_typing([room_scores(g) for g in groups], count_term)
     while True:
         best = None
         for i in range(len(groups)):
@@ -174,16 +174,15 @@ def group_rooms(segments: list[SegmentFacts], knowledge: Knowledge, settings: Re
                     continue
                 merged = tuple(sorted(groups[i] + groups[j]))
                 trial = [g for k, g in enumerate(groups) if k not in (i, j)] + [merged]
-                value, _ = _best_typing([room_scores(g) for g in trial], knowledge)
+                value, _ = _best_typing([room_scores(g) for g in trial], count_term)
                 gain = value + bonus - current
                 if gain > 1e-9 and (best is None or gain > best[0]):
                     best = (gain, i, j, merged, value, bonus)
         if best is None:
             break
-        _, i, j, merged, current, bonus = best
-        joined_bonus += bonus
+        _, i, j, merged, current, _ = best
         groups = sorted([g for k, g in enumerate(groups) if k not in (i, j)] + [merged])
-    _, typing = _best_typing([room_scores(g) for g in groups], knowledge)
+    _, typing = _best_typing([room_scores(g) for g in groups], count_term)
     rooms = [Room(g, TYPES[t], float(room_scores(g)[t])) for g, t in zip(groups, typing)]
     return rooms, evidence
 
@@ -204,11 +203,15 @@ def _links(segments: list[SegmentFacts], knowledge: Knowledge) -> dict[tuple[int
     return link
 
 
-def _best_typing(scores: list[np.ndarray], knowledge: Knowledge) -> tuple[float, list[int]]:
-    """Types of the rooms maximising ``sum of room scores + sum_t log P(count_t)`` (coordinate ascent)."""
+def _best_typing(scores: list[np.ndarray], count_term: np.ndarray) -> tuple[float, list[int]]:
+    """Types of the rooms maximising ``sum of room scores + sum_t log P(count_t)`` (coordinate ascent).
+
+    ``count_term[t, n]`` is ``log P(n rooms of type t)``.
+    """
     typing = [int(np.argmax(s)) for s in scores]
-    counts = np.bincount(typing, minlength=len(TYPES)) if typing else np.zeros(len(TYPES), int)
-    count_term = [[knowledge.log_count_probability(t, n) for n in range(len(scores) + 2)] for t in TYPES]
+    counts = [typing.count(t) for t in range(len(TYPES))]
+    count_term = count_term.tolist()
+    scores = [s.tolist() for s in scores]
     for _ in range(len(scores) + 1):
         changed = False
         for k, s in enumerate(scores):

@@ -1,0 +1,116 @@
+import json
+import time
+
+import numpy as np
+import pytest
+
+from selros_core import CompletionRequest, Message, Query, ROOM_TYPES, SelrosError, SegmentFacts, Transcript
+from selros_core.interpret import interpret_rooms
+from selros_semantic.knowledge import load_knowledge, normalise_object_name
+from selros_semantic.labeler import HierarchicalLabeler
+from selros_semantic.offline import OfflineReasoner
+from selros_semantic.reasoner import ReasonerSettings, object_discounts
+
+
+def _labels(segments, mode="selros"):
+    transcript = Transcript()
+    info = HierarchicalLabeler(HierarchicalLabeler.Params(mode=mode)).label(segments, OfflineReasoner(), transcript)
+    return info, transcript
+
+
+def test_toilet_and_bath_mat_make_a_bathroom(segment):
+    segments = [segment(1, ["toilet", "bath_mat", "painting"], area_m2=4.0, neighbours=[(2, "passage", 0.8)]),
+                segment(2, ["sofa", "coffee_table", "television_set"], area_m2=18.0, neighbours=[(1, "passage", 0.8)])]
+    info, _ = _labels(segments)
+    assert info.labels == {1: "Bathroom1", 2: "LivingRoom1"}
+    assert info.first_guess == {1: "Bathroom", 2: "LivingRoom"}
+
+
+def test_two_bedroom_halves_across_a_wide_opening_are_one_room(home):
+    info, transcript = _labels(home)
+    assert info.labels[2] == info.labels[3] and info.labels[2].startswith("Bedroom")
+    assert info.labels[1] == "Bathroom1" and info.labels[4] == "Kitchen1" and not info.warnings
+    answer = json.loads(transcript.entries[-1].completion.text)
+    assert "one room together with Room 003" in answer["rooms"][1]["reason"]
+    assert transcript.entries[-1].completion.model == "offline-reasoner"
+
+
+def test_two_full_size_bedrooms_behind_a_doorway_stay_apart(segment):
+    segments = [segment(1, ["bed", "pillow", "dresser"], area_m2=12.0, neighbours=[(2, "passage", 0.9)]),
+                segment(2, ["bed", "blanket", "alarm_clock"], area_m2=11.0, neighbours=[(1, "passage", 0.9)])]
+    info, _ = _labels(segments)
+    assert info.labels == {1: "Bedroom1", 2: "Bedroom2"}
+
+
+def test_a_fragment_joins_its_room(segment):
+    segments = [segment(1, ["sofa", "coffee_table", "remote_control"], area_m2=19.0, neighbours=[(2, "passage", 0.6)]),
+                segment(2, ["cushion", "vase"], area_m2=0.8, neighbours=[(1, "passage", 0.6)])]
+    assert _labels(segments)[0].labels == {1: "LivingRoom1", 2: "LivingRoom1"}
+
+
+def test_one_segment_and_no_objects(segment):
+    info, transcript = _labels([segment(1, [], area_m2=15.0)])
+    assert list(info.labels) == [1] and info.labels[1][:-1] in ROOM_TYPES and not info.warnings
+    assert len(transcript.entries) == 2
+    blank = [segment(i, [], area_m2=10.0, neighbours=[(j, "passage", 0.9) for j in (1, 2, 3) if j != i])
+             for i in (1, 2, 3)]
+    info, _ = _labels(blank, mode="obj_info")
+    assert sorted(info.labels) == [1, 2, 3] and len(set(info.labels.values())) == 3
+
+
+def test_objects_seen_everywhere_count_less():
+    discounts = object_discounts([{"bed", "tv"}, {"tv"}, {"tv", "sofa"}, {"tv"}], discount_from_share=0.5)
+    assert discounts["tv"] == 0.0 and discounts["bed"] == 1.0
+    assert object_discounts([{"bed"}, {"bed"}], 0.5)["bed"] == 1.0  # two segments: no basis to discount
+
+
+def test_detector_tv_everywhere_does_not_make_living_rooms(segment):
+    segments = [segment(i, ["television_set", "bed", "pillow"] if i < 3 else ["television_set", "toilet", "sink"],
+                        area_m2=6.0 if i < 3 else 4.0, neighbours=[(j, "passage", 0.9) for j in (i - 1, i + 1) if 1 <= j <= 4])
+                for i in (1, 2, 3, 4)]
+    labels = _labels(segments)[0].labels
+    assert labels[1].startswith("Bedroom") and labels[4].startswith("Bathroom")
+
+
+def test_lvis_and_ai2thor_names_are_known():
+    knowledge = load_knowledge()
+    assert normalise_object_name("StoveBurner") == "stove_burner" and normalise_object_name("TVStand") == "tv_stand"
+    for name, room_type in [("speaker_(stero_equipment)", "LivingRoom"), ("bath_mat", "Bathroom"),
+                            ("television_set", "LivingRoom"), ("Toilet", "Bathroom"), ("ShowerHead", "Bathroom"),
+                            ("Fridge", "Kitchen"), ("StoveBurner", "Kitchen"), ("Bed", "Bedroom"),
+                            ("Sofa", "LivingRoom"), ("Television", "LivingRoom"), ("mixer_(kitchen_tool)", "Kitchen")]:
+        assert ROOM_TYPES[int(np.argmax(knowledge.weights(name)))] == room_type, name
+    assert knowledge.weights("chair") is None and knowledge.weights("DiningTable") is not None
+
+
+def test_requests_without_facts_are_refused():
+    with pytest.raises(SelrosError, match="structured query"):
+        OfflineReasoner().complete(CompletionRequest(messages=[Message(role="user", content="Which room?")]))
+    with pytest.raises(SelrosError, match="no segments"):
+        OfflineReasoner().complete(CompletionRequest(messages=[], query=Query(
+            level="environment", mode="selros", segments=[], room_types=list(ROOM_TYPES))))
+
+
+def test_bad_knowledge_file_is_one_clear_error(tmp_path):
+    bad = tmp_path / "objects.yaml"
+    bad.write_text("objects:\n  toilet: {Garage: 3}\n")
+    with pytest.raises(SelrosError, match="unknown room types"):
+        OfflineReasoner(OfflineReasoner.Params(objects_knowledge=str(bad)))
+
+
+def test_fast_on_a_twelve_segment_home():
+    labels = np.zeros((120, 160), dtype=np.int32)
+    for k in range(12):
+        r, c = divmod(k, 4)
+        labels[r * 40:(r + 1) * 40, c * 40:(c + 1) * 40] = k + 1
+    rooms = interpret_rooms(labels, 0.05)
+    vocabulary = ["bed", "pillow", "sofa", "television_set", "toilet", "sink", "refrigerator", "bowl", "chair",
+                  "painting", "dining_table", "lamp"]
+    segments = [SegmentFacts(info=rooms[k + 1], objects=[vocabulary[(k * 5 + j) % 12] for j in range(6)])
+                for k in range(12)]
+    _labels(segments)  # warm-up: knowledge files and templates load once
+    start = time.perf_counter()
+    for _ in range(5):
+        info, _ = _labels(segments)
+    assert (time.perf_counter() - start) / 5 < 0.05
+    assert sorted(info.labels) == list(range(1, 13))
