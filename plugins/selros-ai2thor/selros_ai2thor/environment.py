@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import gzip
-import json
 from pathlib import Path
 from typing import Any, Literal
 
@@ -30,8 +28,9 @@ class AI2ThorEnvironment(Environment):
         house_index: int = Field(0, ge=0, description="line of a .jsonl / .jsonl.gz house file to load")
         scene_name: str | None = Field(None, description="a scene built into the Unity build (e.g. FloorPlan1) "
                                                          "instead of a house file")
-        scene_id: str | None = Field(None, description="id of the scene in outputs (default: house file name "
-                                                       "and index, or scene_name)")
+        scene_id: str | None = Field(None, description="id of the scene in outputs (default: the ProcTHOR "
+                                                       "reader's house id, i.e. the file's stem, or stem-index for "
+                                                       "JSONL; or scene_name)")
         local_executable_path: str | None = Field(None, description="path of the AI2-THOR Unity executable")
         commit_id: str | None = Field(None, description="AI2-THOR build commit id (with allow_download, the build "
                                                         "ai2thor fetches; default: the one ai2thor pins)")
@@ -73,34 +72,28 @@ class AI2ThorEnvironment(Environment):
             return self
 
     def load(self) -> Scene:
-        house = read_house(Path(self.params.house), self.params.house_index) if self.params.house else None
+        house_id, house = read_house(Path(self.params.house), self.params.house_index) if self.params.house \
+            else (str(self.params.scene_name), None)
         controller = start_controller(self.params, house)
         try:
-            return scene_from_controller(controller, self.params, house)
+            return scene_from_controller(controller, self.params, house, self.params.scene_id or house_id)
         except BaseException:
             controller.stop()
             raise
 
 
-def read_house(path: Path, index: int = 0) -> dict:
-    """Read one ProcTHOR house dict from a .json file or line ``index`` of a .jsonl / .jsonl.gz file."""
-    if not path.is_file():
-        raise SelrosError(f"house file {path} does not exist; give a ProcTHOR house .json, .jsonl or .jsonl.gz")
-    try:
-        if path.suffix == ".json":
-            house = json.loads(path.read_text())
-        else:
-            opener = gzip.open if path.suffix == ".gz" else open
-            with opener(path, "rt") as handle:
-                line = next((text for number, text in enumerate(handle) if number == index), None)
-            if line is None:
-                raise SelrosError(f"house file {path} has no line {index} (house_index counts from 0)")
-            house = json.loads(line)
-    except (OSError, ValueError) as error:
-        raise SelrosError(f"house file {path} is not a ProcTHOR house JSON / JSONL file: {error}") from None
-    if not isinstance(house, dict) or "rooms" not in house:
-        raise SelrosError(f"house file {path} (index {index}) is not a ProcTHOR house: it has no 'rooms' list")
-    return house
+def read_house(path: Path, index: int = 0) -> tuple[str, dict]:
+    """The id and dict of house ``index`` of a ProcTHOR .json / .jsonl / .jsonl.gz file (the ProcTHOR reader's ids)."""
+    from selros_environments.procthor import iter_houses
+
+    count = 0
+    for house_id, house in iter_houses(path):
+        if count == index:
+            if not isinstance(house, dict) or "rooms" not in house:
+                raise SelrosError(f"house {house_id} in {path} is not a ProcTHOR house: it has no 'rooms' list")
+            return house_id, house
+        count += 1
+    raise SelrosError(f"house file {path} has {count} house(s); house_index {index} is not among 0 to {count - 1}")
 
 
 def controller_arguments(params: AI2ThorEnvironment.Params, house: dict | None) -> dict[str, Any]:
@@ -166,7 +159,8 @@ def step_result(controller: Any, action: str, **arguments: Any) -> Any:
     return event
 
 
-def scene_from_controller(controller: Any, params: AI2ThorEnvironment.Params, house: dict | None) -> Scene:
+def scene_from_controller(controller: Any, params: AI2ThorEnvironment.Params, house: dict | None,
+                          scene_id: str) -> Scene:
     """Build the SeLRoS scene of the house loaded in a running controller.
 
     The map comes from ``GetReachablePositions`` (or the ProcTHOR reader), ground
@@ -175,8 +169,6 @@ def scene_from_controller(controller: Any, params: AI2ThorEnvironment.Params, ho
     :class:`ThorObserver` on the controller.
     """
     reachable = reachable_array(step_result(controller, "GetReachablePositions").metadata["actionReturn"])
-    scene_id = params.scene_id or (f"{Path(params.house).stem}-{params.house_index}" if params.house
-                                   else str(params.scene_name))
     skipped: list[str] = []
     ground_truth = None
     house_scene = procthor_scene(house, scene_id, params.resolution) if house is not None and (
@@ -206,7 +198,7 @@ def procthor_scene(house: dict, scene_id: str, resolution: float) -> Scene:
     """The house read by the ProcTHOR reader of selros-environments (map, ground truth, objects)."""
     from selros_environments.procthor import house_to_scene
 
-    return house_to_scene(house, scene_id=scene_id, resolution=resolution)
+    return house_to_scene(house, resolution=resolution, house_id=scene_id)
 
 
 def top_view(controller: Any, path: str | None) -> dict[str, Any]:

@@ -38,10 +38,11 @@ class FakeEvent:
 class FakeController:
     """A 3 m x 2 m room (x in [0, 3], z in [0, 2]) with one object beyond each of its walls' directions."""
 
-    def __init__(self, objects, segmentation=True, refuse=None):
+    def __init__(self, objects, segmentation=True, refuse=None, reachable_xz=None):
         grid = 0.25
-        self.reachable = [{"x": float(x), "y": AGENT_Y, "z": float(z)}
-                          for x in np.arange(0.0, 3.0 + 1e-9, grid) for z in np.arange(0.0, 2.0 + 1e-9, grid)]
+        if reachable_xz is None:
+            reachable_xz = [(x, z) for x in np.arange(0.0, 3.0 + 1e-9, grid) for z in np.arange(0.0, 2.0 + 1e-9, grid)]
+        self.reachable = [{"x": float(x), "y": AGENT_Y, "z": float(z)} for x, z in reachable_xz]
         self.objects = objects
         self.segmentation = segmentation
         self.refuse = refuse or set()
@@ -122,7 +123,7 @@ def params(**overrides):
 
 def test_scene_map_is_the_reachable_grid_and_world_objects_come_from_metadata():
     controller = FakeController(OBJECTS)
-    scene = scene_from_controller(controller, params(top_view=False), house=None)
+    scene = scene_from_controller(controller, params(top_view=False), house=None, scene_id="FloorPlan1")
     assert scene.id == "FloorPlan1"
     assert scene.map.resolution == 0.05
     assert scene.map.free.sum() == len(controller.reachable) * 25
@@ -137,7 +138,7 @@ def test_scene_map_is_the_reachable_grid_and_world_objects_come_from_metadata():
 
 def test_each_heading_teleports_with_the_matching_yaw_and_sees_what_lies_that_way():
     controller = FakeController(OBJECTS)
-    scene = scene_from_controller(controller, params(top_view=False), house=None)
+    scene = scene_from_controller(controller, params(top_view=False), house=None, scene_id="FloorPlan1")
     views = [View(x=1.5, y=1.0, heading=h) for h in (0.0, 90.0, 180.0, 270.0)]
     detections = ThorMetadataDetector(ThorMetadataDetector.Params(min_pixels=0)).detect(scene, views)
     assert [[d.label for d in per_view] for per_view in detections] == [["Sofa"], ["Bed"], ["Toilet"], ["Fridge"]]
@@ -154,7 +155,7 @@ def test_each_heading_teleports_with_the_matching_yaw_and_sees_what_lies_that_wa
 
 def test_views_are_snapped_to_reachable_positions_and_cached():
     controller = FakeController(OBJECTS)
-    scene = scene_from_controller(controller, params(top_view=False), house=None)
+    scene = scene_from_controller(controller, params(top_view=False), house=None, scene_id="FloorPlan1")
     observer = scene.render
     view = View(x=1.41, y=0.93, heading=0.0)   # between grid points: nearest is (1.5, 1.0)
     first = observer.observe(view)
@@ -178,14 +179,15 @@ def test_the_observation_cache_is_bounded():
 
 def test_a_refused_teleport_is_one_clear_error():
     controller = FakeController(OBJECTS, refuse={(1.5, 1.0)})
-    scene = scene_from_controller(controller, params(top_view=False), house=None)
+    scene = scene_from_controller(controller, params(top_view=False), house=None, scene_id="FloorPlan1")
     with pytest.raises(SelrosError, match=r"could not teleport to x=1.50 z=1.00 yaw=90.*not reachable"):
         scene.render(View(x=1.5, y=1.0, heading=0.0))
 
 
 def test_visible_source_and_missing_segmentation():
     controller = FakeController(OBJECTS, segmentation=False)
-    scene = scene_from_controller(controller, params(top_view=False, render_instance_segmentation=False), None)
+    scene = scene_from_controller(controller, params(top_view=False, render_instance_segmentation=False), None,
+                                  "FloorPlan1")
     view = [View(x=0.5, y=1.0, heading=0.0)]
     # from x = 0.5 the sofa is 2.4 m away: in the frame, but beyond the fake's 2 m visibility distance
     visible = ThorMetadataDetector(ThorMetadataDetector.Params(source="visible", min_pixels=0)).detect(scene, view)
@@ -199,7 +201,7 @@ def test_visible_source_and_missing_segmentation():
 
 def test_metadata_detector_refuses_scenes_of_other_environments():
     controller = FakeController(OBJECTS)
-    scene = scene_from_controller(controller, params(top_view=False), None)
+    scene = scene_from_controller(controller, params(top_view=False), None, "FloorPlan1")
     scene.render = lambda view: np.zeros((4, 4, 3), np.uint8)
     with pytest.raises(SelrosError, match="works only on scenes of the ai2thor environment"):
         ThorMetadataDetector(ThorMetadataDetector.Params()).detect(scene, [View(x=0, y=0, heading=0)])
@@ -208,7 +210,7 @@ def test_metadata_detector_refuses_scenes_of_other_environments():
 def test_top_view_is_georeferenced_and_written_as_png(tmp_path):
     controller = FakeController(OBJECTS)
     path = tmp_path / "views" / "top.png"
-    scene = scene_from_controller(controller, params(top_view_path=str(path)), None)
+    scene = scene_from_controller(controller, params(top_view_path=str(path)), None, "FloorPlan1")
     top = scene.meta["top_view"]
     assert top["image"].shape == (40, 60, 3)
     assert top["extent"] == (1.5 - 2.25, 1.5 + 2.25, 1.0 - 1.5, 1.0 + 1.5)
@@ -259,7 +261,69 @@ def test_params_need_exactly_one_source():
         registry.create("environment", "ai2thor", {"scene_name": "FloorPlan1", "gridsize": 0.1})
 
 
-def test_read_house_from_json_jsonl_and_gzip(tmp_path):
+def point(x, z, y=0.0):
+    return {"x": x, "y": y, "z": z}
+
+
+def house_walls(room, corners):
+    walls = []
+    for (x0, z0), (x1, z1) in zip(corners, corners[1:] + corners[:1]):
+        walls.append({"id": f"wall|{room}|{x0:.2f}|{z0:.2f}|{x1:.2f}|{z1:.2f}", "roomId": f"room|{room}",
+                      "polygon": [point(x0, z0), point(x1, z1), point(x0, z0, 2.5), point(x1, z1, 2.5)]})
+    return walls
+
+
+KITCHEN = [(0.0, 0.0), (4.0, 0.0), (4.0, 3.0), (0.0, 3.0)]
+LIVING = [(4.0, 0.0), (8.0, 0.0), (8.0, 3.0), (4.0, 3.0)]
+
+
+def two_room_house():
+    """A ProcTHOR house: kitchen x 0..4, living room x 4..8 (z 0..3), a door at z 1..2 in the wall x = 4."""
+    walls = house_walls(1, KITCHEN) + house_walls(2, LIVING)
+    shared = "wall|1|4.00|0.00|4.00|3.00"
+    return {"rooms": [{"id": "room|1", "roomType": "Kitchen", "floorPolygon": [point(x, z) for x, z in KITCHEN]},
+                      {"id": "room|2", "roomType": "LivingRoom", "floorPolygon": [point(x, z) for x, z in LIVING]}],
+            "walls": walls,
+            "doors": [{"id": "door|1|2", "room0": "room|1", "room1": "room|2", "wall0": shared,
+                       "wall1": shared.replace("|1|", "|2|"), "holePolygon": [point(1.0, 0.0), point(2.0, 0.0, 2.1)]}],
+            "windows": [], "objects": [], "metadata": {"schema": "1.0.0"}}
+
+
+def two_room_reachable():
+    rooms = [(x, z) for x in np.arange(0.25, 7.76, 0.25) for z in np.arange(0.25, 2.76, 0.25) if abs(x - 4.0) > 0.2]
+    return rooms + [(4.0, 1.25), (4.0, 1.5), (4.0, 1.75)]
+
+
+def test_house_ground_truth_is_resampled_onto_the_reachable_map():
+    pytest.importorskip("selros_environments.procthor")
+    controller = FakeController([], reachable_xz=two_room_reachable())
+    house = two_room_house()
+    scene = scene_from_controller(controller, params(scene_name=None, house="two.json", top_view=False), house, "two")
+    truth = scene.ground_truth
+    assert truth.labels.shape == scene.map.shape
+    assert sorted(truth.types.values()) == ["Kitchen", "LivingRoom"]
+    kitchen = next(k for k, v in truth.types.items() if v == "Kitchen")
+    living = next(k for k, v in truth.types.items() if v == "LivingRoom")
+    for x, z, expected in [(1.0, 1.0, kitchen), (3.5, 2.5, kitchen), (5.0, 1.0, living), (7.5, 0.5, living)]:
+        assert scene.map.cells[scene.map.world_to_pixel(x, z)] == FREE
+        assert truth.labels[scene.map.world_to_pixel(x, z)] == expected, (x, z)
+    # the map is the reachable grid, not the house's
+    assert scene.map.free.sum() == len(controller.reachable) * 25
+
+
+def test_house_map_source_uses_the_procthor_reader_s_map():
+    procthor = pytest.importorskip("selros_environments.procthor")
+    controller = FakeController([], reachable_xz=two_room_reachable())
+    house = two_room_house()
+    scene = scene_from_controller(controller, params(scene_name=None, house="two.json", map_source="house",
+                                                     top_view=False), house, "two")
+    reader = procthor.house_to_scene(house, resolution=0.05, house_id="two")
+    assert np.array_equal(scene.map.cells, reader.map.cells) and scene.map.origin == reader.map.origin
+    assert np.array_equal(scene.ground_truth.labels, reader.ground_truth.labels)
+    assert scene.ground_truth.types == reader.ground_truth.types
+
+
+def test_read_house_uses_the_procthor_reader_s_files_and_ids(tmp_path):
     import gzip
     import json
 
@@ -268,15 +332,15 @@ def test_read_house_from_json_jsonl_and_gzip(tmp_path):
     (tmp_path / "many.jsonl").write_text("".join(json.dumps(h) + "\n" for h in houses))
     with gzip.open(tmp_path / "many.jsonl.gz", "wt") as handle:
         handle.write("".join(json.dumps(h) + "\n" for h in houses))
-    assert read_house(tmp_path / "one.json") == houses[0]
-    assert read_house(tmp_path / "many.jsonl", 2) == houses[2]
-    assert read_house(tmp_path / "many.jsonl.gz", 1) == houses[1]
-    with pytest.raises(SelrosError, match="has no line 3"):
+    assert read_house(tmp_path / "one.json") == ("one", houses[0])
+    assert read_house(tmp_path / "many.jsonl", 2) == ("many-2", houses[2])
+    assert read_house(tmp_path / "many.jsonl.gz", 1) == ("many-1", houses[1])
+    with pytest.raises(SelrosError, match="has 3 house\\(s\\); house_index 3 is not among 0 to 2"):
         read_house(tmp_path / "many.jsonl", 3)
     with pytest.raises(SelrosError, match="does not exist"):
         read_house(tmp_path / "none.json")
     (tmp_path / "bad.json").write_text("{not json")
-    with pytest.raises(SelrosError, match="is not a ProcTHOR house JSON"):
+    with pytest.raises(SelrosError, match="not valid JSON"):
         read_house(tmp_path / "bad.json")
     (tmp_path / "list.json").write_text("[1, 2]")
     with pytest.raises(SelrosError, match="no 'rooms' list"):
