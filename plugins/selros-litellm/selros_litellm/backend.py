@@ -300,10 +300,26 @@ class LiteLLMBackend(LLMBackend):
             return Failure(f"HTTP {status} ({detail})", self._status_hint(status),
                            retryable=status in RETRYABLE_STATUS or status >= 500,
                            retry_after_s=parse_retry_after(headers.get("retry-after")))
+        missing = self._missing_key_variables()
+        if missing:  # litellm refused to send the request without a key
+            return Failure(f"no API key ({detail})",
+                           f"litellm found no key for this model; export {' or '.join(missing)}, or name the "
+                           "variable holding the key in api_key_env (a keyless OpenAI-compatible server works "
+                           "as hosted_vllm/<model>)", retryable=False)
         if isinstance(error, litellm.APIConnectionError) or (isinstance(status, int) and status >= 500):
             return Failure(f"no valid answer ({detail})", self._malformed_hint(), retryable=True)
         return Failure(f"{type(error).__name__} ({detail})",
                        "check model, api_base and provider_options", retryable=False)
+
+    def _missing_key_variables(self) -> list[str]:
+        """The provider's key variables litellm looks for and does not find (none when api_key_env is given)."""
+        if self.params.api_key_env is not None:
+            return []
+        try:
+            report = self._litellm.validate_environment(model=self.model, api_base=self.params.api_base)
+        except Exception:  # an unknown provider: nothing to say about its keys
+            return []
+        return [name for name in report.get("missing_keys", []) if "KEY" in name or "TOKEN" in name]
 
     def _malformed_hint(self) -> str:
         return ("check that api_base points at a running chat-completions server (an OpenAI-compatible one "

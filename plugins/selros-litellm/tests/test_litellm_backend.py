@@ -60,10 +60,12 @@ def test_model_can_come_from_an_environment_variable(chat_server, make_backend, 
 
 
 def test_provider_options_reach_the_server(chat_server, make_backend):
-    make_backend(provider_options={"top_p": 0.5, "seed": 7}).complete(ask("hello"))
+    make_backend(provider_options={"top_p": 0.5, "seed": 7, "extra_headers": {"X-Selros-Run": "r42"}}
+                 ).complete(ask("hello"))
 
-    body = chat_server.requests[0].body
-    assert (body["top_p"], body["seed"]) == (0.5, 7)
+    [request] = chat_server.requests
+    assert (request.body["top_p"], request.body["seed"]) == (0.5, 7)
+    assert request.headers["x-selros-run"] == "r42"
 
 
 def test_structured_output_sends_the_json_schema(chat_server, make_backend):
@@ -178,6 +180,25 @@ def test_a_refused_key_is_not_retried_and_names_the_variable_not_the_key(chat_se
     assert "HTTP 401" in message and "not retried" in message
     assert "SELROS_TEST_LLM_KEY" in message
     assert api_key not in message and "***" in message
+
+
+def test_a_missing_provider_key_is_reported_without_sending_anything(chat_server, make_backend, monkeypatch):
+    monkeypatch.delenv("OPENAI_API_KEY", raising=False)
+    with pytest.raises(SelrosError) as caught:
+        make_backend(api_key_env=None, retries=3).complete(ask("hello"))
+
+    message = str(caught.value)
+    assert chat_server.requests == []
+    assert "after 1 attempt (not retried" in message
+    assert "export OPENAI_API_KEY" in message and "api_key_env" in message
+
+
+def test_a_keyless_openai_compatible_server_works_as_hosted_vllm(chat_server, make_backend, monkeypatch):
+    monkeypatch.delenv("OPENAI_API_KEY", raising=False)
+    completion = make_backend(model="hosted_vllm/test-model", api_key_env=None).complete(ask("no key needed"))
+
+    assert completion.text == "echo: no key needed"
+    assert chat_server.requests[0].body["model"] == "test-model"
 
 
 def test_the_key_never_appears_in_a_completion(chat_server, make_backend, api_key):
