@@ -91,21 +91,26 @@ def occupancy_from_reachable(xz: np.ndarray, grid_size: float, resolution: float
         raise SelrosError("cannot build a map from zero reachable positions")
     if grid_size <= 0 or resolution <= 0:
         raise SelrosError(f"grid_size ({grid_size}) and resolution ({resolution}) must be positive metres")
-    half = grid_size / 2.0 + max(free_margin, 0.0)
-    low = xz.min(axis=0) - half - border
-    high = xz.max(axis=0) + half + border
-    width = int(np.ceil((high[0] - low[0]) / resolution - 1e-9))
-    height = int(np.ceil((high[1] - low[1]) / resolution - 1e-9))
+    # Cell edges are computed from integer grid indices, so neighbouring cells share the very same edge
+    # pixel even when a cell is not a whole number of pixels (0.25 m at 0.02 m/px): no slivers between them.
+    columns = np.rint((xz[:, 0] - xz[:, 0].min()) / grid_size).astype(int)
+    rows = np.rint((xz[:, 1].max() - xz[:, 1]) / grid_size).astype(int)
+    pad = border + max(free_margin, 0.0)
+    margin = int(np.rint(max(free_margin, 0.0) / resolution))
+
+    def edge(index: np.ndarray) -> np.ndarray:
+        return np.rint((pad + index * grid_size) / resolution).astype(int)
+
+    width = int(edge(np.array(columns.max() + 1))) + margin + int(np.rint(border / resolution))
+    height = int(edge(np.array(rows.max() + 1))) + margin + int(np.rint(border / resolution))
     free = np.zeros((height, width), dtype=bool)
-    col0 = np.rint((xz[:, 0] - half - low[0]) / resolution).astype(int)
-    col1 = np.rint((xz[:, 0] + half - low[0]) / resolution).astype(int)
-    # rows count down from the top edge (y = high[1])
-    row0 = np.rint((high[1] - (xz[:, 1] + half)) / resolution).astype(int)
-    row1 = np.rint((high[1] - (xz[:, 1] - half)) / resolution).astype(int)
-    for r0, r1, c0, c1 in zip(row0, row1, col0, col1):
-        free[max(r0, 0):r1, max(c0, 0):c1] = True
-    origin_y = high[1] - height * resolution
-    return OccupancyMap.from_free(free, resolution, origin=(float(low[0]), float(origin_y), 0.0))
+    for r0, r1, c0, c1 in zip(edge(rows) - margin, edge(rows + 1) + margin,
+                              edge(columns) - margin, edge(columns + 1) + margin):
+        free[r0:r1, c0:c1] = True
+    # the left edge of column 0 is at x_min - grid/2; the top edge of row 0 at z_max + grid/2
+    left = xz[:, 0].min() - grid_size / 2 - edge(np.array(0)) * resolution
+    top = xz[:, 1].max() + grid_size / 2 + edge(np.array(0)) * resolution
+    return OccupancyMap.from_free(free, resolution, origin=(float(left), float(top - height * resolution), 0.0))
 
 
 @dataclass(frozen=True)

@@ -61,6 +61,24 @@ def test_reachable_cells_tile_the_free_space_and_gaps_stay_occupied():
     assert not free[0].any() and not free[-1].any() and not free[:, 0].any() and not free[:, -1].any()
 
 
+def test_cells_of_a_fractional_pixel_size_tile_without_slivers():
+    # 0.25 m cells at 0.02 m/px are 12.5 pixels wide; positions carry float noise as AI2-THOR's do
+    rng = np.random.default_rng(0)
+    block = np.array([(1.0 + 0.25 * i, -2.0 + 0.25 * j) for i in range(9) for j in range(7)])
+    block += rng.normal(0, 1e-6, block.shape)
+    occupancy = occupancy_from_reachable(block, grid_size=0.25, resolution=0.02)
+    rows, cols = np.nonzero(occupancy.free)
+    assert occupancy.free[rows.min():rows.max() + 1, cols.min():cols.max() + 1].all()
+    assert occupancy.free.sum() * 0.02 ** 2 == pytest.approx(9 * 7 * 0.0625, rel=0.03)
+    for x, z in block:
+        assert occupancy.cells[occupancy.world_to_pixel(x, z)] == FREE
+    # the free block spans x 0.875 .. 3.125 and z -2.125 .. -0.375, to the pixel
+    for x, z in [(0.85, -1.0), (3.15, -1.0), (2.0, -2.15), (2.0, -0.35)]:
+        assert occupancy.cells[occupancy.world_to_pixel(x, z)] == OCCUPIED, (x, z)
+    for x, z in [(0.9, -1.0), (3.1, -1.0), (2.0, -2.1), (2.0, -0.4)]:
+        assert occupancy.cells[occupancy.world_to_pixel(x, z)] == FREE, (x, z)
+
+
 def test_a_doorway_cell_joins_the_rooms_and_pixel_centres_round_trip():
     room_a, room_b, door = two_room_positions()
     occupancy = occupancy_from_reachable(np.vstack([room_a, room_b, door]), 0.25, 0.05)
