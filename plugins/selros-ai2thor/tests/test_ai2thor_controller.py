@@ -345,3 +345,25 @@ def test_read_house_uses_the_procthor_reader_s_files_and_ids(tmp_path):
     (tmp_path / "list.json").write_text("[1, 2]")
     with pytest.raises(SelrosError, match="no 'rooms' list"):
         read_house(tmp_path / "list.json")
+
+
+def test_pipeline_observes_each_segment_through_the_simulator():
+    pytest.importorskip("selros_environments.procthor")
+    from selros_core.interpret import RoomInfoInterpreter
+    from selros_core.merge import AdjacencyMerger
+    from selros_core.pipeline import Pipeline
+
+    objects = [thor_object("Fridge|1", "Fridge", 0.5, 1.5), thor_object("Stove|1", "StoveBurner", 2.0, 2.9),
+               thor_object("Sofa|1", "Sofa", 7.5, 1.5), thor_object("Television|1", "Television", 6.0, 0.1)]
+    controller = FakeController(objects, reachable_xz=two_room_reachable())
+    scene = scene_from_controller(controller, params(scene_name=None, house="two.json", top_view=False),
+                                  two_room_house(), "two")
+    scene.segmentation = scene.ground_truth.labels
+    pipeline = Pipeline(segmenter=None, interpreter=RoomInfoInterpreter(), merger=AdjacencyMerger(),
+                        detector=ThorMetadataDetector(ThorMetadataDetector.Params(source="visible", min_pixels=0)))
+    result = pipeline.run(scene)
+    # the fake has no occlusion; its visibility flag holds within 2 m of the room centres (2, 1.5) and (6, 1.5)
+    by_type = {scene.ground_truth.types[seg]: labels for seg, labels in result.objects.items()}
+    assert by_type == {"Kitchen": ["Fridge", "StoveBurner"], "LivingRoom": ["Sofa", "Television"]}
+    teleports = [arguments for action, arguments in controller.calls if action == "TeleportFull"]
+    assert len(teleports) == 8
