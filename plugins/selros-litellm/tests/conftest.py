@@ -41,6 +41,25 @@ def echo_last_message(body: dict[str, Any]) -> Reply:
     return chat_answer("echo: " + body["messages"][-1]["content"])
 
 
+def anthropic_echo(body: dict[str, Any]) -> Reply:
+    """An Anthropic Messages API answer echoing the last message's text."""
+    text = "echo: " + body["messages"][-1]["content"][0]["text"]
+    return Reply(body={"id": "msg_test", "type": "message", "role": "assistant", "model": body["model"],
+                       "content": [{"type": "text", "text": text}], "stop_reason": "end_turn",
+                       "usage": {"input_tokens": 20, "output_tokens": 9}})
+
+
+def ollama_echo(body: dict[str, Any]) -> Reply:
+    """An Ollama /api/chat answer echoing the last message."""
+    return Reply(body={"model": body["model"], "created_at": "2026-01-01T00:00:00Z", "done": True,
+                       "message": {"role": "assistant", "content": "echo: " + body["messages"][-1]["content"]},
+                       "done_reason": "stop", "prompt_eval_count": 12, "eval_count": 5})
+
+
+PROTOCOL_RESPONDERS = {"/v1/messages": anthropic_echo, "/api/chat": ollama_echo}
+"""Paths besides /v1/chat/completions the server speaks: Anthropic's and Ollama's native APIs."""
+
+
 @dataclass
 class ReceivedRequest:
     path: str
@@ -51,6 +70,8 @@ class ReceivedRequest:
 
 class ChatServer:
     """Answers POST /v1/chat/completions: first from ``script`` (in order), then from ``responder``.
+
+    It also speaks Anthropic's /v1/messages and Ollama's /api/chat (echoing the last message).
 
     Records every request and the most requests it ever handled at once.
     """
@@ -96,7 +117,7 @@ class ChatServer:
             reply = self.script.pop(0) if self.script else None
         try:
             if reply is None:
-                reply = self.responder(body)
+                reply = PROTOCOL_RESPONDERS.get(handler.path, self.responder)(body)
             time.sleep(reply.delay_s)
             payload = json.dumps(reply.body).encode() if isinstance(reply.body, dict) else reply.body
             handler.send_response(reply.status)
@@ -119,7 +140,7 @@ class ChatServer:
             protocol_version = "HTTP/1.1"
 
             def do_POST(self) -> None:  # noqa: N802 (http.server's naming)
-                if self.path != "/v1/chat/completions":
+                if self.path != "/v1/chat/completions" and self.path not in PROTOCOL_RESPONDERS:
                     self.send_error(404)
                     return
                 server._answer(self)

@@ -94,6 +94,37 @@ def test_structured_output_mode_decides_whether_the_schema_is_sent(chat_server, 
     assert ("response_format" in chat_server.requests[0].body) is expected
 
 
+def test_anthropic_gets_its_own_protocol_with_the_schema_as_a_forced_tool(chat_server, make_backend, api_key):
+    import litellm
+
+    backend = make_backend(model="anthropic/claude-sonnet-4-5", api_base=chat_server.api_base.removesuffix("/v1"))
+    completion = backend.complete(ask("Room 3 has a fridge.", schema=SCHEMA))
+
+    [request] = chat_server.requests
+    assert request.path == "/v1/messages"
+    assert request.headers["x-api-key"] == api_key
+    assert request.body["system"][0]["text"] == "You label rooms."
+    [tool] = request.body["tools"]
+    assert tool["input_schema"] == SCHEMA and request.body["tool_choice"]["name"] == tool["name"]
+    assert completion.text == "echo: Room 3 has a fridge."
+    assert (completion.prompt_tokens, completion.completion_tokens) == (20, 9)
+    price = litellm.model_cost["claude-sonnet-4-5"]
+    assert completion.cost_usd == pytest.approx(20 * price["input_cost_per_token"] + 9 * price["output_cost_per_token"])
+
+
+def test_ollama_gets_its_own_protocol_with_the_schema_as_format(chat_server, make_backend):
+    backend = make_backend(model="ollama_chat/llama3.1", api_base=chat_server.api_base.removesuffix("/v1"),
+                           api_key_env=None, structured_output="on", temperature=0.0, max_tokens=100)
+    completion = backend.complete(ask("Room 4 has a bathtub.", schema=SCHEMA))
+
+    [request] = chat_server.requests
+    assert request.path == "/api/chat"
+    assert request.body["format"] == SCHEMA
+    assert request.body["options"] == {"temperature": 0.0, "num_predict": 100}
+    assert completion.text == "echo: Room 4 has a bathtub."
+    assert (completion.prompt_tokens, completion.completion_tokens, completion.cost_usd) == (12, 5, 0.0)
+
+
 @pytest.mark.parametrize("reply", [
     {"body": b"<html>this is not json</html>"},
     {"body": {"id": "x", "object": "chat.completion", "created": 1, "model": "test-model"}},
