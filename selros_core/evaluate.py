@@ -28,6 +28,7 @@ import os
 import sys
 import time
 import traceback
+from collections import Counter
 from pathlib import Path
 from typing import Any, Callable, Iterable, Iterator
 
@@ -477,6 +478,10 @@ def run_eval(recipes: list[Path], dataset: str, out_dir: Path, overrides: list[s
     home_ids = reader.home_ids(location)
     if not home_ids:
         raise SelrosError(f"dataset {dataset} holds no homes")
+    repeated = sorted(home for home, times in Counter(home_ids).items() if times > 1)
+    if repeated:
+        raise SelrosError(f"dataset {dataset} lists the home ids {', '.join(repeated[:5])} more than once; "
+                          "every home needs its own id (it names the home's output folder)")
     check_writable(out_dir)
     dataset_job = {"kind": kind, "location": location, "params": dataset_params}
 
@@ -486,7 +491,7 @@ def run_eval(recipes: list[Path], dataset: str, out_dir: Path, overrides: list[s
         fingerprint = _fingerprint(recipe_data, dataset_job)
         base = out_dir if len(loaded) == 1 else out_dir / recipe.name
         for home in home_ids:
-            job = {"key": f"{recipe.name}/{home}", "recipe_name": recipe.name, "recipe": recipe_data,
+            job = {"key": f"{recipe.name}/{home}", "recipe": recipe_data,
                    "dataset": dataset_job, "home": home, "out": str(base / home), "fingerprint": fingerprint}
             summary = finished_summary(base / home, fingerprint) if resume else None
             if summary is not None:
