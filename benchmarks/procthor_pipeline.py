@@ -1,0 +1,184 @@
+"""The full offline chain on the real ProcTHOR houses, with and without detector noise, for both viewpoints.
+
+    nice .venv/bin/python benchmarks/procthor_pipeline.py [--data ../shared/data/procthor] [--write-docs]
+
+Runs ``examples/procthor.yaml`` (VRF -> visibility detector -> hierarchical labeler
+with the offline reasoner -> adjacency merger) through ``selros_core.pipeline.Pipeline``
+on every house of the ``*.jsonl.gz`` files of ``--data``, in four conditions: the
+viewpoint inside each segment or at its pixel mean, and the detector clean or with
+20 % misses and 20 % false positives. Each house is segmented once; the conditions
+reuse that segmentation. Also measures the environments themselves: ProcTHOR
+reading time, home-simulator speed and detector speed. Prints the figures and, with
+``--write-docs``, writes them to ``docs/environments.md``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from selros_core import View
+from selros_core.pipeline import Pipeline
+from selros_core.recipe import load_recipe
+from selros_environments.procthor import house_to_scene, iter_houses, load_asset_database
+from selros_environments.simulator import generate_home
+from selros_environments.visibility import VisibilityDetector
+
+ROOT = Path(__file__).resolve().parents[1]
+RECIPE = ROOT / "examples" / "procthor.yaml"
+NOISE = {"detector.params.miss_rate": 0.2, "detector.params.false_positive_rate": 0.2}
+CONDITIONS = {
+    "clean, inside": {"viewpoint.method": "inside"},
+    "clean, mean": {"viewpoint.method": "mean"},
+    "noisy, inside": {"viewpoint.method": "inside", **NOISE},
+    "noisy, mean": {"viewpoint.method": "mean", **NOISE},
+}
+
+
+def overrides(settings: dict[str, object], segmenter: str) -> list[str]:
+    return [f"segmenter.name={segmenter}"] + [f"{key}={value}" for key, value in settings.items()]
+
+
+def read_houses(data: Path) -> tuple[list, dict[str, float]]:
+    files = sorted(data.glob("*.jsonl.gz"))
+    if not files:
+        sys.exit(f"no *.jsonl.gz ProcTHOR house files in {data}")
+    assets = load_asset_database()
+    scenes, seconds = [], []
+    for path in files:
+        for house_id, house in iter_houses(path):
+            start = time.perf_counter()
+            scenes.append(house_to_scene(house, house_id=house_id, assets=assets))
+            seconds.append(time.perf_counter() - start)
+    skipped = sum(len(s.skipped) for s in scenes)
+    return scenes, {"houses": len(scenes), "read_ms": 1000 * statistics.mean(seconds), "skipped": skipped}
+
+
+def simulator_speed(count: int = 200) -> dict[str, float]:
+    start = time.perf_counter()
+    rooms = [len(generate_home(seed).ground_truth.types) for seed in range(count)]
+    elapsed = time.perf_counter() - start
+    return {"homes_per_s": count / elapsed, "mean_rooms": float(np.mean(rooms))}
+
+
+def detector_speed(scenes: list) -> dict[str, float]:
+    detector = VisibilityDetector()
+    views, start = 0, time.perf_counter()
+    for scene in scenes[:10]:
+        rows, cols = np.nonzero(scene.ground_truth.labels)
+        picks = np.random.default_rng(0).integers(len(rows), size=8)
+        batch = [View(x=x, y=y, heading=h) for x, y in (scene.map.pixel_to_world(rows[i], cols[i]) for i in picks)
+                 for h in (0, 90, 180, 270)]
+        detector.detect(scene, batch)
+        views += len(batch)
+    return {"ms_per_view": 1000 * (time.perf_counter() - start) / views}
+
+
+def run(scenes: list, segmenter: str) -> dict[str, dict[str, dict[str, float]]]:
+    pipelines = {name: Pipeline.from_recipe(load_recipe(RECIPE, overrides(settings, segmenter)))
+                 for name, settings in CONDITIONS.items()}
+    first = next(iter(pipelines.values()))
+    results: dict[str, dict[str, dict[str, float]]] = {name: {} for name in CONDITIONS}
+    for scene in scenes:
+        start = time.perf_counter()
+        segmented = scene.model_copy(update={"segmentation": first.segment(scene)})
+        for name, pipeline in pipelines.items():
+            metrics = pipeline.run(segmented).metrics
+            results[name][scene.id] = {
+                "iou": metrics["iou"], "msiou": metrics["msiou"], "accuracy": metrics["accuracy"],
+                "accuracy_improved": metrics["accuracy_improved"], "iou_input": metrics["input"]["iou"],
+                "segments": metrics["input"]["segments"], "rooms": metrics["improved"]["gt_rooms"],
+            }
+        clean = results["clean, inside"][scene.id]
+        print(f"{scene.id:14s} {time.perf_counter() - start:5.1f} s  IoU {clean['iou']:.3f}  "
+              f"acc {clean['accuracy']:.3f}  segments {clean['segments']}  rooms {clean['rooms']}", flush=True)
+    return results
+
+
+def mean(values: dict[str, dict[str, float]], key: str) -> float:
+    return float(np.mean([v[key] for v in values.values()]))
+
+
+def report(results, houses: dict, simulator: dict, detector: dict, segmenter: str, seconds: float) -> str:
+    lines = [
+        "# Environments: ProcTHOR houses, the home simulator, visibility observations",
+        "",
+        "Regenerate with `nice .venv/bin/python benchmarks/procthor_pipeline.py --write-docs`",
+        f"(segmenter `{segmenter}`, recipe `examples/procthor.yaml`; {seconds / 60:.1f} min on the shared machine).",
+        "",
+        "## The environments",
+        "",
+        f"- ProcTHOR reader: {houses['houses']} houses of `../shared/data/procthor/tiny-{{train,val}}.jsonl.gz`, "
+        f"{houses['read_ms']:.0f} ms per house at 0.02 m/px, {houses['skipped']} items skipped.",
+        f"- Home simulator: {simulator['homes_per_s']:.0f} homes/s (200 seeds, {simulator['mean_rooms']:.1f} rooms "
+        "on average, 0.02 m/px, furnished).",
+        f"- Visibility detector: {detector['ms_per_view']:.1f} ms per view (90 deg field of view, 10 m range).",
+        "",
+        "## Full offline pipeline on the ProcTHOR houses",
+        "",
+        "VRF segmentation S, visibility observations from each segment's viewpoint in four directions, "
+        "hierarchical query to the offline reasoner, adjacency merge S'. IoU / MSIoU of S' against the "
+        "ground-truth rooms; semantic accuracy of the labels of S (the paper's Table II measure) and of S'. "
+        "Noise: 20 % of the visible objects missed and 0.2 false positives per visible object (labels drawn "
+        "from the household vocabulary).",
+        "",
+        "| condition | IoU | MSIoU | accuracy (S) | accuracy (S') | IoU of S |",
+        "|---|---:|---:|---:|---:|---:|",
+    ]
+    for name, values in results.items():
+        lines.append(f"| {name} | {100 * mean(values, 'iou'):.1f} | {100 * mean(values, 'msiou'):.1f} | "
+                     f"{100 * mean(values, 'accuracy'):.1f} | {100 * mean(values, 'accuracy_improved'):.1f} | "
+                     f"{100 * mean(values, 'iou_input'):.1f} |")
+    clean, noisy = results["clean, inside"], results["noisy, inside"]
+    lines += [
+        "",
+        f"Noise costs {100 * (mean(clean, 'iou') - mean(noisy, 'iou')):.1f} points of IoU and "
+        f"{100 * (mean(clean, 'accuracy') - mean(noisy, 'accuracy')):.1f} points of accuracy (viewpoint inside).",
+        "",
+        "### Viewpoint: inside the segment or at its pixel mean",
+        "",
+        f"Accuracy of the labels of S: inside {100 * mean(clean, 'accuracy'):.1f} %, "
+        f"mean {100 * mean(results['clean, mean'], 'accuracy'):.1f} % without noise; "
+        f"inside {100 * mean(noisy, 'accuracy'):.1f} %, mean {100 * mean(results['noisy, mean'], 'accuracy'):.1f} % "
+        "with noise.",
+        "",
+        "### Per house (viewpoint inside)",
+        "",
+        "| house | rooms | segments | IoU | MSIoU | accuracy (S) | IoU, noisy | accuracy (S), noisy |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for house_id, value in clean.items():
+        other = noisy[house_id]
+        lines.append(f"| {house_id} | {value['rooms']} | {value['segments']} | {100 * value['iou']:.1f} | "
+                     f"{100 * value['msiou']:.1f} | {100 * value['accuracy']:.1f} | {100 * other['iou']:.1f} | "
+                     f"{100 * other['accuracy']:.1f} |")
+    return "\n".join(lines) + "\n"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--data", type=Path, default=ROOT.parent / "shared" / "data" / "procthor")
+    parser.add_argument("--segmenter", default="vrf", help="segmenter plugin (default: vrf, as in the recipe)")
+    parser.add_argument("--limit", type=int, default=0, help="only the first N houses (0 = all)")
+    parser.add_argument("--write-docs", action="store_true", help="write the figures to docs/environments.md")
+    args = parser.parse_args()
+    start = time.perf_counter()
+    scenes, houses = read_houses(args.data)
+    if args.limit:
+        scenes = scenes[: args.limit]
+    simulator = simulator_speed()
+    detector = detector_speed(scenes)
+    print(f"ProcTHOR: {houses}\nsimulator: {simulator}\ndetector: {detector}", flush=True)
+    results = run(scenes, args.segmenter)
+    text = report(results, houses, simulator, detector, args.segmenter, time.perf_counter() - start)
+    print(text)
+    if args.write_docs:
+        (ROOT / "docs" / "environments.md").write_text(text)
+
+
+if __name__ == "__main__":
+    main()
