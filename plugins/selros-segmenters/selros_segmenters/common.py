@@ -236,18 +236,27 @@ def segment_on_grid(free: np.ndarray, factor: int,
 
 @dataclass
 class ComponentLevel:
-    """The components of ``distance > threshold`` inside a window of the map (see :func:`threshold_levels`)."""
+    """The components of ``distance > threshold`` inside a window of the map (see :func:`threshold_levels`).
+
+    Label images are not kept (a large map has many levels); :func:`level_labels`
+    recomputes them identically.
+    """
 
     threshold: int
     window: tuple[slice, slice]
-    labels: np.ndarray
-    """(h, w) int32 labels of the components inside ``window``, 0 = none."""
     area: np.ndarray
     """Pixel count per label (index 0 = background)."""
     parent: np.ndarray
     """Per label, the label of the component containing it at the previous threshold (0 on the first level)."""
     followed: np.ndarray
     """Per label, whether the component is examined at the next threshold."""
+
+
+def level_labels(distance: np.ndarray, level: ComponentLevel) -> tuple[np.ndarray, np.ndarray]:
+    """Labels (inside ``level.window``) and statistics of the components of one level."""
+    above = cv2.compare(distance[level.window], float(level.threshold), cv2.CMP_GT)
+    _, labels, stats, _ = cv2.connectedComponentsWithStats(above, connectivity=8, ltype=cv2.CV_32S)
+    return labels, stats
 
 
 def threshold_levels(distance: np.ndarray, min_followed_px: float) -> list[ComponentLevel]:
@@ -272,27 +281,29 @@ def threshold_levels(distance: np.ndarray, min_followed_px: float) -> list[Compo
         The levels, lowest threshold first; the last one may follow nothing.
     """
     levels: list[ComponentLevel] = []
-    distance = np.ascontiguousarray(distance, dtype=np.float32)
     window = (slice(0, distance.shape[0]), slice(0, distance.shape[1]))
+    previous_labels = np.zeros((0, 0), dtype=np.int32)
     for threshold in range(int(distance.max()) + 1):
-        above = cv2.compare(distance[window], float(threshold), cv2.CMP_GT)
-        count, labels, stats, _ = cv2.connectedComponentsWithStats(above, connectivity=8, ltype=cv2.CV_32S)
+        level = ComponentLevel(threshold, window, np.zeros(0), np.zeros(0), np.zeros(0))
+        labels, stats = level_labels(distance, level)
         top, left = stats[:, cv2.CC_STAT_TOP], stats[:, cv2.CC_STAT_LEFT]
-        parent = np.zeros(count, dtype=np.int64)
-        if levels and count > 1:
-            previous = levels[-1]
+        level.area = stats[:, cv2.CC_STAT_AREA]
+        level.parent = np.zeros(level.area.size, dtype=np.int64)
+        if levels and level.area.size > 1:
+            previous_window = levels[-1].window
             # Every component has a pixel in the top row of its bounding box; the parent
             # is the previous level's label under that pixel.
             first_col = _first_column(labels, top[1:], left[1:], stats[1:, cv2.CC_STAT_WIDTH])
-            rows = top[1:] + window[0].start - previous.window[0].start
-            cols = first_col + window[1].start - previous.window[1].start
-            parent[1:] = previous.labels[rows, cols]
-        followed = stats[:, cv2.CC_STAT_AREA] >= min_followed_px
-        followed[0] = False
-        levels.append(ComponentLevel(threshold, window, labels, stats[:, cv2.CC_STAT_AREA], parent, followed))
-        if not followed.any():
+            rows = top[1:] + window[0].start - previous_window[0].start
+            cols = first_col + window[1].start - previous_window[1].start
+            level.parent[1:] = previous_labels[rows, cols]
+        level.followed = level.area >= min_followed_px
+        level.followed[0] = False
+        levels.append(level)
+        if not level.followed.any():
             break
-        kept = stats[followed]
+        previous_labels = labels
+        kept = stats[level.followed]
         bottom = (kept[:, cv2.CC_STAT_TOP] + kept[:, cv2.CC_STAT_HEIGHT]).max()
         right = (kept[:, cv2.CC_STAT_LEFT] + kept[:, cv2.CC_STAT_WIDTH]).max()
         window = (slice(window[0].start + kept[:, cv2.CC_STAT_TOP].min(), window[0].start + bottom),
@@ -308,13 +319,13 @@ def _first_column(labels: np.ndarray, top: np.ndarray, left: np.ndarray, width: 
     return left + np.argmax(hits, axis=1)
 
 
-def paint_levels(shape: tuple[int, int], levels: list[ComponentLevel], chosen: list[np.ndarray]) -> np.ndarray:
+def paint_levels(distance: np.ndarray, levels: list[ComponentLevel], chosen: list[np.ndarray]) -> np.ndarray:
     """Label image of the chosen components of every level, numbered 1..N level by level.
 
     Parameters
     ----------
-    shape : (H, W)
-        Shape of the map the levels were computed on.
+    distance : (H, W) array
+        The distance map the levels were computed from.
     levels : list of ComponentLevel
     chosen : list of bool arrays
         Per level, which labels to paint; chosen components must not overlap.
@@ -323,15 +334,16 @@ def paint_levels(shape: tuple[int, int], levels: list[ComponentLevel], chosen: l
     -------
     (H, W) int32 array, 0 outside the chosen components.
     """
-    painted = np.zeros(shape, dtype=np.int32)
+    painted = np.zeros(distance.shape, dtype=np.int32)
     next_label = 1
     for level, keep in zip(levels, chosen):
         if keep.any():
+            labels, _ = level_labels(distance, level)
             new_label = np.zeros(keep.size, dtype=np.int32)
             new_label[keep] = np.arange(next_label, next_label + int(keep.sum()), dtype=np.int32)
             next_label += int(keep.sum())
-            pixels = keep[level.labels]
-            painted[level.window][pixels] = new_label[level.labels[pixels]]
+            pixels = keep[labels]
+            painted[level.window][pixels] = new_label[labels[pixels]]
     return painted
 
 

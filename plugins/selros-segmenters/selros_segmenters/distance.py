@@ -117,7 +117,7 @@ def distance_centres(free: np.ndarray, min_px: float, max_px: float, per_region:
         counts = [int((level.followed & (level.area <= max_px)).sum()) for level in levels]
         best = int(np.argmax(counts))
         chosen = [level.followed & (index == best) for index, level in enumerate(levels)]
-    return paint_levels(free.shape, levels, chosen)
+    return paint_levels(distance, levels, chosen)
 
 
 def _choose_per_region(levels: list[ComponentLevel], max_px: float) -> list[np.ndarray]:

@@ -30,8 +30,8 @@ from .common import (
 )
 
 
-def segment_morphological(occupancy: np.ndarray, resolution: float, min_room_area_m2: float = 0.8,
-                          max_room_area_m2: float = 47.0, min_free_area_m2: float = 0.1,
+def segment_morphological(occupancy: np.ndarray, resolution: float, min_room_area_m2: float = 0.4,
+                          max_room_area_m2: float = 10.0, min_free_area_m2: float = 0.1,
                           erosion_step_m: float = 0.1) -> np.ndarray:
     """Segment a map into rooms by repeated erosion of its free space.
 
@@ -99,15 +99,15 @@ def erosion_seeds(free: np.ndarray, min_px: float, max_px: float) -> np.ndarray:
             still_eroded = (still_eroded & levels[index - 1].followed)[level.parent]
         chosen.append(still_eroded & (level.area >= min_px) & (level.area <= max_px))
         chosen[-1][0] = False
-    return paint_levels(free.shape, levels, chosen)
+    return paint_levels(distance, levels, chosen)
 
 
 class MorphologicalSegmenter(Segmenter):
     """Rooms as the components that separate under repeated erosion of free space."""
 
     class Params(RoomAreaParams):
-        min_room_area_m2: float = Field(0.8, gt=0, description="smallest area of an eroded room core, m²")
-        max_room_area_m2: float = Field(47.0, gt=0, description="largest area of an eroded room core, m²")
+        min_room_area_m2: float = Field(0.4, gt=0, description="smallest area of an eroded room core, m²")
+        max_room_area_m2: float = Field(10.0, gt=0, description="largest area of an eroded room core, m²")
         erosion_step_m: float = Field(0.1, gt=0, description="depth eroded between two examinations "
                                       "(cell size of the erosion grid), m")
 

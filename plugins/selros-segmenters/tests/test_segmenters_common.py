@@ -1,0 +1,256 @@
+"""Shared helpers of selros_segmenters.common, and the behaviour every erosion/distance segmenter shares."""
+
+import cv2
+import numpy as np
+import pytest
+from selros_core.errors import SelrosError
+from selros_core.registry import default_registry
+from selros_core.types import FREE, OCCUPIED, UNKNOWN, OccupancyMap
+
+from selros_segmenters.common import (
+    area_limits_px,
+    coarse_free,
+    complete_segmentation,
+    fine_labels,
+    free_space,
+    grow_regions,
+    relabel_sequential,
+    threshold_levels,
+)
+from selros_segmenters.distance import segment_distance
+from selros_segmenters.morphological import segment_morphological
+
+SEGMENT_FUNCTIONS = {"morphological": segment_morphological, "distance": segment_distance}
+
+
+def floor_plan(resolution: float, furniture: bool = False) -> tuple[np.ndarray, list[np.ndarray]]:
+    """Occupancy cells of two 4 m x 4 m rooms side by side, joined by a 0.9 m doorway.
+
+    Walls are 0.1 m thick; with ``furniture`` a 1 m x 0.6 m table stands in each room.
+    Returns the cells and the free mask of each room (the doorway belongs to neither).
+    """
+    def px(metres: float) -> int:
+        return int(round(metres / resolution))
+
+    wall, room = px(0.1), px(4.0)
+    height, width = 2 * wall + room, 3 * wall + 2 * room
+    cells = np.full((height, width), OCCUPIED, dtype=np.uint8)
+    cells[wall:wall + room, wall:wall + room] = FREE
+    cells[wall:wall + room, 2 * wall + room:2 * wall + 2 * room] = FREE
+    door_top = wall + px(1.5)
+    cells[door_top:door_top + px(0.9), wall + room:2 * wall + room] = FREE
+    if furniture:
+        for left in (wall + px(1.5), 2 * wall + room + px(1.5)):
+            cells[wall + px(1.7):wall + px(2.3), left:left + px(1.0)] = OCCUPIED
+    rooms = []
+    for left in (wall, 2 * wall + room):
+        mask = np.zeros(cells.shape, dtype=bool)
+        mask[wall:wall + room, left:left + room] = True
+        rooms.append(mask & (cells == FREE))
+    return cells, rooms
+
+
+def assert_rooms_found(labels: np.ndarray, cells: np.ndarray, rooms: list[np.ndarray]) -> None:
+    free = cells == FREE
+    assert (labels[free] > 0).all(), "every free pixel must be in a segment"
+    assert (labels[~free] == 0).all(), "non-free pixels must not be in a segment"
+    assert len(np.unique(labels[free])) == len(rooms)
+    for room in rooms:
+        values, counts = np.unique(labels[room], return_counts=True)
+        assert counts.max() / counts.sum() > 0.97, f"a room is split over segments {values} ({counts})"
+    owners = {int(np.bincount(labels[room]).argmax()) for room in rooms}
+    assert len(owners) == len(rooms), "two rooms share a segment"
+
+
+def test_free_space_excludes_unknown_and_drops_specks():
+    cells = np.full((100, 100), OCCUPIED, dtype=np.uint8)
+    cells[10:60, 10:60] = FREE
+    cells[20:30, 20:30] = UNKNOWN
+    cells[80:83, 80:83] = FREE  # 9 px = 0.0225 m² at 0.05 m/px
+    free = free_space(cells, 0.05, min_area_m2=0.1)
+    assert free.sum() == 50 * 50 - 100
+    assert not free[20:30, 20:30].any()
+    assert not free[80:83, 80:83].any()
+    assert free_space(cells, 0.05, min_area_m2=0.0)[80:83, 80:83].all()
+
+
+def test_free_space_accepts_a_boolean_mask():
+    mask = np.zeros((40, 40), dtype=bool)
+    mask[5:35, 5:35] = True
+    assert (free_space(mask, 0.05) == mask).all()
+
+
+@pytest.mark.parametrize("resolution", [0, -0.05, float("nan"), float("inf"), "fine"])
+def test_free_space_rejects_meaningless_resolutions(resolution):
+    with pytest.raises(SelrosError, match="resolution"):
+        free_space(np.ones((10, 10), dtype=bool), resolution)
+
+
+def test_free_space_errors():
+    with pytest.raises(SelrosError, match="no free space"):
+        free_space(np.full((20, 20), OCCUPIED, dtype=np.uint8), 0.05)
+    with pytest.raises(SelrosError, match="no free space"):
+        free_space(np.full((20, 20), UNKNOWN, dtype=np.uint8), 0.05)
+    with pytest.raises(SelrosError, match="empty"):
+        free_space(np.zeros((0, 5), dtype=bool), 0.05)
+    with pytest.raises(SelrosError, match="2-D"):
+        free_space(np.ones((3, 3, 3), dtype=bool), 0.05)
+    with pytest.raises(SelrosError, match="no free area of at least"):
+        free_space(np.ones((10, 10), dtype=bool), 0.0001)
+    huge = np.broadcast_to(np.ones(1, dtype=bool), (10_001, 10_000))  # no memory behind it
+    with pytest.raises(SelrosError, match="at most 10000x10000"):
+        free_space(huge, 0.05)
+
+
+def test_area_limits_px():
+    assert area_limits_px(1.0, 50.0, 0.05) == pytest.approx((400.0, 20000.0))
+    with pytest.raises(SelrosError, match="min"):
+        area_limits_px(5.0, 5.0, 0.05)
+    with pytest.raises(SelrosError, match="less than one pixel"):
+        area_limits_px(1.0, 50.0, 2.0)
+
+
+def test_grow_regions_follows_free_paths_not_straight_lines():
+    # A U-shaped corridor: the wall between the arms makes the pixel just right of
+    # the wall far from seed 1 along free space although it is close as the crow flies.
+    free = np.zeros((30, 23), dtype=bool)
+    free[1:29, 1:6] = True     # left arm
+    free[1:29, 17:22] = True   # right arm
+    free[24:29, 1:22] = True   # bottom
+    seeds = np.zeros(free.shape, dtype=np.int32)
+    seeds[1, 1] = 1
+    seeds[1, 21] = 2
+    grown = grow_regions(seeds, free)
+    assert (grown[free] > 0).all() and (grown[~free] == 0).all()
+    assert (grown[1:20, 1:6] == 1).all()
+    assert (grown[1:20, 17:22] == 2).all()
+    left_share = (grown[24:29, 1:11] == 1).mean()
+    assert left_share > 0.9
+
+
+def test_grow_regions_leaves_unseeded_components_and_ignores_seeds_on_walls():
+    free = np.zeros((10, 21), dtype=bool)
+    free[1:9, 1:9] = True
+    free[1:9, 10:20] = True  # separated by a one-pixel wall at column 9
+    seeds = np.zeros(free.shape, dtype=np.int32)
+    seeds[4, 4] = 3
+    seeds[0, 15] = 7  # on a wall: ignored
+    grown = grow_regions(seeds, free)
+    assert (grown[1:9, 1:9] == 3).all()
+    assert (grown[1:9, 10:20] == 0).all()
+
+
+def test_complete_segmentation_labels_every_free_pixel_once():
+    free = np.zeros((10, 21), dtype=bool)
+    free[1:9, 1:9] = True
+    free[1:9, 10:20] = True
+    seeds = np.zeros(free.shape, dtype=np.int32)
+    seeds[4, 4] = 5
+    labels = complete_segmentation(seeds, free)
+    assert set(np.unique(labels[free])) == {1, 2}
+    assert (labels[1:9, 1:9] == 1).all() and (labels[1:9, 10:20] == 2).all()
+    assert (labels[~free] == 0).all()
+
+
+def test_relabel_sequential():
+    labels = np.array([[0, 7, 7], [3, 0, 12]])
+    assert relabel_sequential(labels).tolist() == [[0, 2, 2], [1, 0, 3]]
+    assert relabel_sequential(np.zeros((2, 2), dtype=int)).tolist() == [[0, 0], [0, 0]]
+
+
+def test_coarse_free_and_fine_labels():
+    free = np.ones((5, 7), dtype=bool)
+    free[0, 0] = False
+    coarse = coarse_free(free, 2)
+    assert coarse.shape == (3, 4)
+    assert not coarse[0, 0]              # one blocked pixel blocks the cell
+    assert coarse[1, 1] and coarse[0, 2]
+    assert not coarse[2].any() and not coarse[:, 3].any()  # partial edge cells
+    fine = fine_labels(np.arange(12).reshape(3, 4), 2, free.shape)
+    assert fine.shape == free.shape
+    assert fine[3, 5] == 6 and fine[4, 6] == 11
+
+
+def test_threshold_levels_link_components_to_their_parents():
+    # A dumbbell: two 9x9 squares joined by a 1-pixel-high bridge.
+    free = np.zeros((11, 25), dtype=bool)
+    free[1:10, 1:10] = True
+    free[1:10, 15:24] = True
+    free[5, 10:15] = True
+    distance = cv2.distanceTransform(np.pad(free, 1).astype(np.uint8), cv2.DIST_C, 3)[1:-1, 1:-1]
+    levels = threshold_levels(distance, 2)
+    assert levels[0].area.tolist()[1:] == [9 * 9 * 2 + 5]
+    assert levels[1].area.size == 3  # the bridge is gone: two squares of 7x7
+    assert levels[1].area[1:].tolist() == [49, 49]
+    assert levels[1].parent[1:].tolist() == [1, 1]
+    assert levels[-1].followed.sum() == 0
+    assert [level.threshold for level in levels] == list(range(len(levels)))
+
+
+@pytest.mark.parametrize("name", SEGMENT_FUNCTIONS)
+@pytest.mark.parametrize("resolution", [0.05, 0.02])
+@pytest.mark.parametrize("furniture", [False, True])
+def test_two_rooms_joined_by_a_doorway_give_two_segments(name, resolution, furniture):
+    cells, rooms = floor_plan(resolution, furniture)
+    labels = SEGMENT_FUNCTIONS[name](cells, resolution)
+    assert labels.dtype == np.int32 and labels.shape == cells.shape
+    assert_rooms_found(labels, cells, rooms)
+
+
+@pytest.mark.parametrize("name", SEGMENT_FUNCTIONS)
+def test_plugin_segments_an_occupancy_map(name):
+    cells, rooms = floor_plan(0.05)
+    segmenter = default_registry().create("segmenter", name, {"min_free_area_m2": 0.2})
+    labels = segmenter.segment(OccupancyMap(cells=cells, resolution=0.05))
+    assert_rooms_found(labels, cells, rooms)
+
+
+@pytest.mark.parametrize("name", SEGMENT_FUNCTIONS)
+def test_plugin_rejects_bad_params(name):
+    with pytest.raises(SelrosError, match="valid keys"):
+        default_registry().create("segmenter", name, {"min_room_area": 2})
+    with pytest.raises(SelrosError, match="must be smaller than"):
+        default_registry().create("segmenter", name, {"min_room_area_m2": 20, "max_room_area_m2": 10})
+
+
+@pytest.mark.parametrize("name", SEGMENT_FUNCTIONS)
+def test_unknown_cells_and_specks_get_no_segment(name):
+    cells, rooms = floor_plan(0.05)
+    cells[30:50, 30:50] = UNKNOWN      # an unexplored patch inside the first room
+    cells[0:2, 0:2] = FREE             # a speck outside the walls
+    labels = SEGMENT_FUNCTIONS[name](cells, 0.05)
+    assert (labels[30:50, 30:50] == 0).all()
+    assert (labels[0:2, 0:2] == 0).all()
+    without_speck = cells.copy()
+    without_speck[0:2, 0:2] = OCCUPIED
+    assert_rooms_found(labels, without_speck, [room & (without_speck == FREE) for room in rooms])
+
+
+@pytest.mark.parametrize("name", SEGMENT_FUNCTIONS)
+def test_single_room_gives_one_segment(name):
+    cells = np.full((110, 150), OCCUPIED, dtype=np.uint8)
+    cells[5:105, 5:145] = FREE  # 5 m x 7 m
+    labels = SEGMENT_FUNCTIONS[name](cells, 0.05)
+    assert set(np.unique(labels)) == {0, 1}
+    assert (labels[cells == FREE] == 1).all()
+
+
+@pytest.mark.parametrize("name", SEGMENT_FUNCTIONS)
+def test_free_space_smaller_than_a_room_is_one_segment_per_component(name):
+    free = np.zeros((40, 40), dtype=bool)
+    free[2:12, 2:12] = True   # 0.25 m² each at 0.05 m/px, above the speck limit
+    free[20:30, 20:30] = True
+    labels = SEGMENT_FUNCTIONS[name](free, 0.05, min_room_area_m2=1.0)
+    assert set(np.unique(labels)) == {0, 1, 2}
+    assert (labels[free] > 0).all()
+
+
+@pytest.mark.parametrize("name", SEGMENT_FUNCTIONS)
+def test_bad_maps_give_clear_errors(name):
+    segment = SEGMENT_FUNCTIONS[name]
+    with pytest.raises(SelrosError, match="no free space"):
+        segment(np.full((50, 50), OCCUPIED, dtype=np.uint8), 0.05)
+    with pytest.raises(SelrosError, match="at most 10000x10000"):
+        segment(np.broadcast_to(np.zeros(1, dtype=np.uint8), (20_000, 10_000)), 0.05)
+    with pytest.raises(SelrosError, match="less than one pixel"):
+        segment(np.zeros((50, 50), dtype=np.uint8), 5.0)

@@ -1,0 +1,65 @@
+"""The morphological segmenter: room cores found by repeated erosion."""
+
+import numpy as np
+from selros_core.registry import default_registry
+from selros_core.types import FREE, OCCUPIED, OccupancyMap
+
+from selros_segmenters.morphological import erosion_seeds, segment_morphological
+
+RESOLUTION = 0.05
+
+
+def px(metres: float) -> int:
+    return int(round(metres / RESOLUTION))
+
+
+def room_with_closet() -> np.ndarray:
+    """A 5 m x 5 m room with a 1.5 m x 1.5 m closet behind a 0.6 m door.
+
+    The door closes after eroding 0.3 m; the closet's core is then 0.9 m x 0.9 m (0.81 m²).
+    """
+    cells = np.full((px(5.4), px(7.1)), OCCUPIED, dtype=np.uint8)
+    cells[px(0.2):px(5.2), px(0.2):px(5.2)] = FREE
+    cells[px(0.2):px(1.7), px(5.3):px(6.8)] = FREE
+    cells[px(0.6):px(1.2), px(5.2):px(5.3)] = FREE
+    return cells
+
+
+def test_erosion_seeds_are_disjoint_cores_within_the_area_limits():
+    free = np.zeros((60, 130), dtype=bool)
+    free[5:55, 5:60] = True
+    free[5:55, 70:125] = True
+    free[25:35, 60:70] = True  # a 10 px wide passage
+    min_px, max_px = 50, 1000
+    seeds = erosion_seeds(free, min_px, max_px)
+    assert seeds.max() == 2
+    areas = np.bincount(seeds.ravel())[1:]
+    assert ((areas >= min_px) & (areas <= max_px)).all()
+    assert not seeds[~free].any()
+    assert set(np.unique(seeds[:, :60])) == {0, 1} or set(np.unique(seeds[:, :60])) == {0, 2}
+    assert seeds[:, :60].max() != seeds[:, 70:].max()
+
+
+def test_a_component_is_taken_as_soon_as_it_fits_the_limits():
+    free = np.zeros((40, 40), dtype=bool)
+    free[5:35, 5:35] = True  # 900 px; after one erosion 28 x 28 = 784
+    seeds = erosion_seeds(free, min_px=10, max_px=800)
+    assert np.bincount(seeds.ravel())[1] == 28 * 28
+
+
+def test_closet_is_a_room_only_above_the_minimum_area():
+    cells = room_with_closet()
+    closet = (slice(px(0.2), px(1.7)), slice(px(5.3), px(6.8)))
+    with_closet = segment_morphological(cells, RESOLUTION)
+    assert with_closet.max() == 2
+    assert (with_closet[closet] != with_closet[px(2.5), px(2.5)]).all()
+    without = segment_morphological(cells, RESOLUTION, min_room_area_m2=1.0)
+    assert without.max() == 1
+    assert (without[cells == FREE] == 1).all()
+
+
+def test_plugin_passes_its_params():
+    occupancy = OccupancyMap(cells=room_with_closet(), resolution=RESOLUTION)
+    registry = default_registry()
+    assert registry.create("segmenter", "morphological").segment(occupancy).max() == 2
+    assert registry.create("segmenter", "morphological", {"min_room_area_m2": 1.0}).segment(occupancy).max() == 1
