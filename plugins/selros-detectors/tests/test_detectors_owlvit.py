@@ -1,66 +1,28 @@
 """The owlvit detector end to end with a tiny randomly initialised OWL-ViT saved to a local directory.
 
 No weights are downloaded: the model is built from a small OwlViTConfig, the
-tokenizer from a character vocabulary written here, and both are saved with
-save_pretrained and loaded back through the plugin from that path.
+tokenizer from a character vocabulary (selros_detectors.random_model), and both are
+saved with save_pretrained and loaded back through the plugin from that path.
 """
-
-import json
-import string
 
 import numpy as np
 import pytest
 from selros_core import OccupancyMap, Registry, Scene, SelrosError, View
 from selros_detectors.boxes import box_iou, non_max_suppression
 from selros_detectors.owlvit import OwlVitDetector
+from selros_detectors.random_model import save_random_owlvit
 
 torch = pytest.importorskip("torch")
 transformers = pytest.importorskip("transformers")
 
-IMAGE_SIZE, PATCH_SIZE = 32, 8
-PATCHES = (IMAGE_SIZE // PATCH_SIZE) ** 2
+PATCHES = 16  # the tiny architecture: 32 px images in 8 px patches
 
 
 @pytest.fixture(scope="module")
 def tiny_model(tmp_path_factory):
-    """Directory holding a tiny OWL-ViT (2 layers, width 32, 32 px images, 16 patches) and its processor."""
-    from transformers import CLIPTokenizer, OwlViTConfig, OwlViTForObjectDetection, OwlViTImageProcessor, \
-        OwlViTProcessor
-
+    """Directory holding a tiny random OWL-ViT (2 layers, width 32, 32 px images, 16 patches) and its processor."""
     folder = tmp_path_factory.mktemp("tiny-owlvit")
-    symbols = string.ascii_lowercase + string.digits + "()_-,.'"
-    vocab = {}
-    for suffix in ("", "</w>"):
-        for symbol in symbols:
-            vocab[symbol + suffix] = len(vocab)
-    vocab["<|startoftext|>"] = len(vocab)
-    vocab["<|endoftext|>"] = len(vocab)
-    (folder / "vocab.json").write_text(json.dumps(vocab))
-    (folder / "merges.txt").write_text("#version: 0.2\n")
-    tokenizer = CLIPTokenizer(str(folder / "vocab.json"), str(folder / "merges.txt"), model_max_length=16)
-    image_processor = OwlViTImageProcessor(size={"height": IMAGE_SIZE, "width": IMAGE_SIZE},
-                                           crop_size={"height": IMAGE_SIZE, "width": IMAGE_SIZE})
-    config = OwlViTConfig(
-        text_config={"vocab_size": len(vocab), "hidden_size": 32, "intermediate_size": 37, "num_hidden_layers": 2,
-                     "num_attention_heads": 4, "max_position_embeddings": 16,
-                     "bos_token_id": vocab["<|startoftext|>"], "eos_token_id": vocab["<|endoftext|>"],
-                     "pad_token_id": vocab["<|endoftext|>"]},
-        vision_config={"hidden_size": 32, "intermediate_size": 37, "num_hidden_layers": 2, "num_attention_heads": 4,
-                       "image_size": IMAGE_SIZE, "patch_size": PATCH_SIZE},
-        projection_dim=32)
-    torch.manual_seed(0)
-    model = OwlViTForObjectDetection(config).eval()
-    with torch.no_grad():
-        # random heads give degenerate boxes and saturated scores; keep the boxes near the patch grid, grown so
-        # that neighbours overlap (NMS has work to do), and the logits unscaled (scores spread around 0.5)
-        model.box_head.dense2.weight.mul_(0.002)
-        model.box_head.dense2.bias.copy_(torch.tensor([0.0, 0.0, 1.5, 1.5]))
-        for layer in (model.class_head.logit_scale, model.class_head.logit_shift):
-            layer.weight.zero_()
-            layer.bias.zero_()
-    model_dir = folder / "model"
-    model.save_pretrained(model_dir)
-    OwlViTProcessor(image_processor=image_processor, tokenizer=tokenizer).save_pretrained(model_dir)
+    model_dir = save_random_owlvit(folder / "model", "tiny")
     vocabulary = folder / "vocabulary.txt"
     vocabulary.write_text("Bed\nSofa\nToilet\nfridge = refrigerator\n")
     return {"model": str(model_dir), "vocabulary": str(vocabulary)}
