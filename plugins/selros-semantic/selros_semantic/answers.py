@@ -77,12 +77,15 @@ def _json_candidates(text: str) -> list[Any]:
     values = []
     for piece in pieces:
         piece = piece.strip()
-        for attempt in (piece, _repair_json(piece)):
-            try:
-                values.append(json.loads(attempt))
-                break
-            except (json.JSONDecodeError, ValueError):
-                continue
+        try:
+            values.append(json.loads(piece))
+            continue
+        except ValueError:
+            pass
+        try:
+            values.append(json.loads(_repair_json(piece)))
+        except ValueError:
+            continue
     return values
 
 

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
 
 from selros_core import ROOM_TYPES, SelrosError
 from selros_core.registry import describe_validation_error
@@ -62,10 +62,13 @@ class RoomKnowledge(BaseModel):
 class Knowledge(BaseModel):
     objects: ObjectKnowledge
     rooms: RoomKnowledge
+    _lookups: dict[str, np.ndarray | None] = PrivateAttr(default_factory=dict)
 
     def weights(self, name: str) -> np.ndarray | None:
         """Evidence vector (in ROOM_TYPES order) of an object label, or None when it carries none."""
-        return _weights_of(self.objects, normalise_object_name(name))
+        if name not in self._lookups:
+            self._lookups[name] = _weights_of(self.objects, normalise_object_name(name))
+        return self._lookups[name]
 
     def log_count_probability(self, room_type: str, count: int) -> float:
         probabilities = self.rooms.count_probabilities[room_type]

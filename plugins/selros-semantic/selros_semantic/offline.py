@@ -39,7 +39,9 @@ class OfflineReasoner(LLMBackend):
                                            "of a home's segments count less, down to nothing when seen from all")
         fragment_penalty: float = Field(3.0, ge=0, description="log-odds against a room far smaller than the "
                                         "minimum room area (it is more likely part of a neighbour)")
-        guess_weight: float = Field(2.0, ge=0, description="log-odds bonus, per segment, for keeping the "
+        shared_with_neighbour: float = Field(0.5, ge=0, le=1, description="weight factor of an object that "
+                                             "a neighbouring segment saw too (it may belong to either)")
+        guess_weight: float = Field(1.0, ge=0, description="log-odds bonus, per segment, for keeping the "
                                     "room-level first guess at the environment level")
 
     def __init__(self, params: BaseModel | None = None) -> None:
@@ -47,7 +49,8 @@ class OfflineReasoner(LLMBackend):
         p = self.params
         self.knowledge = load_knowledge(p.objects_knowledge, p.rooms_knowledge)
         self.settings = ReasonerSettings(evidence_scale=p.evidence_scale, discount_from_share=p.discount_from_share,
-                                         fragment_penalty=p.fragment_penalty, guess_weight=p.guess_weight)
+                                         fragment_penalty=p.fragment_penalty, guess_weight=p.guess_weight,
+                                         shared_with_neighbour=p.shared_with_neighbour)
 
     def complete(self, request: CompletionRequest) -> Completion:
         query = request.query

@@ -5,8 +5,9 @@ behind them, in log-probability units:
 
 * each segment's objects give a type likelihood ``log q_s(t)`` — the sum of the
   objects' evidence weights (``knowledge/objects.yaml``), each object discounted
-  when it is seen from most segments of the home, turned into probabilities with
-  the type prior;
+  when it is seen from most segments of the home, and again when a neighbouring
+  segment saw it too (the detector looks through openings, so a shared object
+  may belong to either), turned into probabilities with the type prior;
 * a room (a connected group of segments) of type ``t`` and area ``A`` scores
   ``sum_s log q_s(t) + log N(ln A; ln m_t, sd)`` (typical areas ``m_t``), minus a
   penalty when it is smaller than the smallest plausible room (a fragment);
@@ -39,7 +40,8 @@ class ReasonerSettings:
     evidence_scale: float = 1.0
     discount_from_share: float = 0.5
     fragment_penalty: float = 3.0
-    guess_weight: float = 2.0
+    guess_weight: float = 1.0
+    shared_with_neighbour: float = 0.5
 
 
 @dataclass
@@ -77,6 +79,7 @@ def segment_evidence(segments: list[SegmentFacts], knowledge: Knowledge, setting
     """
     object_sets = [set(s.objects) for s in segments]
     discounts = object_discounts(object_sets, settings.discount_from_share) if home_wide else {}
+    objects_of = {s.info.id: o for s, o in zip(segments, object_sets)}
     log_prior = np.log(np.array([knowledge.rooms.type_prior[t] for t in TYPES]))
     log_q, support = {}, {}
     for segment, objects in zip(segments, object_sets):
@@ -87,6 +90,8 @@ def segment_evidence(segments: list[SegmentFacts], knowledge: Knowledge, setting
             if weights is None:
                 continue
             factor = discounts.get(name, 1.0)
+            if home_wide and any(name in objects_of.get(n, ()) for n in segment.info.adjacent):
+                factor *= settings.shared_with_neighbour
             score += weights * factor
             best = int(np.argmax(weights))
             if weights[best] * factor > 0:
@@ -151,19 +156,19 @@ def group_rooms(segments: list[SegmentFacts], knowledge: Knowledge, settings: Re
             guess_vectors[seg] = settings.guess_weight * (np.array(TYPES) == guess)
     link = _links(segments, knowledge)
 
-    cache: dict[tuple[int, ...], np.ndarray] = {}
+    cache: dict[tuple[int, ...], list[float]] = {}
 
-    def room_scores(members: tuple[int, ...]) -> np.ndarray:
+    def room_scores(members: tuple[int, ...]) -> list[float]:
         if members not in cache:
             area = sum(by_id[m].info.area_m2 for m in members)
             total = area_log_likelihood(area, knowledge, settings.fragment_penalty)
             for m in members:
                 total = total + evidence.log_q[m] + guess_vectors.get(m, 0.0)
-            cache[members] = total
+            cache[members] = total.tolist()
         return cache[members]
 
     groups = [(s.info.id,) for s in sorted(segments, key=lambda s: s.info.id)]
-    count_term = np.array([[knowledge.log_count_probability(t, n) for n in range(len(groups) + 2)] for t in TYPES])
+    count_term = [[knowledge.log_count_probability(t, n) for n in range(len(groups) + 2)] for t in TYPES]
     current, _ = _best_typing([room_scores(g) for g in groups], count_term)
     while True:
         best = None
@@ -203,15 +208,13 @@ def _links(segments: list[SegmentFacts], knowledge: Knowledge) -> dict[tuple[int
     return link
 
 
-def _best_typing(scores: list[np.ndarray], count_term: np.ndarray) -> tuple[float, list[int]]:
+def _best_typing(scores: list[list[float]], count_term: list[list[float]]) -> tuple[float, list[int]]:
     """Types of the rooms maximising ``sum of room scores + sum_t log P(count_t)`` (coordinate ascent).
 
-    ``count_term[t, n]`` is ``log P(n rooms of type t)``.
+    ``count_term[t][n]`` is ``log P(n rooms of type t)``.
     """
-    typing = [int(np.argmax(s)) for s in scores]
+    typing = [max(range(len(TYPES)), key=s.__getitem__) for s in scores]
     counts = [typing.count(t) for t in range(len(TYPES))]
-    count_term = count_term.tolist()
-    scores = [s.tolist() for s in scores]
     for _ in range(len(scores) + 1):
         changed = False
         for k, s in enumerate(scores):
