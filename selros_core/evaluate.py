@@ -423,7 +423,7 @@ def _worker_count(workers: int | None, jobs: int) -> int:
         return max(1, min(available, jobs))
     if workers < 1:
         raise SelrosError(f"--workers must be at least 1 (1 runs the homes in this process), got {workers}")
-    return workers
+    return min(workers, jobs)
 
 
 def run_eval(recipes: list[Path], dataset: str, out_dir: Path, overrides: list[str], executor: str = "process",

@@ -103,20 +103,23 @@ def test_several_recipes_give_one_comparison_table(tmp_path, test_plugins):
 
 
 def test_a_broken_home_is_reported_and_the_rest_go_on(tmp_path, test_plugins, capsys):
-    data = write_map_folder(tmp_path / "maps")
+    data = write_map_folder(tmp_path / "maps", names=("alpha", "beta", "delta", "gamma", "omega"))
     cv2.imwrite(str(data / "beta_gt_segmentation.png"), np.full((30, 30), 255, np.uint8))   # other size
     cv2.imwrite(str(data / "gamma_gt_segmentation.png"), np.zeros((60, 100), np.uint8))    # no room
+    (data / "delta.png").write_bytes(b"\x89PNG truncated")                                  # corrupt map
     recipe = write_recipe(tmp_path / "components.yaml")
     out = tmp_path / "out"
     assert main(["eval", str(recipe), "--dataset", f"map-folder:{data}", "--out", str(out), "--workers", "1"]) == 0
     stored = json.loads((out / "metrics.json").read_text())
-    assert list(stored["homes"]) == ["alpha"]
+    assert list(stored["homes"]) == ["alpha", "omega"]
     assert "same size" in stored["failed"]["beta"]
     assert "no ground truth" in stored["failed"]["gamma"] and "no room" in stored["failed"]["gamma"]
-    assert stored["mean"]["homes"] == 1
+    assert "not a readable image" in stored["failed"]["delta"]
+    assert stored["mean"]["homes"] == 2
+    assert not (out / "beta").exists() and not (out / "delta").exists()  # nothing half-written
     err = capsys.readouterr().err
     assert "home beta failed" in err and "Traceback" not in err
-    assert "| homes scored / failed | 1 / 2 |" in (out / "results.md").read_text()
+    assert "| homes scored / failed | 2 / 3 |" in (out / "results.md").read_text()
 
 
 def test_every_home_failing_is_an_error(tmp_path, test_plugins, capsys):
