@@ -312,11 +312,17 @@ def threshold_levels(distance: np.ndarray, min_followed_px: float) -> list[Compo
 
 
 def _first_column(labels: np.ndarray, top: np.ndarray, left: np.ndarray, width: np.ndarray) -> np.ndarray:
-    """Column of the leftmost pixel of each component 1..N in the top row of its bounding box."""
-    span = np.arange(int(width.max()))
-    cols = np.minimum(left[:, None] + span[None, :], labels.shape[1] - 1)
-    hits = labels[top[:, None], cols] == np.arange(1, top.size + 1)[:, None]
-    return left + np.argmax(hits, axis=1)
+    """Column of the leftmost pixel of each component 1..N in the top row of its bounding box.
+
+    Scans the top row of every bounding box once: the work is the sum of the widths,
+    which is at most the number of component pixels.
+    """
+    owner = np.repeat(np.arange(1, top.size + 1), width)
+    starts = np.repeat(np.cumsum(width) - width, width)
+    cols = np.repeat(left, width) + np.arange(owner.size) - starts
+    hits = np.flatnonzero(labels[np.repeat(top, width), cols] == owner)
+    _, first = np.unique(owner[hits], return_index=True)
+    return cols[hits[first]]
 
 
 def paint_levels(distance: np.ndarray, levels: list[ComponentLevel], chosen: list[np.ndarray]) -> np.ndarray:
