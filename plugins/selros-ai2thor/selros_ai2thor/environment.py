@@ -122,9 +122,9 @@ def controller_arguments(params: AI2ThorEnvironment.Params, house: dict | None) 
                               "executable (e.g. .../thor-Linux64-<commit>/thor-Linux64-<commit>)")
         arguments["local_executable_path"] = str(executable)
     elif not params.allow_download:
+        build = f"build {params.commit_id}" if params.commit_id else "the build it pins"
         raise SelrosError("the ai2thor environment needs a Unity build: set local_executable_path to the AI2-THOR "
-                          "executable, or allow_download: true to let ai2thor download build "
-                          f"{params.commit_id or 'it pins'} (about 1 GB)")
+                          f"executable, or allow_download: true to let ai2thor download {build} (about 1 GB)")
     if params.commit_id is not None:
         arguments["commit_id"] = params.commit_id
     if params.platform is not None:
