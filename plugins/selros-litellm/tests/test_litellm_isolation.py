@@ -72,10 +72,11 @@ class ProxyTrap:
 
 
 @pytest.fixture
-def proxy_trap() -> Iterator[ProxyTrap]:
-    trap = ProxyTrap()
-    yield trap
-    trap.stop()
+def proxy_traps() -> Iterator[tuple[ProxyTrap, ProxyTrap]]:
+    traps = ProxyTrap(), ProxyTrap()
+    yield traps
+    for trap in traps:
+        trap.stop()
 
 
 def test_listing_plugins_does_not_import_litellm():
@@ -88,26 +89,23 @@ def test_listing_plugins_does_not_import_litellm():
     assert lines[-1] == "litellm imported: False exit: 0"
 
 
-def test_the_trap_catches_litellms_own_download_when_not_told_to_stay_offline(proxy_trap):
-    """The control for the next test: plain litellm fetches its cost map at import, and the trap sees it."""
-    subprocess.run([sys.executable, "-c", "import litellm"], env=proxy_trap.environment(),
-                   capture_output=True, text=True, timeout=120)
-
-    assert any(line.startswith("CONNECT ") for line in proxy_trap.first_lines), (
-        "litellm no longer downloads at import; this control needs another download to catch")
-
-
-def test_the_backend_reaches_only_the_configured_server(proxy_trap, chat_server, api_key):
+def test_the_backend_reaches_only_the_configured_server(proxy_traps, chat_server, api_key):
+    """Plain litellm (the control, run alongside) downloads its cost map at import; the backend downloads nothing."""
+    control_trap, backend_trap = proxy_traps
     params = {"model": "openai/gpt-4o-mini", "api_base": chat_server.api_base,
               "api_key_env": "SELROS_TEST_LLM_KEY", "timeout_s": 5.0, "retries": 0}
-    env = proxy_trap.environment()
-    result = subprocess.run([sys.executable, "-c", BACKEND_CALL, json.dumps(params)], env=env,
+    control = subprocess.Popen([sys.executable, "-c", "import litellm"], env=control_trap.environment(),
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    result = subprocess.run([sys.executable, "-c", BACKEND_CALL, json.dumps(params)], env=backend_trap.environment(),
                             capture_output=True, text=True, timeout=120)
+    control.wait(timeout=120)
 
+    assert any(line.startswith("CONNECT ") for line in control_trap.first_lines), (
+        "plain litellm no longer downloads at import; the control needs another download to catch")
     assert result.returncode == 0, result.stderr
     completion = json.loads(result.stdout.splitlines()[-1])
     assert completion["text"] == "echo: offline?"
     assert completion["cost_usd"] > 0.0  # priced from the bundled cost map, not a downloaded one
     assert len(chat_server.requests) == 1
-    assert proxy_trap.first_lines == []
+    assert backend_trap.first_lines == []
     assert "fetch" not in result.stderr.lower()
