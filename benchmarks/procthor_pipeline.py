@@ -59,10 +59,11 @@ def read_houses(data: Path) -> tuple[list, dict[str, float]]:
 
 
 def simulator_speed(count: int = 200) -> dict[str, float]:
-    start = time.perf_counter()
+    """Homes per second of CPU time (what one free core gives) and of wall-clock time (on the shared machine)."""
+    cpu, wall = time.process_time(), time.perf_counter()
     rooms = [len(generate_home(seed).ground_truth.types) for seed in range(count)]
-    elapsed = time.perf_counter() - start
-    return {"homes_per_s": count / elapsed, "mean_rooms": float(np.mean(rooms))}
+    return {"homes_per_cpu_s": count / (time.process_time() - cpu), "homes_per_s": count / (time.perf_counter() - wall),
+            "mean_rooms": float(np.mean(rooms))}
 
 
 def detector_speed(scenes: list) -> dict[str, float]:
@@ -114,8 +115,9 @@ def report(results, houses: dict, simulator: dict, detector: dict, segmenter: st
         "",
         f"- ProcTHOR reader: {houses['houses']} houses of `../shared/data/procthor/tiny-{{train,val}}.jsonl.gz`, "
         f"{houses['read_ms']:.0f} ms per house at 0.02 m/px, {houses['skipped']} items skipped.",
-        f"- Home simulator: {simulator['homes_per_s']:.0f} homes/s (200 seeds, {simulator['mean_rooms']:.1f} rooms "
-        "on average, 0.02 m/px, furnished).",
+        f"- Home simulator: {simulator['homes_per_cpu_s']:.0f} homes per second of CPU time "
+        f"({simulator['homes_per_s']:.0f} per wall-clock second on the shared machine); 200 seeds, "
+        f"{simulator['mean_rooms']:.1f} rooms on average, 0.02 m/px, furnished.",
         f"- Visibility detector: {detector['ms_per_view']:.1f} ms per view (90 deg field of view, 10 m range).",
         "",
         "## Full offline pipeline on the ProcTHOR houses",

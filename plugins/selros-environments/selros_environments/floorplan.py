@@ -123,15 +123,19 @@ class PixelFrame:
         return cls(occupancy.origin[0], occupancy.origin[1], occupancy.shape[0], occupancy.resolution)
 
     def points(self, polygon: np.ndarray) -> np.ndarray:
-        cols = (polygon[:, 0] - self.origin_x) / self.resolution - 0.5
-        rows = self.height - (polygon[:, 1] - self.origin_y) / self.resolution - 0.5
-        return np.round(np.stack([cols, rows], axis=1) * SUBPIXEL_SCALE).astype(np.int32)
+        scale = SUBPIXEL_SCALE / self.resolution
+        shift = np.array([(-self.origin_x / self.resolution - 0.5) * SUBPIXEL_SCALE,
+                          (self.height + self.origin_y / self.resolution - 0.5) * SUBPIXEL_SCALE])
+        return np.rint(polygon * np.array([scale, -scale]) + shift).astype(np.int32)
 
-    def fill(self, image: np.ndarray, polygons: list[np.ndarray], value: int) -> None:
+    def fill(self, image: np.ndarray, polygons: list[np.ndarray], value: int, convex: bool = False) -> None:
         # one call per polygon: cv2 fills several polygons of one call by the even-odd rule,
         # so two overlapping ones would cancel out
         for polygon in polygons:
-            cv2.fillPoly(image, [self.points(polygon)], value, lineType=cv2.LINE_8, shift=SUBPIXEL_BITS)
+            if convex:
+                cv2.fillConvexPoly(image, self.points(polygon), value, lineType=cv2.LINE_8, shift=SUBPIXEL_BITS)
+            else:
+                cv2.fillPoly(image, [self.points(polygon)], value, lineType=cv2.LINE_8, shift=SUBPIXEL_BITS)
 
 
 def room_of_point(x: float, y: float, rooms: list[PlanRoom]) -> PlanRoom | None:
@@ -196,10 +200,11 @@ def plan_to_scene(plan: FloorPlan, scene_id: str, resolution: float = 0.02, wall
     frame.fill(floor, [room.polygon for room in plan.rooms], 1)
     wall = np.zeros((height, width), np.uint8)
     half = wall_thickness / 2.0
-    frame.fill(wall, [segment_rectangle(s[0], s[1], half, extend=half) for s in plan.walls], 1)
-    frame.fill(wall, [segment_rectangle(s[0], s[1], half + 1.5 * resolution) for s in plan.openings], 0)
+    frame.fill(wall, [segment_rectangle(s[0], s[1], half, extend=half) for s in plan.walls], 1, convex=True)
+    frame.fill(wall, [segment_rectangle(s[0], s[1], half + 1.5 * resolution) for s in plan.openings], 0, convex=True)
     obstacles = np.zeros((height, width), np.uint8)
-    frame.fill(obstacles, [np.asarray(o.footprint) for o in plan.objects if o.obstacle and len(o.footprint) >= 3], 1)
+    frame.fill(obstacles, [np.asarray(o.footprint) for o in plan.objects if o.obstacle and len(o.footprint) >= 3], 1,
+               convex=True)
 
     cells = np.full((height, width), UNKNOWN, np.uint8)
     cells[floor > 0] = FREE

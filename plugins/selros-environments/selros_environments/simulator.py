@@ -12,6 +12,7 @@ from __future__ import annotations
 import random
 from dataclasses import dataclass
 
+import cv2
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 from selros_core import ROOM_TYPES, Environment, Scene, SelrosError, WorldObject
@@ -20,9 +21,11 @@ from .floorplan import FloorPlan, PlanRoom, plan_to_scene
 from .furniture import CATALOGUE, CHAIR, SMALL_OBJECT_SIZE, Furniture
 
 ROOM_AREA_M2 = {"Kitchen": (10.0, 26.0), "LivingRoom": (15.0, 38.0), "Bedroom": (10.0, 24.0), "Bathroom": (4.0, 11.0)}
+CHECK_GRID_M = 0.1
 NARROW_GAP_M = 0.45  # furniture stands touching its neighbour or at least this far from it, leaving no pockets
 MIN_SIDE_M = {"Kitchen": 2.4, "LivingRoom": 3.0, "Bedroom": 2.6, "Bathroom": 1.7}
 MAX_ASPECT = 2.6
+MIN_DOOR_WALL_M = 1.0  # shared walls shorter than this get no door
 MAX_ROOMS = 10
 DOOR_WIDTHS_M = (0.8, 0.9, 1.0)
 DOOR_CLEARANCE_M = 1.0
@@ -114,12 +117,21 @@ def _slice(rng: random.Random, rect: Rect, areas: list[float]) -> list[Rect]:
     return _slice(rng, first, areas[:k]) + _slice(rng, second, areas[k:])
 
 
-def layout_rooms(rng: random.Random, types: list[str]) -> list[Rect]:
-    """Rectangles (metres) of the rooms, sharing walls, with realistic sizes and proportions."""
+def layout_rooms(rng: random.Random, types: list[str], notch_probability: float = 0.5) -> list[Rect]:
+    """Rectangles (metres) of the rooms, sharing walls, with realistic sizes and proportions.
+
+    With ``notch_probability`` (homes of three rooms or more) a corner of the home's
+    rectangle is left out, which gives L-, T- and U-shaped outlines.
+    """
     best: list[Rect] = []
     best_badness = np.inf
     for _ in range(LAYOUT_ATTEMPTS):
         areas = [float(rng.uniform(*ROOM_AREA_M2[t])) for t in types]
+        notch = len(types) >= 3 and rng.random() < notch_probability
+        notch_first = rng.random() < 0.5
+        if notch:
+            notch_area = sum(areas) * rng.uniform(0.12, 0.3)
+            areas = [notch_area] + areas if notch_first else areas + [notch_area]
         total = sum(areas)
         aspect = rng.uniform(1.0, 1.6)
         width = float(np.sqrt(total * aspect))
@@ -127,7 +139,9 @@ def layout_rooms(rng: random.Random, types: list[str]) -> list[Rect]:
         if rng.random() < 0.5:
             width, height = height, width
         rects = _slice(rng, Rect(0.0, 0.0, round(width, 2), round(height, 2)), areas)
-        badness = 0.0
+        if notch:
+            rects = rects[1:] if notch_first else rects[:-1]
+        badness = 0.0 if _connected(rects) else 100.0
         for room_type, rect in zip(types, rects):
             short, long = sorted((rect.width, rect.height))
             badness += max(0.0, MIN_SIDE_M[room_type] - short) + max(0.0, long / short - MAX_ASPECT)
@@ -136,6 +150,20 @@ def layout_rooms(rng: random.Random, types: list[str]) -> list[Rect]:
         if badness == 0.0:
             break
     return best
+
+
+def _connected(rects: list[Rect]) -> bool:
+    """Whether every room can be reached from the first through walls long enough for a door."""
+    reached, frontier = {0}, [0]
+    while frontier:
+        i = frontier.pop()
+        for j in range(len(rects)):
+            if j not in reached:
+                border = shared_border(rects[i], rects[j])
+                if border is not None and np.hypot(*(border[1] - border[0])) >= MIN_DOOR_WALL_M:
+                    reached.add(j)
+                    frontier.append(j)
+    return len(reached) == len(rects)
 
 
 def shared_border(a: Rect, b: Rect, tol: float = 1e-6) -> np.ndarray | None:
@@ -184,7 +212,7 @@ def connect_rooms(rng: random.Random, types: list[str], rects: list[Rect],
     for i in range(len(rects)):
         for j in range(i + 1, len(rects)):
             border = shared_border(rects[i], rects[j])
-            if border is not None and np.hypot(*(border[1] - border[0])) >= 1.0:
+            if border is not None and np.hypot(*(border[1] - border[0])) >= MIN_DOOR_WALL_M:
                 borders[(i, j)] = border
     start = next((i for i, t in enumerate(types) if t == "LivingRoom"), 0)
     connected = {start}
@@ -247,12 +275,17 @@ class _Furnisher:
         self.blocked = blocked
         self.placed: list[Rect] = []
         self.objects: list[WorldObject] = []
+        # coarse free-space grid of the room: furniture must never cut the room in two
+        self.grid = np.ones((max(1, int(np.ceil(inner.height / CHECK_GRID_M))),
+                             max(1, int(np.ceil(inner.width / CHECK_GRID_M)))), np.uint8)
 
     def _object(self, kind: str, rect: Rect, height: float, obstacle: bool) -> WorldObject:
-        obj = WorldObject(id=f"{self.room_index}|{len(self.objects)}", type=kind,
-                          x=(rect.x0 + rect.x1) / 2, y=(rect.y0 + rect.y1) / 2,
-                          footprint=[tuple(p) for p in rect.polygon().round(4).tolist()], height=height,
-                          obstacle=obstacle, room=f"room|{self.room_index}")
+        x0, y0, x1, y1 = (round(v, 4) for v in (rect.x0, rect.y0, rect.x1, rect.y1))
+        # built without re-validation: every field is produced here with its right type
+        obj = WorldObject.model_construct(id=f"{self.room_index}|{len(self.objects)}", type=kind,
+                                          x=(x0 + x1) / 2, y=(y0 + y1) / 2,
+                                          footprint=[(x0, y0), (x1, y0), (x1, y1), (x0, y1)], height=height,
+                                          obstacle=obstacle, room=f"room|{self.room_index}")
         self.objects.append(obj)
         return obj
 
@@ -261,6 +294,21 @@ class _Furnisher:
 
     def _leaves_no_pocket(self, rect: Rect) -> bool:
         return all(not 0.02 < rect.distance(r) < NARROW_GAP_M for r in self.placed)
+
+    def _commit(self, rects: list[Rect]) -> bool:
+        """Mark furniture on the coarse grid if the room's free space stays one piece; tell whether it did."""
+        grid = self.grid.copy()
+        for rect in rects:
+            c0 = int(np.floor((rect.x0 - self.inner.x0) / CHECK_GRID_M))
+            c1 = int(np.ceil((rect.x1 - self.inner.x0) / CHECK_GRID_M))
+            r0 = int(np.floor((rect.y0 - self.inner.y0) / CHECK_GRID_M))
+            r1 = int(np.ceil((rect.y1 - self.inner.y0) / CHECK_GRID_M))
+            grid[max(r0, 0):r1, max(c0, 0):c1] = 0
+        if cv2.connectedComponents(grid, connectivity=4)[0] > 2:
+            return False
+        self.grid = grid
+        self.placed.extend(rects)
+        return True
 
     def _against_wall(self, width: float, depth: float, side: int) -> Rect:
         inner, rng = self.inner, self.rng
@@ -291,11 +339,10 @@ class _Furnisher:
             rect = self._against_wall(width, depth, side)
             chair = self._chair_in_front(rect, side) if item.chairs[1] > 0 else None
             if (self._free(rect, 0.02) and self._leaves_no_pocket(rect)
-                    and (chair is None or self._free(chair, 0.02))):
-                self.placed.append(rect)
+                    and (chair is None or self._free(chair, 0.02))
+                    and self._commit([rect] if chair is None else [rect, chair])):
                 self._with_small_objects(item, self._object(item.type, rect, item.height, True), rect)
                 if chair is not None:
-                    self.placed.append(chair)
                     self._object(CHAIR.type, chair, CHAIR.height, True)
                 return
 
@@ -324,8 +371,7 @@ class _Furnisher:
             chairs = self._chairs_around(rect, item.chairs)
             group = Rect(min(r.x0 for r in [rect, *chairs]), min(r.y0 for r in [rect, *chairs]),
                          max(r.x1 for r in [rect, *chairs]), max(r.y1 for r in [rect, *chairs]))
-            if self._free(group, CENTER_CLEARANCE_M):
-                self.placed.append(group)
+            if self._free(group, CENTER_CLEARANCE_M) and self._commit([group]):
                 self._with_small_objects(item, self._object(item.type, rect, item.height, True), rect)
                 for chair in chairs:
                     self._object(CHAIR.type, chair, CHAIR.height, True)
@@ -381,8 +427,18 @@ class _Furnisher:
             self._object(kind, Rect(x - half, y - half, x + half, y + half), SMALL_OBJECT_SIZE, False)
 
 
+def _unique_segments(segments: list[np.ndarray]) -> list[np.ndarray]:
+    """The segments without repeats (two rooms sharing a wall both list it, in opposite directions)."""
+    unique: dict[tuple, np.ndarray] = {}
+    for segment in segments:
+        key = tuple(sorted((round(float(x), 4), round(float(y), 4)) for x, y in segment))
+        unique.setdefault(key, segment)
+    return list(unique.values())
+
+
 def generate_home(seed: int, rooms: int | list[str] | None = None, resolution: float = 0.02,
-                  wall_thickness: float = 0.1, open_plan_probability: float = 0.35, furnish: bool = True) -> Scene:
+                  wall_thickness: float = 0.1, open_plan_probability: float = 0.35, notch_probability: float = 0.5,
+                  furnish: bool = True) -> Scene:
     """Generate one furnished home with ground truth.
 
     Parameters
@@ -397,6 +453,8 @@ def generate_home(seed: int, rooms: int | list[str] | None = None, resolution: f
         Thickness of the walls in metres.
     open_plan_probability : float
         Chance that an adjacent kitchen and living room are open to each other instead of joined by a door.
+    notch_probability : float
+        Chance that a home of three rooms or more has an L-, T- or U-shaped outline instead of a rectangle.
     furnish : bool
         Place furniture and small objects (an empty home when false).
 
@@ -424,7 +482,7 @@ def generate_home(seed: int, rooms: int | list[str] | None = None, resolution: f
             raise SelrosError(f"rooms must list 1 to {MAX_ROOMS} room types among {', '.join(ROOM_TYPES)}; "
                               f"got {list(rooms)}")
         types = list(rooms)
-    rects = layout_rooms(rng, types)
+    rects = layout_rooms(rng, types, notch_probability)
     openings, links = connect_rooms(rng, types, rects, open_plan_probability)
     house = Rect(min(r.x0 for r in rects), min(r.y0 for r in rects), max(r.x1 for r in rects), max(r.y1 for r in rects))
     entrance = next((i for i, t in enumerate(types) if t in PUBLIC), 0)
@@ -445,7 +503,7 @@ def generate_home(seed: int, rooms: int | list[str] | None = None, resolution: f
 
     plan = FloorPlan(
         rooms=[PlanRoom(f"room|{i}", t, r.polygon()) for i, (t, r) in enumerate(zip(types, rects))],
-        walls=[edge for r in rects for edge in r.edges()],
+        walls=_unique_segments([edge for r in rects for edge in r.edges()]),
         openings=openings,
         objects=objects,
     )
@@ -466,9 +524,12 @@ class HomeSimulator(Environment):
         wall_thickness: float = Field(default=0.1, gt=0, description="wall thickness in metres")
         open_plan_probability: float = Field(
             default=0.35, ge=0, le=1, description="chance that an adjacent kitchen and living room share no wall")
+        notch_probability: float = Field(
+            default=0.5, ge=0, le=1, description="chance that a home of 3+ rooms has an L-, T- or U-shaped outline")
         furnish: bool = Field(default=True, description="place furniture and small objects")
 
     def load(self) -> Scene:
         p = self.params
         return generate_home(p.seed, rooms=p.rooms, resolution=p.resolution, wall_thickness=p.wall_thickness,
-                             open_plan_probability=p.open_plan_probability, furnish=p.furnish)
+                             open_plan_probability=p.open_plan_probability, notch_probability=p.notch_probability,
+                             furnish=p.furnish)
