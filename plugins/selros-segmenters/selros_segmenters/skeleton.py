@@ -75,8 +75,9 @@ def thin(mask: np.ndarray) -> np.ndarray:
         removed = np.concatenate(removed_any)
         if removed.size == 0:
             break
-        touched = np.unique((removed[:, None] + offsets[None, :]).ravel())
-        candidates = touched[flat[touched] == 1]
+        touched = np.zeros(flat.size, dtype=bool)
+        touched[(removed[:, None] + offsets[None, :]).ravel()] = True
+        candidates = np.flatnonzero(touched & (flat == 1))
     return image[1:-1, 1:-1].astype(bool)
 
 
@@ -428,8 +429,8 @@ def _order_chain(pixels: np.ndarray, neighbour_table: np.ndarray, index_of: np.n
 def _touching_junctions(padded_junctions: np.ndarray, pixel: np.ndarray) -> list[int]:
     """Indices of the junctions that touch ``pixel`` (8-neighbourhood)."""
     row, col = int(pixel[0]), int(pixel[1])
-    window = padded_junctions[row:row + 3, col:col + 3]
-    return [int(j) - 1 for j in np.unique(window[window > 0])]
+    window = padded_junctions[row:row + 3, col:col + 3].ravel().tolist()
+    return sorted({j - 1 for j in window if j > 0})
 
 
 def chain_clearance(graph: "SkeletonGraph", skeleton: FreeSpaceSkeleton, index: int) -> np.ndarray:
@@ -452,17 +453,79 @@ def chain_clearance(graph: "SkeletonGraph", skeleton: FreeSpaceSkeleton, index: 
     return np.concatenate([np.asarray(p, dtype=np.float32) for p in parts])
 
 
-def window_extremes(profile: np.ndarray, reach: int, at: np.ndarray) -> tuple[np.ndarray, ...]:
-    """Minimum and maximum of the ``reach`` values just before and just after positions ``at`` of a profile.
+@dataclass
+class ChainProfiles:
+    """Clearance along every chain with the extremes of the windows before and after each chain pixel.
 
-    Returns
-    -------
-    before_min, after_min, before_max, after_max : float arrays like ``at``
-        +inf / -inf where a window is empty (at the ends of the profile).
+    Attributes
+    ----------
+    pixels : (M, 2) int array, every chain pixel (chains concatenated in order)
+    chain : (M,) int array, the chain of each pixel
+    value : (M,) float array, clearance at the pixel
+    before_min, after_min, before_max, after_max : (M,) float arrays
+        Extremes of the ``reach`` profile values just before / after the pixel
+        (end junctions included, see :func:`chain_clearance`); +inf / -inf where
+        the window is empty.
     """
-    low = np.concatenate([np.full(reach, np.inf), profile, np.full(reach, np.inf)])
-    high = np.concatenate([np.full(reach, -np.inf), profile, np.full(reach, -np.inf)])
-    low_windows = np.lib.stride_tricks.sliding_window_view(low, reach)
-    high_windows = np.lib.stride_tricks.sliding_window_view(high, reach)
-    return (low_windows[at].min(axis=1), low_windows[at + reach + 1].min(axis=1),
-            high_windows[at].max(axis=1), high_windows[at + reach + 1].max(axis=1))
+
+    pixels: np.ndarray
+    chain: np.ndarray
+    value: np.ndarray
+    before_min: np.ndarray
+    after_min: np.ndarray
+    before_max: np.ndarray
+    after_max: np.ndarray
+
+
+def chain_profiles(graph: "SkeletonGraph", skeleton: FreeSpaceSkeleton, reach: int) -> ChainProfiles:
+    """Window extremes of the clearance profile of every chain pixel, in one vectorised pass.
+
+    Profiles are laid end to end with ``reach`` empty values between them, so no
+    window crosses from one chain into another.
+    """
+    reach = max(1, int(reach))
+    pieces, positions, chain_ids, pixel_list = [], [], [], []
+    cursor = reach
+    for index, chain in enumerate(graph.chains):
+        if len(chain) == 0:
+            continue
+        profile = chain_clearance(graph, skeleton, index)
+        first = 1 if graph.chain_junctions[index][0] >= 0 else 0
+        pieces.append(profile)
+        pieces.append(np.full(reach, np.nan, dtype=np.float32))
+        positions.append(cursor + first + np.arange(len(chain)))
+        chain_ids.append(np.full(len(chain), index))
+        pixel_list.append(chain)
+        cursor += len(profile) + reach
+    if not pieces:
+        empty = np.empty(0)
+        return ChainProfiles(np.empty((0, 2), np.int64), np.empty(0, np.int64), empty, empty, empty, empty, empty)
+    values = np.concatenate([np.full(reach, np.nan, dtype=np.float32)] + pieces + [np.full(reach, np.nan, np.float32)])
+    low = np.where(np.isnan(values), np.inf, values)
+    high = np.where(np.isnan(values), -np.inf, values)
+    forward_min = np.lib.stride_tricks.sliding_window_view(low, reach).min(axis=1)  # min of values[j:j + reach]
+    forward_max = np.lib.stride_tricks.sliding_window_view(high, reach).max(axis=1)
+    at = np.concatenate(positions)
+    return ChainProfiles(
+        pixels=np.concatenate(pixel_list), chain=np.concatenate(chain_ids), value=values[at].astype(np.float64),
+        before_min=forward_min[at - reach], after_min=forward_min[at + 1],
+        before_max=forward_max[at - reach], after_max=forward_max[at + 1])
+
+
+def fill_small_obstacles(free: np.ndarray, max_extent_px: float) -> np.ndarray:
+    """Free space with small isolated obstacles (chairs, table legs, plants) counted as free.
+
+    An obstacle is filled when it is an 8-connected component of non-free pixels
+    that does not touch the image border and fits in a ``max_extent_px`` square;
+    walls are connected to the outline or longer than that, so they stay.
+    """
+    if max_extent_px < 1:
+        return free
+    count, parts, stats, _ = cv2.connectedComponentsWithStats((~free).astype(np.uint8), connectivity=8)
+    height, width = free.shape
+    left, top = stats[:, cv2.CC_STAT_LEFT], stats[:, cv2.CC_STAT_TOP]
+    box_w, box_h = stats[:, cv2.CC_STAT_WIDTH], stats[:, cv2.CC_STAT_HEIGHT]
+    small = ((np.maximum(box_w, box_h) <= max_extent_px) & (left > 0) & (top > 0)
+             & (left + box_w < width) & (top + box_h < height))
+    small[0] = False
+    return free | small[parts]

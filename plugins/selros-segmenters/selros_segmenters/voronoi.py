@@ -36,11 +36,10 @@ from .skeleton import (
     FreeSpaceSkeleton,
     SkeletonGraph,
     basis_points,
-    chain_clearance,
+    chain_profiles,
     draw_critical_line,
     free_space_skeleton,
     skeleton_graph,
-    window_extremes,
     working_factor,
 )
 
@@ -71,20 +70,13 @@ def critical_points(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, max_passa
     -------
     list of (row, col), narrowest first.
     """
-    candidates: list[tuple[float, int, int]] = []
-    reach = max(1, int(round(window_px)))
-    for index, chain in enumerate(graph.chains):
-        if len(chain) == 0:
-            continue
-        profile = chain_clearance(graph, skeleton, index)
-        at = np.arange(len(chain)) + (1 if graph.chain_junctions[index][0] >= 0 else 0)
-        before_min, after_min, before_max, after_max = window_extremes(profile, reach, at)
-        value = profile[at]
-        critical = ((2 * value <= max_passage_px) & (at > 0) & (at < len(profile) - 1)
-                    & (value <= before_min + tolerance_px) & (value <= after_min + tolerance_px)
-                    & (np.maximum(before_max, after_max) >= rise_ratio * value))
-        for position in np.flatnonzero(critical):
-            candidates.append((float(value[position]), int(chain[position, 0]), int(chain[position, 1])))
+    profiles = chain_profiles(graph, skeleton, int(round(window_px)))
+    value = profiles.value
+    critical = ((2 * value <= max_passage_px) & np.isfinite(profiles.before_min) & np.isfinite(profiles.after_min)
+                & (value <= profiles.before_min + tolerance_px) & (value <= profiles.after_min + tolerance_px)
+                & (np.maximum(profiles.before_max, profiles.after_max) >= rise_ratio * value))
+    candidates = [(float(value[i]), int(profiles.pixels[i, 0]), int(profiles.pixels[i, 1]))
+                  for i in np.flatnonzero(critical)]
     candidates.sort()
     blocked = np.zeros(skeleton.free.shape, dtype=np.uint8)
     radius = max(0, int(np.ceil(min_spacing_px)) - 1)

@@ -22,7 +22,6 @@ import cv2
 import numpy as np
 from pydantic import Field
 
-from selros_core.errors import SelrosError
 from selros_core.interfaces import Segmenter
 from selros_core.types import OccupancyMap
 
@@ -35,7 +34,14 @@ from .common import (
     fine_labels,
     free_space,
 )
-from .skeleton import FreeSpaceSkeleton, SkeletonGraph, free_space_skeleton, skeleton_graph, working_factor
+from .skeleton import (
+    FreeSpaceSkeleton,
+    SkeletonGraph,
+    fill_small_obstacles,
+    free_space_skeleton,
+    skeleton_graph,
+    working_factor,
+)
 from .voronoi import cut_at_critical_points, merge_pieces
 from .vrf_features import VoronoiGraph, node_features, voronoi_graph
 from .vrf_model import DOORWAY, VRFModel
@@ -69,7 +75,7 @@ class VRFGraph:
 
 
 def build_vrf_graph(free: np.ndarray, resolution: float, node_spacing_m: float = 0.3,
-                    spur_length_m: float = 0.3) -> VRFGraph:
+                    spur_length_m: float = 0.3, small_obstacle_m: float = 0.6) -> VRFGraph:
     """Skeleton, Voronoi node graph and node features of a free-space mask.
 
     Parameters
@@ -78,8 +84,10 @@ def build_vrf_graph(free: np.ndarray, resolution: float, node_spacing_m: float =
     resolution : float, metres per pixel of that grid
     node_spacing_m : float, distance between nodes along the skeleton
     spur_length_m : float, skeleton side branches shorter than this plus the clearance are pruned
+    small_obstacle_m : float, isolated obstacles that fit in a square of this side are ignored
+        (chairs would otherwise put loops and false doorways all over a furnished room)
     """
-    skeleton = free_space_skeleton(free, spur_length_m / resolution)
+    skeleton = free_space_skeleton(fill_small_obstacles(free, small_obstacle_m / resolution), spur_length_m / resolution)
     chains = skeleton_graph(skeleton.skeleton)
     nodes = voronoi_graph(skeleton, chains, node_spacing_m / resolution)
     features = node_features(skeleton, chains, nodes, resolution)
@@ -120,7 +128,7 @@ def doorway_cuts(vrf: VRFGraph, doorway: np.ndarray, min_spacing_px: float) -> l
 def segment_vrf(free: np.ndarray, resolution: float, model: VRFModel | None = None, *,
                 doorway_threshold: float = 0.5, min_room_area_m2: float = 1.0, max_merge_area_m2: float = 4.0,
                 merge_border_fraction: float = 0.3, node_spacing_m: float = 0.3, min_cut_spacing_m: float = 0.6,
-                spur_length_m: float = 0.3, working_resolution_m: float = 0.05,
+                spur_length_m: float = 0.3, small_obstacle_m: float = 0.6, working_resolution_m: float = 0.05,
                 bp_iterations: int = 30) -> np.ndarray:
     """VRF room segmentation of a free-space mask.
 
@@ -145,6 +153,9 @@ def segment_vrf(free: np.ndarray, resolution: float, model: VRFModel | None = No
         Of two doorway cuts closer than this only the narrower is kept.
     spur_length_m : float
         Skeleton side branches shorter than this plus the local clearance are pruned.
+    small_obstacle_m : float
+        Isolated obstacles that fit in a square of this side (chairs) are ignored
+        when building the graph; they stay obstacles in the result.
     working_resolution_m : float
         The graph is built on a grid downsampled to about this resolution; labels
         are grown back at full resolution.
@@ -167,7 +178,7 @@ def segment_vrf(free: np.ndarray, resolution: float, model: VRFModel | None = No
     if not coarse.any():
         labels[window] = complete_segmentation(np.zeros(crop.shape, np.int32), crop)
         return labels
-    vrf = build_vrf_graph(coarse, step, node_spacing_m, spur_length_m)
+    vrf = build_vrf_graph(coarse, step, node_spacing_m, spur_length_m, small_obstacle_m)
     if vrf.nodes.size:
         marginals = model.marginals(vrf.features, vrf.nodes.edges, iterations=bp_iterations)
         doorway = marginals[:, DOORWAY] >= doorway_threshold
@@ -194,6 +205,7 @@ class VRFSegmenter(Segmenter):
         node_spacing_m: float = Field(0.3, gt=0, description="distance between Voronoi graph nodes along the skeleton, m")
         min_cut_spacing_m: float = Field(0.6, gt=0, description="of two doorway cuts closer than this only the narrower is kept, m")
         spur_length_m: float = Field(0.3, ge=0, description="skeleton side branches shorter than this plus the local clearance are pruned, m")
+        small_obstacle_m: float = Field(0.6, ge=0, description="isolated obstacles fitting in a square of this side (chairs) are ignored when building the graph, m")
         working_resolution_m: float = Field(0.05, gt=0, description="the graph is built on a grid downsampled to about this resolution, m/px")
         bp_iterations: int = Field(30, ge=1, le=500, description="loopy belief propagation iterations")
 
@@ -208,5 +220,5 @@ class VRFSegmenter(Segmenter):
             free, occupancy.resolution, self.model, doorway_threshold=p.doorway_threshold,
             min_room_area_m2=p.min_room_area_m2, max_merge_area_m2=p.max_merge_area_m2,
             merge_border_fraction=p.merge_border_fraction, node_spacing_m=p.node_spacing_m,
-            min_cut_spacing_m=p.min_cut_spacing_m, spur_length_m=p.spur_length_m,
+            min_cut_spacing_m=p.min_cut_spacing_m, spur_length_m=p.spur_length_m, small_obstacle_m=p.small_obstacle_m,
             working_resolution_m=p.working_resolution_m, bp_iterations=p.bp_iterations)

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .skeleton import FreeSpaceSkeleton, SkeletonGraph, chain_clearance, window_extremes
+from .skeleton import FreeSpaceSkeleton, SkeletonGraph, chain_profiles
 
 FEATURE_NAMES = (
     "clearance_m",
@@ -47,8 +47,8 @@ FEATURE_NAMES = (
 
 NEAR_WINDOW_M = 0.75
 FAR_WINDOW_M = 2.0
-SCAN_RAYS = 32
-SCAN_RANGE_M = 6.0
+SCAN_RAYS = 24
+SCAN_RANGE_M = 5.0
 GAP_JUMP_M = 0.5
 
 
@@ -126,32 +126,28 @@ def voronoi_graph(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, spacing_px:
 
 def _profile_features(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, nodes: VoronoiGraph,
                       resolution: float) -> np.ndarray:
-    """Clearance-profile features (rise and dip ratios on both sides) of every node; columns 1-6."""
+    """Clearance-profile features (rise and dip ratios on both sides) of every node; 1 at junctions."""
     out = np.ones((nodes.size, 6), dtype=np.float64)
-    index_of = {(int(r), int(c)): i for i, (r, c) in enumerate(zip(nodes.rows, nodes.cols)) if not nodes.is_junction[i]}
-    near = max(1, int(round(NEAR_WINDOW_M / resolution)))
-    far = max(1, int(round(FAR_WINDOW_M / resolution)))
-    for index, chain in enumerate(graph.chains):
-        if len(chain) == 0:
-            continue
-        positions = [p for p, (r, c) in enumerate(chain) if (int(r), int(c)) in index_of]
-        if not positions:
-            continue
-        profile = chain_clearance(graph, skeleton, index)
-        at = np.array(positions) + (1 if graph.chain_junctions[index][0] >= 0 else 0)
-        value = np.maximum(profile[at], 0.5)
-        columns = []
-        for reach in (near, far):
-            before_min, after_min, before_max, after_max = window_extremes(profile, reach, at)
-            before_max = np.where(np.isfinite(before_max), before_max, value)
-            after_max = np.where(np.isfinite(after_max), after_max, value)
-            before_min = np.where(np.isfinite(before_min), before_min, value)
-            after_min = np.where(np.isfinite(after_min), after_min, value)
-            columns.append((np.minimum(before_max, after_max) / value, np.maximum(before_max, after_max) / value,
-                            np.minimum(before_min, after_min) / value))
-        (near_lo, near_hi, near_dip), (far_lo, far_hi, far_dip) = columns
-        node_ids = [index_of[(int(chain[p, 0]), int(chain[p, 1]))] for p in positions]
-        out[node_ids] = np.stack([near_lo, near_hi, far_lo, far_hi, near_dip, far_dip], axis=1)
+    chain_nodes = np.flatnonzero(~nodes.is_junction)
+    if chain_nodes.size == 0:
+        return out
+    columns = []
+    for window_m in (NEAR_WINDOW_M, FAR_WINDOW_M):
+        profiles = chain_profiles(graph, skeleton, int(round(window_m / resolution)))
+        index_of = np.full(skeleton.free.shape, -1, dtype=np.int64)
+        index_of[profiles.pixels[:, 0], profiles.pixels[:, 1]] = np.arange(len(profiles.pixels))
+        at = index_of[nodes.rows[chain_nodes], nodes.cols[chain_nodes]]
+        value = np.maximum(profiles.value[at], 0.5)
+
+        def finite(values: np.ndarray) -> np.ndarray:
+            return np.where(np.isfinite(values), values, value)
+
+        before_max, after_max = finite(profiles.before_max[at]), finite(profiles.after_max[at])
+        before_min, after_min = finite(profiles.before_min[at]), finite(profiles.after_min[at])
+        columns.append((np.minimum(before_max, after_max) / value, np.maximum(before_max, after_max) / value,
+                        np.minimum(before_min, after_min) / value))
+    (near_lo, near_hi, near_dip), (far_lo, far_hi, far_dip) = columns
+    out[chain_nodes] = np.stack([near_lo, near_hi, far_lo, far_hi, near_dip, far_dip], axis=1)
     return out
 
 
@@ -161,22 +157,21 @@ def scan_features(free: np.ndarray, rows: np.ndarray, cols: np.ndarray, resoluti
     Rays are cast on the free-space grid in ``SCAN_RAYS`` directions up to
     ``SCAN_RANGE_M``; the image border stops a ray.
     """
-    height, width = free.shape
     steps = max(2, int(np.ceil(SCAN_RANGE_M / resolution)))
+    # A frame of obstacle as wide as the range stops every ray without bounds checks.
+    padded = np.pad(~free, steps + 1, constant_values=True)
+    flat = padded.ravel()
+    stride = padded.shape[1]
     angles = np.arange(SCAN_RAYS) * (2 * np.pi / SCAN_RAYS)
     distance = np.arange(1, steps + 1, dtype=np.float64)
-    d_row = np.outer(-np.sin(angles), distance)  # (rays, steps)
-    d_col = np.outer(np.cos(angles), distance)
+    offsets = (np.rint(np.outer(-np.sin(angles), distance)).astype(np.int64) * stride
+               + np.rint(np.outer(np.cos(angles), distance)).astype(np.int64))  # (rays, steps)
+    origin = (rows + steps + 1) * stride + cols + steps + 1
     ranges = np.empty((rows.size, SCAN_RAYS), dtype=np.float64)
     chunk = max(1, 2_000_000 // (SCAN_RAYS * steps))
     for begin in range(0, rows.size, chunk):
-        r = np.rint(rows[begin:begin + chunk, None, None] + d_row[None]).astype(np.int64)
-        c = np.rint(cols[begin:begin + chunk, None, None] + d_col[None]).astype(np.int64)
-        inside = (r >= 0) & (r < height) & (c >= 0) & (c < width)
-        hit = ~inside
-        hit[inside] = ~free[r[inside], c[inside]]
-        first = np.where(hit.any(axis=2), hit.argmax(axis=2), steps - 1)
-        ranges[begin:begin + chunk] = distance[first]
+        hit = flat[origin[begin:begin + chunk, None, None] + offsets[None]]
+        ranges[begin:begin + chunk] = distance[hit.argmax(axis=2)]
     ranges *= resolution
     x = ranges * np.cos(angles)
     y = ranges * np.sin(angles)

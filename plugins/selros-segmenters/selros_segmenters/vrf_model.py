@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 from scipy.optimize import minimize
+from scipy.sparse import csr_matrix
 from scipy.special import logsumexp
 
 from selros_core.errors import SelrosError
@@ -134,22 +135,28 @@ def loopy_belief_propagation(node_log: np.ndarray, edges: np.ndarray, pair_log: 
     """
     count, labels = node_log.shape
     if edges.size == 0:
-        return np.exp(node_log - logsumexp(node_log, axis=1, keepdims=True))
+        return _normalised(node_log)
     source = np.concatenate([edges[:, 0], edges[:, 1]])
     target = np.concatenate([edges[:, 1], edges[:, 0]])
     reverse = np.concatenate([np.arange(len(edges)) + len(edges), np.arange(len(edges))])
+    gather = csr_matrix((np.ones(source.size), (target, np.arange(source.size))), shape=(count, source.size))
     messages = np.zeros((source.size, labels))
     for _ in range(iterations):
-        incoming = np.zeros((count, labels))
-        np.add.at(incoming, target, messages)
+        incoming = gather @ messages
         cavity = node_log[source] + incoming[source] - messages[reverse]
-        new = logsumexp(cavity[:, :, None] + pair_log[None, :, :], axis=1)
-        new -= logsumexp(new, axis=1, keepdims=True)
+        new = _logsumexp(cavity[:, :, None] + pair_log[None, :, :], axis=1)
+        new -= _logsumexp(new, axis=1)[:, None]
         messages = damping * messages + (1 - damping) * new
-    incoming = np.zeros((count, labels))
-    np.add.at(incoming, target, messages)
-    belief = node_log + incoming
-    return np.exp(belief - logsumexp(belief, axis=1, keepdims=True))
+    return _normalised(node_log + gather @ messages)
+
+
+def _logsumexp(values: np.ndarray, axis: int) -> np.ndarray:
+    top = values.max(axis=axis, keepdims=True)
+    return (top + np.log(np.exp(values - top).sum(axis=axis, keepdims=True))).squeeze(axis)
+
+
+def _normalised(log_belief: np.ndarray) -> np.ndarray:
+    return np.exp(log_belief - _logsumexp(log_belief, axis=1)[:, None])
 
 
 def _quantile_bins(features: np.ndarray, bins: int) -> list[np.ndarray]:

@@ -6,7 +6,8 @@ Two sources, both deterministic from a seed:
   offices and halls on both sides, doors, optionally furniture; corridors are
   labelled hallway;
 * homes of the embedded home simulator (``selros_environments.simulator.generate_home``,
-  distribution ``selros-environments``), empty and furnished, at 0.02 m/px.
+  distribution ``selros-environments``), empty and furnished, at 0.02 m/px; every
+  second one quantised like the SeLRoS release maps (:func:`release_like`).
 
 Node labels come from the ground truth (:func:`node_labels`): a node whose
 neighbourhood reaches free space of two rooms is a doorway, else hallway or room
@@ -29,7 +30,7 @@ import numpy as np
 
 from selros_core.errors import SelrosError
 
-from .common import bounding_slices, coarse_free
+from .common import bounding_slices, coarse_free, grow_regions
 from .skeleton import working_factor
 from .vrf import build_vrf_graph
 from .vrf_features import FEATURE_NAMES
@@ -172,6 +173,26 @@ def simulated_home(seed: int, furnished: bool) -> TrainingMap:
     return TrainingMap(name=f"home-{seed}", free=free, rooms=rooms, resolution=scene.map.resolution)
 
 
+def release_like(sample: TrainingMap, rng: np.random.Generator, cell_m: float = 0.25) -> TrainingMap:
+    """A home as the SeLRoS release maps look: free space quantised to ``cell_m`` cells.
+
+    A cell is free when a random share (40-60 %) of its pixels is, so thin walls
+    mostly vanish and rooms meet in open free space, as in the reachable-position
+    grids of the release homes; the ground truth is grown onto the new free space.
+    """
+    block = max(1, int(round(cell_m / sample.resolution)))
+    height, width = sample.free.shape
+    pad = ((0, (-height) % block), (0, (-width) % block))
+    padded = np.pad(sample.free, pad)
+    share = padded.reshape(padded.shape[0] // block, block, padded.shape[1] // block, block).mean(axis=(1, 3))
+    cells = share > rng.uniform(0.4, 0.6)
+    free = cells.repeat(block, axis=0).repeat(block, axis=1)[:height, :width]
+    rooms = grow_regions(sample.rooms, free | (sample.rooms > 0))
+    rooms = np.where(free, rooms, 0)
+    return TrainingMap(name=sample.name + "-release", free=free & (rooms > 0), rooms=rooms,
+                       resolution=sample.resolution, hallways=sample.hallways)
+
+
 def node_labels(vrf, rooms: np.ndarray, hallways: frozenset[int], resolution: float) -> np.ndarray:
     """Training label of every node from the ground-truth rooms on the working grid.
 
@@ -222,7 +243,10 @@ def map_examples(sample: TrainingMap, working_resolution_m: float = 0.05, node_s
 def training_maps(offices: int, homes: int, seed: int) -> list[TrainingMap]:
     """The training set: ``offices`` office plans and ``homes`` simulated homes, seeds derived from ``seed``."""
     maps = [generate_office(seed * 1000 + i, furnished=i % 2 == 1) for i in range(offices)]
-    maps += [simulated_home(seed * 1000 + i, furnished=i % 3 != 0) for i in range(homes)]
+    rng = np.random.default_rng(seed)
+    for i in range(homes):
+        home = simulated_home(seed * 1000 + i, furnished=i % 3 != 0)
+        maps.append(release_like(home, rng) if i % 2 == 1 else home)
     return maps
 
 
