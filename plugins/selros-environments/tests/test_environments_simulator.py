@@ -3,7 +3,7 @@ import time
 import cv2
 import numpy as np
 import pytest
-from selros_core import FREE, OCCUPIED, ROOM_TYPES, SelrosError, default_registry
+from selros_core import FREE, OCCUPIED, ROOM_TYPES, UNKNOWN, SelrosError, default_registry
 from selros_environments.simulator import generate_home
 
 
@@ -27,6 +27,11 @@ def test_generated_home_properties(seed):
     # doors connect every room: the free space is one 4-connected region
     count, _ = cv2.connectedComponents((scene.map.cells == FREE).astype(np.uint8), connectivity=4)
     assert count - 1 == 1
+    # furniture never cuts a room in two (specks in doorways aside)
+    for room_id in gt.types:
+        _, pieces, stats, _ = cv2.connectedComponentsWithStats((gt.labels == room_id).astype(np.uint8), connectivity=4)
+        sizes = sorted(stats[1:, cv2.CC_STAT_AREA])
+        assert sizes[-1] >= 0.99 * sum(sizes)
     # realistic sizes
     areas = {k: (gt.labels == k).sum() * scene.map.resolution ** 2 for k in gt.types}
     assert all(1.5 < a < 60 for a in areas.values()), areas
@@ -53,6 +58,18 @@ def test_doors_join_the_rooms_they_name():
         window = labels[row - 8:row + 9, col - 8:col + 9]
         assert {room_ids[a], room_ids[b]} <= set(np.unique(window))
         assert scene.map.cells[row, col] == FREE
+
+
+def test_notched_outlines_leave_a_corner_of_the_bounding_box_outside():
+    def outside_share(scene):
+        margin = int(round(0.3 / scene.map.resolution)) + 3
+        inner = scene.map.cells[margin:-margin, margin:-margin]
+        return (inner == UNKNOWN).mean()
+
+    notched = [outside_share(generate_home(seed, rooms=6, notch_probability=1.0)) for seed in range(5)]
+    plain = [outside_share(generate_home(seed, rooms=6, notch_probability=0.0)) for seed in range(5)]
+    assert max(plain) == 0.0
+    assert min(notched) > 0.05
 
 
 def test_requested_room_types_and_counts():
