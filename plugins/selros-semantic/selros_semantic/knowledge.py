@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from selros_core import ROOM_TYPES, SelrosError
 from selros_core.registry import describe_validation_error
@@ -59,10 +59,13 @@ class RoomKnowledge(BaseModel):
         return self
 
 
-class Knowledge(BaseModel):
-    objects: ObjectKnowledge
-    rooms: RoomKnowledge
-    _lookups: dict[str, np.ndarray | None] = PrivateAttr(default_factory=dict)
+class Knowledge:
+    """Object evidence and room priors, with a cache of object-name lookups."""
+
+    def __init__(self, objects: ObjectKnowledge, rooms: RoomKnowledge) -> None:
+        self.objects = objects
+        self.rooms = rooms
+        self._lookups: dict[str, np.ndarray | None] = {}
 
     def weights(self, name: str) -> np.ndarray | None:
         """Evidence vector (in ROOM_TYPES order) of an object label, or None when it carries none."""

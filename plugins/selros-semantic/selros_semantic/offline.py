@@ -21,6 +21,7 @@ from .prompts import room_name
 from .reasoner import Evidence, ReasonerSettings, Room, group_rooms, room_labels, room_level_type, segment_evidence
 
 NAME = "offline-reasoner"
+DEFAULTS = ReasonerSettings()
 
 
 class OfflineReasoner(LLMBackend):
@@ -34,14 +35,14 @@ class OfflineReasoner(LLMBackend):
                                                        "packaged knowledge/objects.yaml")
         rooms_knowledge: str = Field("", description="path of a room-priors YAML file replacing the packaged "
                                                      "knowledge/rooms.yaml")
-        evidence_scale: float = Field(1.0, gt=0, description="log-odds per unit of object evidence weight")
-        discount_from_share: float = Field(0.5, ge=0, le=1, description="objects seen from more than this share "
+        evidence_scale: float = Field(DEFAULTS.evidence_scale, gt=0, description="log-odds per unit of object evidence weight")
+        discount_from_share: float = Field(DEFAULTS.discount_from_share, ge=0, le=1, description="objects seen from more than this share "
                                            "of a home's segments count less, down to nothing when seen from all")
-        fragment_penalty: float = Field(3.0, ge=0, description="log-odds against a room far smaller than the "
+        fragment_penalty: float = Field(DEFAULTS.fragment_penalty, ge=0, description="log-odds against a room far smaller than the "
                                         "minimum room area (it is more likely part of a neighbour)")
-        shared_with_neighbour: float = Field(0.5, ge=0, le=1, description="weight factor of an object that "
+        shared_with_neighbour: float = Field(DEFAULTS.shared_with_neighbour, ge=0, le=1, description="weight factor of an object that "
                                              "a neighbouring segment saw too (it may belong to either)")
-        guess_weight: float = Field(1.0, ge=0, description="log-odds bonus, per segment, for keeping the "
+        guess_weight: float = Field(DEFAULTS.guess_weight, ge=0, description="log-odds bonus, per segment, for keeping the "
                                     "room-level first guess at the environment level")
 
     def __init__(self, params: BaseModel | None = None) -> None:

@@ -39,7 +39,7 @@ class ReasonerSettings:
 
     evidence_scale: float = 1.0
     discount_from_share: float = 0.5
-    fragment_penalty: float = 3.0
+    fragment_penalty: float = 8.0
     guess_weight: float = 1.0
     shared_with_neighbour: float = 0.5
 
@@ -66,8 +66,7 @@ def object_discounts(object_sets: list[set[str]], discount_from_share: float) ->
             seen[name] = seen.get(name, 0) + 1
     if count < 3 or discount_from_share >= 1:
         return {name: 1.0 for name in seen}
-    return {name: float(np.clip((1 - n / count) / (1 - discount_from_share), 0.0, 1.0))
-            for name, n in seen.items()}
+    return {name: min(1.0, max(0.0, (1 - n / count) / (1 - discount_from_share))) for name, n in seen.items()}
 
 
 def segment_evidence(segments: list[SegmentFacts], knowledge: Knowledge, settings: ReasonerSettings,
@@ -169,7 +168,7 @@ def group_rooms(segments: list[SegmentFacts], knowledge: Knowledge, settings: Re
 
     groups = [(s.info.id,) for s in sorted(segments, key=lambda s: s.info.id)]
     count_term = [[knowledge.log_count_probability(t, n) for n in range(len(groups) + 2)] for t in TYPES]
-    current, _ = _best_typing([room_scores(g) for g in groups], count_term)
+    current, typing = _best_typing([room_scores(g) for g in groups], count_term)
     while True:
         best = None
         for i in range(len(groups)):
@@ -178,16 +177,18 @@ def group_rooms(segments: list[SegmentFacts], knowledge: Knowledge, settings: Re
                 if bonus == -np.inf:
                     continue
                 merged = tuple(sorted(groups[i] + groups[j]))
-                trial = [g for k, g in enumerate(groups) if k not in (i, j)] + [merged]
-                value, _ = _best_typing([room_scores(g) for g in trial], count_term)
+                kept = [k for k in range(len(groups)) if k not in (i, j)]
+                value, trial_typing = _best_typing([room_scores(groups[k]) for k in kept] + [room_scores(merged)],
+                                                   count_term, [typing[k] for k in kept] + [typing[i]])
                 gain = value + bonus - current
                 if gain > 1e-9 and (best is None or gain > best[0]):
-                    best = (gain, i, j, merged, value, bonus)
+                    best = (gain, [groups[k] for k in kept] + [merged], value, trial_typing)
         if best is None:
             break
-        _, i, j, merged, current, _ = best
-        groups = sorted([g for k, g in enumerate(groups) if k not in (i, j)] + [merged])
-    _, typing = _best_typing([room_scores(g) for g in groups], count_term)
+        _, trial_groups, current, trial_typing = best
+        order = sorted(range(len(trial_groups)), key=lambda k: trial_groups[k])
+        groups = [trial_groups[k] for k in order]
+        typing = [trial_typing[k] for k in order]
     rooms = [Room(g, TYPES[t], float(room_scores(g)[t])) for g, t in zip(groups, typing)]
     return rooms, evidence
 
@@ -208,12 +209,14 @@ def _links(segments: list[SegmentFacts], knowledge: Knowledge) -> dict[tuple[int
     return link
 
 
-def _best_typing(scores: list[list[float]], count_term: list[list[float]]) -> tuple[float, list[int]]:
+def _best_typing(scores: list[list[float]], count_term: list[list[float]],
+                 start: list[int] | None = None) -> tuple[float, list[int]]:
     """Types of the rooms maximising ``sum of room scores + sum_t log P(count_t)`` (coordinate ascent).
 
-    ``count_term[t][n]`` is ``log P(n rooms of type t)``.
+    ``count_term[t][n]`` is ``log P(n rooms of type t)``; the ascent starts from ``start``
+    or, without it, from each room's own best type.
     """
-    typing = [max(range(len(TYPES)), key=s.__getitem__) for s in scores]
+    typing = list(start) if start is not None else [max(range(len(TYPES)), key=s.__getitem__) for s in scores]
     counts = [typing.count(t) for t in range(len(TYPES))]
     for _ in range(len(scores) + 1):
         changed = False
