@@ -1,10 +1,11 @@
 """The embedded home simulator: furnished homes with ground truth, generated deterministically from a seed.
 
-A home is a rectangle sliced into 1-10 rectangular rooms of the four ProcTHOR
-types (rooms share walls), connected by doors along a spanning tree of the
-shared walls (kitchen and living room are sometimes open to each other), then
-furnished room by room: large furniture along the walls, tables with chairs in
-the middle, small objects on the furniture, paintings on the walls.
+A home is a rectangle (sometimes with a corner left out) sliced into 1-10
+rectangular rooms of the four ProcTHOR types (rooms share walls), connected by
+doors along a spanning tree of the shared walls (kitchen and living room are
+sometimes open to each other), then furnished room by room: large furniture along
+the walls, tables with chairs in the middle, small objects on the furniture,
+paintings on the walls.
 """
 
 from __future__ import annotations
@@ -21,20 +22,18 @@ from .floorplan import FloorPlan, PlanRoom, plan_to_scene
 from .furniture import CATALOGUE, CHAIR, SMALL_OBJECT_SIZE, Furniture
 
 ROOM_AREA_M2 = {"Kitchen": (10.0, 26.0), "LivingRoom": (15.0, 38.0), "Bedroom": (10.0, 24.0), "Bathroom": (4.0, 11.0)}
-CHECK_GRID_M = 0.1
-NARROW_GAP_M = 0.45  # furniture stands touching its neighbour or at least this far from it, leaving no pockets
 MIN_SIDE_M = {"Kitchen": 2.4, "LivingRoom": 3.0, "Bedroom": 2.6, "Bathroom": 1.7}
 MAX_ASPECT = 2.6
-MIN_DOOR_WALL_M = 1.0  # shared walls shorter than this get no door
 MAX_ROOMS = 10
-DOOR_WIDTHS_M = (0.8, 0.9, 1.0)
-DOOR_CLEARANCE_M = 1.0
-CENTER_CLEARANCE_M = 0.65
-PLACEMENT_ATTEMPTS = 12
 LAYOUT_ATTEMPTS = 40
-# Cost of a door between two room types: the spanning tree prefers doors from the
-# public rooms; bedroom-bedroom and bathroom-bathroom doors are rare.
-PUBLIC = ("LivingRoom", "Kitchen")
+PUBLIC = ("LivingRoom", "Kitchen")  # rooms the doors preferably lead from
+MIN_DOOR_WALL_M = 1.0  # shared walls shorter than this get no door
+DOOR_WIDTHS_M = (0.8, 0.9, 1.0)
+DOOR_CLEARANCE_M = 1.0  # depth in front of a door that furniture leaves free
+CENTER_CLEARANCE_M = 0.65  # passage kept around furniture in the middle of a room
+NARROW_GAP_M = 0.45  # furniture stands touching its neighbour or at least this far from it, leaving no pockets
+CHECK_GRID_M = 0.1  # cell of the grid on which a room's free space is kept in one piece
+PLACEMENT_ATTEMPTS = 12
 
 
 @dataclass
@@ -180,6 +179,8 @@ def shared_border(a: Rect, b: Rect, tol: float = 1e-6) -> np.ndarray | None:
 
 
 def _door_cost(type_a: str, type_b: str) -> float:
+    """Cost of a door between two room types: doors from the public rooms are cheap, bedroom-bedroom and
+    bathroom-bathroom doors dear."""
     pair = {type_a, type_b}
     if pair <= set(PUBLIC):
         return 0.0
