@@ -45,8 +45,8 @@ MANAGED_ARGUMENTS = {
 }
 """litellm arguments the backend sets itself, with the parameter that controls each."""
 
-SECRET_WORDS = ("key", "secret", "password", "credential", "token", "authorization")
-"""Parts of an option or header name that mark it as a secret (``max_tokens`` is managed, not secret)."""
+SECRET_NAME = re.compile(r"key|secret|password|credential|authorization|token(?!s)")
+"""Parts of an option or header name that mark it as a secret (``..._tokens`` counts are not)."""
 
 RETRYABLE_STATUS = {408, 409, 425, 429}
 """HTTP statuses below 500 that are worth another attempt."""
@@ -122,8 +122,15 @@ class LiteLLMParams(BaseModel):
 
 def looks_secret(name: str) -> bool:
     """True when an option or header name suggests it carries a key, token or password."""
-    lowered = name.lower().replace("-", "_")
-    return any(word in lowered for word in SECRET_WORDS) and lowered != "max_tokens"
+    return SECRET_NAME.search(name.lower()) is not None
+
+
+def mask_secrets(text: str, also: str | None = None) -> str:
+    """``text`` with the value of every secret-looking environment variable (and of ``also``) as ``***``."""
+    for name, value in os.environ.items():
+        if len(value) >= 8 and (name == also or SECRET_NAME.search(name.lower())):
+            text = text.replace(value, "***")
+    return text
 
 
 def load_litellm() -> ModuleType:
@@ -345,10 +352,7 @@ class LiteLLMBackend(LLMBackend):
                 f"{failure.summary}; {failure.hint}")
 
     def _clean(self, text: str) -> str:
-        """litellm's message without its class-name prefixes, shortened, with the API key masked."""
+        """litellm's message without its class-name prefixes, shortened, with every key masked."""
         text = re.sub(r"^(litellm\.\w+:\s*)?(\w+:\s*)?(\w+Exception - )?", "", text.strip())
-        text = " ".join(text.split())
-        key = os.environ.get(self.params.api_key_env) if self.params.api_key_env else None
-        if key:
-            text = text.replace(key, "***")
+        text = mask_secrets(" ".join(text.split()), also=self.params.api_key_env)
         return text if len(text) <= 300 else text[:297] + "..."

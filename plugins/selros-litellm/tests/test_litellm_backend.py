@@ -232,6 +232,17 @@ def test_a_keyless_openai_compatible_server_works_as_hosted_vllm(chat_server, ma
     assert chat_server.requests[0].body["model"] == "test-model"
 
 
+def test_a_provider_key_echoed_by_the_server_is_masked_too(chat_server, make_backend, monkeypatch):
+    provider_key = "sk-provider-default-51e0"
+    monkeypatch.setenv("OPENAI_API_KEY", provider_key)
+    chat_server.responder = lambda body: chat_server.reply(status=400, body={"error": {"message": f"bad {provider_key}"}})
+    with pytest.raises(SelrosError) as caught:
+        make_backend(api_key_env=None).complete(ask("hello"))
+
+    assert chat_server.requests[0].headers["authorization"] == f"Bearer {provider_key}"
+    assert provider_key not in str(caught.value) and "HTTP 400 (bad ***)" in str(caught.value)
+
+
 def test_the_key_never_appears_in_a_completion(chat_server, make_backend, api_key):
     completion = make_backend().complete(ask("hello"))
 

@@ -26,6 +26,7 @@ def build(registry: Registry, **params):
     ({"model": "openai/gpt-4o-mini", "provider_options": {"api_key": "abc"}}, "use api_key_env instead"),
     ({"model": "openai/gpt-4o-mini", "provider_options": {"timeout": 3}}, "use timeout_s instead"),
     ({"model": "openai/gpt-4o-mini", "provider_options": {"aws_secret_access_key": "abc"}}, "looks like a secret"),
+    ({"model": "openai/gpt-4o-mini", "provider_options": {"aws_session_token": "abc"}}, "looks like a secret"),
     ({"model": "openai/gpt-4o-mini", "provider_options": {"extra_headers": {"X-Api-Key": "abc"}}},
      "header 'X-Api-Key' looks like a secret"),
 ])
@@ -33,6 +34,12 @@ def test_bad_parameters_get_one_clear_error(registry, params, expected):
     with pytest.raises(SelrosError) as caught:
         build(registry, **params)
     assert expected in str(caught.value)
+
+
+def test_token_counts_are_options_not_secrets(registry):
+    backend = build(registry, model="openai/o3-mini", temperature=None, max_tokens=None,
+                    provider_options={"max_completion_tokens": 4000, "reasoning_effort": "low"})
+    assert backend.params.provider_options["max_completion_tokens"] == 4000
 
 
 def test_a_key_given_where_a_variable_name_belongs_is_refused_without_echoing_it(registry):
