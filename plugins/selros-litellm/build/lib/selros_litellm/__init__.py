@@ -1,4 +1,0 @@
-"""SeLRoS LLM backend ``litellm``: hosted and local LLMs through the litellm library.
-
-Importing this package does not import litellm; the backend class imports it when built.
-"""
