@@ -259,8 +259,22 @@ def level_labels(distance: np.ndarray, level: ComponentLevel) -> tuple[np.ndarra
     return labels, stats
 
 
-def threshold_levels(distance: np.ndarray, min_followed_px: float) -> list[ComponentLevel]:
-    """The tree of 8-connected components of ``distance > t`` for t = 0, 1, 2, ...
+def threshold_steps(max_distance: float, relative_step: float) -> list[int]:
+    """Thresholds 0, 1, 2, ... whose steps grow to ``relative_step`` times the threshold.
+
+    Pixel steps up to ``1 / relative_step`` pixels, then steps of ``relative_step * t``
+    (rounded down), so a sweep over a huge open space takes logarithmically many steps.
+    """
+    thresholds, threshold = [], 0
+    while threshold <= max_distance:
+        thresholds.append(threshold)
+        threshold += max(1, int(threshold * relative_step))
+    return thresholds
+
+
+def threshold_levels(distance: np.ndarray, min_followed_px: float,
+                     relative_step: float = 0.1) -> list[ComponentLevel]:
+    """The tree of 8-connected components of ``distance > t`` over the thresholds of :func:`threshold_steps`.
 
     Every level holds the components at one whole-pixel threshold, restricted to the
     bounding box of the components followed from the level before (those of at least
@@ -274,6 +288,8 @@ def threshold_levels(distance: np.ndarray, min_followed_px: float) -> list[Compo
         Distance of every pixel to the nearest non-free pixel (0 on non-free pixels).
     min_followed_px : float
         Components of at least this many pixels are examined at the next threshold.
+    relative_step : float
+        Beyond ``1 / relative_step`` pixels the thresholds grow by this fraction.
 
     Returns
     -------
@@ -283,7 +299,7 @@ def threshold_levels(distance: np.ndarray, min_followed_px: float) -> list[Compo
     levels: list[ComponentLevel] = []
     window = (slice(0, distance.shape[0]), slice(0, distance.shape[1]))
     previous_labels = np.zeros((0, 0), dtype=np.int32)
-    for threshold in range(int(distance.max()) + 1):
+    for threshold in threshold_steps(float(distance.max()), relative_step):
         level = ComponentLevel(threshold, window, np.zeros(0), np.zeros(0), np.zeros(0))
         labels, stats = level_labels(distance, level)
         top, left = stats[:, cv2.CC_STAT_TOP], stats[:, cv2.CC_STAT_LEFT]

@@ -56,9 +56,11 @@ def segment_distance(occupancy: np.ndarray, resolution: float, min_room_area_m2:
     min_free_area_m2 : float
         Free-space specks smaller than this (m²) are dropped first.
     threshold_step_m : float
-        Step, in metres, between two distance thresholds. The sweep runs on a grid
-        of this cell size (a cell is free if all its pixels are); the centres it
-        finds are grown back over the full-resolution map.
+        Step, in metres, between two distance thresholds (after 20 steps the steps
+        grow to a tenth of the threshold reached, so huge open spaces take few
+        steps). The sweep runs on a grid of this cell size (a cell is free if all
+        its pixels are); the centres it finds are grown back over the
+        full-resolution map.
     threshold_choice : {"per-region", "global"}
         Choose the threshold per branch of the component tree, or one threshold
         for the whole map as published.
@@ -106,7 +108,7 @@ def distance_centres(free: np.ndarray, min_px: float, max_px: float, per_region:
     -------
     (H, W) int32 array
         The chosen components labelled 1..N, 0 elsewhere. Thresholds are the whole
-        pixel distances 0, 1, 2, ...
+        pixel distances of :func:`~selros_segmenters.common.threshold_steps`.
     """
     distance = cv2.distanceTransform(np.pad(free, 1).astype(np.uint8), cv2.DIST_L2,
                                      cv2.DIST_MASK_PRECISE)[1:-1, 1:-1]

@@ -16,6 +16,7 @@ from selros_segmenters.common import (
     grow_regions,
     relabel_sequential,
     threshold_levels,
+    threshold_steps,
 )
 from selros_segmenters.distance import segment_distance
 from selros_segmenters.morphological import segment_morphological
@@ -185,6 +186,20 @@ def test_threshold_levels_link_components_to_their_parents():
     assert levels[1].parent[1:].tolist() == [1, 1]
     assert levels[-1].followed.sum() == 0
     assert [level.threshold for level in levels] == list(range(len(levels)))
+
+
+def test_threshold_steps_grow_beyond_twenty_pixels():
+    steps = threshold_steps(5000.0, 0.1)
+    assert steps[:21] == list(range(21))
+    assert steps[21:24] == [22, 24, 26]
+    assert steps[-1] <= 5000 and len(steps) < 100
+    assert threshold_steps(0.5, 0.1) == [0]
+
+
+@pytest.mark.parametrize("name", SEGMENT_FUNCTIONS)
+def test_a_map_without_walls_is_one_segment(name):
+    labels = SEGMENT_FUNCTIONS[name](np.ones((800, 800), dtype=bool), 0.05)
+    assert labels.min() == 1 and labels.max() == 1
 
 
 @pytest.mark.parametrize("name", SEGMENT_FUNCTIONS)
