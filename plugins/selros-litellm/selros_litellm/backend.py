@@ -326,11 +326,11 @@ class LiteLLMBackend(LLMBackend):
             report = self._litellm.validate_environment(model=self.model, api_base=self.params.api_base)
         except Exception:  # an unknown provider: nothing to say about its keys
             return []
-        return [name for name in report.get("missing_keys", []) if "KEY" in name or "TOKEN" in name]
+        return [name for name in report.get("missing_keys", []) if name.endswith("_API_KEY")]
 
     def _malformed_hint(self) -> str:
-        return ("check that api_base points at a running chat-completions server (an OpenAI-compatible one "
-                "usually ends in /v1) and that it answers in the OpenAI format")
+        return ("check that api_base points at a running server that speaks the API of the model's provider "
+                "prefix (for openai/ and hosted_vllm/ an OpenAI-compatible one, usually ending in /v1)")
 
     def _status_hint(self, status: int) -> str:
         if status in (401, 403):

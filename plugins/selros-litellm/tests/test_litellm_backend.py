@@ -144,7 +144,7 @@ def test_malformed_answers_are_retried_then_reported_clearly(chat_server, make_b
     assert "'openai/test-model'" in message and chat_server.api_base in message
     assert "after 2 attempts" in message
     assert "malformed answer" in message or "no valid answer" in message
-    assert "chat-completions server" in message
+    assert "check that api_base points at a running server" in message
 
 
 def test_a_malformed_answer_then_a_good_one_succeeds(chat_server, make_backend):
