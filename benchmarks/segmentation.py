@@ -24,7 +24,7 @@ Options: ``--only NAME`` (repeatable) runs a subset; ``--no-docs`` only prints.
 from __future__ import annotations
 
 import argparse
-import resource
+import gc
 import statistics
 import subprocess
 import sys
@@ -145,16 +145,31 @@ def memory_map() -> tuple[np.ndarray, float]:
     return np.tile(free, reps)[:MEMORY_MAP_SIZE, :MEMORY_MAP_SIZE].copy(), IPA_RESOLUTION
 
 
+def _memory_status_mib(key: str) -> float:
+    """A VmRSS / VmHWM figure of this process from /proc/self/status, in MiB."""
+    for line in Path("/proc/self/status").read_text().splitlines():
+        if line.startswith(key + ":"):
+            return int(line.split()[1]) / 1024
+    raise SelrosError(f"/proc/self/status has no {key}; peak memory is measured on Linux only")
+
+
 def measure_memory_here(name: str) -> None:
-    """Child-process entry: print peak RSS (MiB) before and after one segmentation of the 2000² map."""
+    """Child-process entry: print resident MiB before the call, peak MiB during it, and CPU seconds.
+
+    The kernel's peak-RSS mark is reset just before the call (``/proc/self/clear_refs``),
+    so the peak is the segmentation's own, on top of Python, the libraries and the map.
+    """
     segmenter = default_registry().create("segmenter", name)
     free, resolution = memory_map()
     occupancy = OccupancyMap.from_free(free, resolution)
-    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    del free
+    gc.collect()
+    Path("/proc/self/clear_refs").write_text("5")
+    before = _memory_status_mib("VmRSS")
     start = time.process_time()
     segmenter.segment(occupancy)
     seconds = time.process_time() - start
-    after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    after = _memory_status_mib("VmHWM")
     print(f"{before:.1f} {after:.1f} {seconds:.3f}")
 
 
@@ -242,9 +257,10 @@ def render(results: dict[str, dict], memory: dict[str, tuple], missing: list[str
     if memory:
         lines += ["", f"## Peak memory on a {MEMORY_MAP_SIZE} x {MEMORY_MAP_SIZE} pixel map", "",
                   "The furnished `office_a` plan tiled to 2000 x 2000 pixels at 0.05 m/px, segmented once",
-                  "in a fresh process; peak resident set size (`resource.getrusage`) of the whole",
-                  "process (Python, numpy, OpenCV and the map included) and its increase during the call.",
-                  "", "| segmenter | peak RSS | increase during the call | CPU time |", "|---|---|---|---|"]
+                  "in a fresh process; peak resident set size of the whole process during the call",
+                  "(Python, numpy, OpenCV and the map included; the kernel's peak mark is reset just",
+                  "before the call) and its increase over the resident size before the call.",
+                  "", "| segmenter | peak RSS during the call | increase during the call | CPU time |", "|---|---|---|---|"]
         for name, (peak, increase, seconds) in memory.items():
             lines.append(f"| `{name}` | {peak:.0f} MiB | {increase:.0f} MiB | {seconds:.2f} s |")
     lines += ["", "## Per map", ""]
