@@ -25,7 +25,13 @@ from selros_core import CompletionRequest, Message
 from selros_core.registry import Registry
 backend = Registry().create("backend", "litellm", json.loads(sys.argv[1]))
 completion = backend.complete(CompletionRequest(messages=[Message(role="user", content="offline?")]))
-print(completion.model_dump_json())
+print(completion.model_dump_json(), flush=True)
+# The control: litellm's own download, re-enabled and aimed at the second trap, must be caught.
+import os, litellm
+os.environ.update(LITELLM_OFFLINE_MODE="false", LITELLM_LOCAL_MODEL_COST_MAP="false")
+for name in ("HTTP_PROXY", "HTTPS_PROXY", "ALL_PROXY", "http_proxy", "https_proxy", "all_proxy"):
+    os.environ[name] = sys.argv[2]
+litellm.get_model_cost_map(url=litellm.model_cost_map_url)
 """
 
 
@@ -90,22 +96,18 @@ def test_listing_plugins_does_not_import_litellm():
 
 
 def test_the_backend_reaches_only_the_configured_server(proxy_traps, chat_server, api_key):
-    """Plain litellm (the control, run alongside) downloads its cost map at import; the backend downloads nothing."""
-    control_trap, backend_trap = proxy_traps
+    """The backend call downloads nothing; litellm's own download, re-enabled afterwards, is caught (the control)."""
+    backend_trap, control_trap = proxy_traps
     params = {"model": "openai/gpt-4o-mini", "api_base": chat_server.api_base,
               "api_key_env": "SELROS_TEST_LLM_KEY", "timeout_s": 5.0, "retries": 0}
-    control = subprocess.Popen([sys.executable, "-c", "import litellm"], env=control_trap.environment(),
-                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    result = subprocess.run([sys.executable, "-c", BACKEND_CALL, json.dumps(params)], env=backend_trap.environment(),
-                            capture_output=True, text=True, timeout=120)
-    control.wait(timeout=120)
+    result = subprocess.run([sys.executable, "-c", BACKEND_CALL, json.dumps(params), control_trap.url],
+                            env=backend_trap.environment(), capture_output=True, text=True, timeout=120)
 
-    assert any(line.startswith("CONNECT ") for line in control_trap.first_lines), (
-        "plain litellm no longer downloads at import; the control needs another download to catch")
-    assert result.returncode == 0, result.stderr
-    completion = json.loads(result.stdout.splitlines()[-1])
+    assert result.stdout, result.stderr
+    completion = json.loads(result.stdout.splitlines()[0])
     assert completion["text"] == "echo: offline?"
     assert completion["cost_usd"] > 0.0  # priced from the bundled cost map, not a downloaded one
     assert len(chat_server.requests) == 1
     assert backend_trap.first_lines == []
-    assert "fetch" not in result.stderr.lower()
+    assert any(line.startswith("CONNECT ") for line in control_trap.first_lines), (
+        "litellm's cost-map download did not reach the trap; the check needs another control")
