@@ -60,6 +60,8 @@ class OwlVitDetector(ObjectDetector):
         self._model: Any = None
         self._processor: Any = None
         self._device: Any = None
+        self._query_embeds: Any = None
+        self._query_mask: Any = None
 
     def detect(self, scene: Scene, views: list[View]) -> list[list[DetectedObject]]:
         if scene.render is None:
@@ -77,24 +79,51 @@ class OwlVitDetector(ObjectDetector):
                 raise SelrosError(f"frame {index} for owlvit must be an (H, W, 3) uint8 RGB array, got "
                                   f"{type(frame).__name__} of shape {shape}")
         self._load()
-        import torch
-
         results: list[list[DetectedObject]] = []
         for start in range(0, len(frames), self.params.batch_size):
             batch = frames[start:start + self.params.batch_size]
-            inputs = self._processor(text=[self.queries] * len(batch), images=list(batch), return_tensors="pt",
-                                     truncation=True)
-            inputs = {name: tensor.to(self._device) for name, tensor in inputs.items()}
-            with torch.inference_mode():
-                outputs = self._model(**inputs)
-            decoded = decode_owlvit(outputs.logits.float().cpu().numpy(), outputs.pred_boxes.float().cpu().numpy(),
-                                    [frame.shape[:2] for frame in batch], self.params.score_threshold,
+            logits, boxes = self._predict(batch)
+            decoded = decode_owlvit(logits, boxes, [frame.shape[:2] for frame in batch], self.params.score_threshold,
                                     self.params.nms_iou, self.params.nms_across_labels, self.params.max_detections)
             for image in decoded:
                 results.append([DetectedObject(label=self.vocabulary[label].label, score=round(float(score), 6),
                                                box=tuple(round(float(v), 2) for v in box))
                                 for box, score, label in zip(image.boxes, image.scores, image.labels)])
         return results
+
+    def _predict(self, batch: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+        """Logits (B, patches, queries) and boxes (B, patches, 4; centre x, y, width, height in 0..1) of a batch.
+
+        The same computation as ``OwlViTForObjectDetection.forward`` with the text
+        queries embedded once per detector instead of once per image and pass: the
+        vision tower runs on the batch, the class and box heads on its features.
+        """
+        import torch
+
+        pixel_values = self._processor(images=list(batch), return_tensors="pt")["pixel_values"].to(self._device)
+        with torch.inference_mode():
+            feature_map, _ = self._model.image_embedder(pixel_values=pixel_values)
+            count, height, width, hidden = feature_map.shape
+            image_features = feature_map.reshape(count, height * width, hidden)
+            query_embeds = self._query_embeds.expand(count, -1, -1)
+            query_mask = self._query_mask.expand(count, -1)
+            logits, _ = self._model.class_predictor(image_features, query_embeds, query_mask)
+            boxes = self._model.box_predictor(image_features, feature_map)
+        return logits.float().cpu().numpy(), boxes.float().cpu().numpy()
+
+    def _embed_queries(self) -> None:
+        """Embed the vocabulary's text queries once: normalised projections, as the detection forward pass does."""
+        import torch
+
+        text = self._processor(text=self.queries, return_tensors="pt", truncation=True)
+        input_ids = text["input_ids"].to(self._device)
+        with torch.inference_mode():
+            features = self._model.owlvit.get_text_features(input_ids=input_ids,
+                                                            attention_mask=text["attention_mask"].to(self._device))
+            embeds = getattr(features, "pooler_output", features)
+            embeds = embeds / torch.linalg.norm(embeds, ord=2, dim=-1, keepdim=True)
+        self._query_embeds = embeds.unsqueeze(0)
+        self._query_mask = (input_ids[:, 0] > 0).unsqueeze(0)
 
     def _load(self) -> None:
         if self._model is not None:
@@ -114,6 +143,7 @@ class OwlVitDetector(ObjectDetector):
                                                     self.params.allow_download, reason)) from None
         self._model = model.to(self._device).eval()
         self._processor = processor
+        self._embed_queries()
 
 
 def model_source(model: str) -> tuple[str, bool]:

@@ -41,11 +41,11 @@ def detector(tiny_model, **params):
 
 
 def forward_batches(owl):
-    """Batch sizes of the model's forward passes, recorded with a torch forward hook on the loaded model."""
+    """Batch sizes of the vision tower's forward passes, recorded with a torch forward hook on the loaded model."""
     sizes = []
     owl._load()
-    owl._model.register_forward_hook(lambda module, args, kwargs, output: sizes.append(kwargs["pixel_values"].shape[0]),
-                                     with_kwargs=True)
+    owl._model.owlvit.vision_model.register_forward_hook(
+        lambda module, args, kwargs, output: sizes.append(kwargs["pixel_values"].shape[0]), with_kwargs=True)
     return sizes
 
 
@@ -92,6 +92,20 @@ def test_threshold_and_nms_parameters_filter_the_model_s_boxes(tiny_model):
     assert [d.score for d in capped] == [d.score for d in everything[:3]]
 
 
+def test_predictions_equal_the_model_s_own_forward_pass(tiny_model):
+    """The text queries are embedded once; the result must be what OwlViTForObjectDetection.forward computes."""
+    owl = detector(tiny_model)
+    owl._load()
+    batch = frames(3)
+    logits, boxes = owl._predict(batch)
+    inputs = owl._processor(text=[owl.queries] * len(batch), images=batch, return_tensors="pt", truncation=True)
+    with torch.inference_mode():
+        reference = owl._model(**inputs)
+    np.testing.assert_allclose(logits, reference.logits.numpy(), rtol=1e-4, atol=1e-4)
+    np.testing.assert_allclose(boxes, reference.pred_boxes.numpy(), rtol=1e-5, atol=1e-5)
+    assert logits.shape == (3, PATCHES, 4)
+
+
 def test_four_views_go_through_one_forward_pass_and_batching_does_not_change_results(tiny_model):
     params = {"score_threshold": 0.0, "nms_iou": 0.5}
     batched = detector(tiny_model, **params)
@@ -100,8 +114,12 @@ def test_four_views_go_through_one_forward_pass_and_batching_does_not_change_res
     assert sizes == [4]
     split = detector(tiny_model, batch_size=3, **params)
     split_sizes = forward_batches(split)
+    text_passes = []
+    split._model.owlvit.text_model.register_forward_hook(lambda module, args, output: text_passes.append(1))
     apart = split.detect_frames(frames(4))
-    assert split_sizes == [3, 1]
+    split.detect_frames(frames(2))
+    assert split_sizes == [3, 1, 2]
+    assert text_passes == []  # the queries were embedded once, when the model was loaded
     for a, b in zip(together, apart):
         assert [d.label for d in a] == [d.label for d in b]
         np.testing.assert_allclose([d.box for d in a], [d.box for d in b], atol=0.05)
