@@ -158,6 +158,30 @@ def area_limits_px(min_m2: float, max_m2: float, resolution: float) -> tuple[flo
     return min_px, max_px
 
 
+def without_clutter(free: np.ndarray, max_area_px: float) -> np.ndarray:
+    """Free space with every obstacle blob smaller than ``max_area_px`` pixels counted as free.
+
+    Obstacle blobs are the 8-connected components of the non-free pixels (occupied or
+    unknown); chairs, table legs, bins and pillars inside a room are small ones, walls
+    are connected to the building's outline and are large.
+
+    Parameters
+    ----------
+    free : (H, W) bool array
+    max_area_px : float
+
+    Returns
+    -------
+    (H, W) bool array
+    """
+    if max_area_px <= 1:
+        return free
+    _, blobs, stats, _ = cv2.connectedComponentsWithStats((~free).astype(np.uint8), connectivity=8)
+    small = stats[:, cv2.CC_STAT_AREA] < max_area_px
+    small[0] = False
+    return free | small[blobs]
+
+
 def bounding_slices(mask: np.ndarray, margin: int = 0) -> tuple[slice, slice]:
     """Row and column slices of the bounding box of the True pixels, widened by ``margin``.
 
@@ -204,8 +228,8 @@ def fine_labels(coarse: np.ndarray, factor: int, shape: tuple[int, int]) -> np.n
     return coarse.repeat(factor, axis=0).repeat(factor, axis=1)[:shape[0], :shape[1]]
 
 
-def segment_on_grid(free: np.ndarray, factor: int,
-                    find_seeds: Callable[[np.ndarray], np.ndarray]) -> np.ndarray:
+def segment_on_grid(free: np.ndarray, factor: int, find_seeds: Callable[[np.ndarray], np.ndarray],
+                    seed_space: np.ndarray | None = None) -> np.ndarray:
     """Find seeds on a coarser grid, then grow them over the full-resolution free space.
 
     The free space is cropped to its bounding box (aligned to the grid, so results do
@@ -220,6 +244,9 @@ def segment_on_grid(free: np.ndarray, factor: int,
         Grid cell size in pixels.
     find_seeds : callable
         Coarse free mask -> seed labels of the same shape (int, 0 = none).
+    seed_space : (H, W) bool array, optional
+        The space seeds are searched in, if not ``free`` (e.g. :func:`without_clutter`);
+        seeds outside ``free`` are dropped.
 
     Returns
     -------
@@ -228,7 +255,8 @@ def segment_on_grid(free: np.ndarray, factor: int,
     rows, cols = bounding_slices(free)
     window = (slice(rows.start - rows.start % factor, rows.stop), slice(cols.start - cols.start % factor, cols.stop))
     crop = free[window]
-    seeds = fine_labels(find_seeds(coarse_free(crop, factor)), factor, crop.shape)
+    searched = crop if seed_space is None else seed_space[window]
+    seeds = fine_labels(find_seeds(coarse_free(searched, factor)), factor, crop.shape)
     labels = np.zeros(free.shape, dtype=np.int32)
     labels[window] = complete_segmentation(seeds, crop)
     return labels

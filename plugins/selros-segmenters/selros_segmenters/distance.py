@@ -33,6 +33,7 @@ from .common import (
     paint_levels,
     segment_on_grid,
     threshold_levels,
+    without_clutter,
 )
 
 THRESHOLD_CHOICES = ("per-region", "global")
@@ -40,7 +41,8 @@ THRESHOLD_CHOICES = ("per-region", "global")
 
 def segment_distance(occupancy: np.ndarray, resolution: float, min_room_area_m2: float = 1.0,
                      max_room_area_m2: float = 163.0, min_free_area_m2: float = 0.1,
-                     threshold_step_m: float = 0.1, threshold_choice: str = "per-region") -> np.ndarray:
+                     threshold_step_m: float = 0.1, threshold_choice: str = "per-region",
+                     clutter_area_m2: float = 0.25) -> np.ndarray:
     """Segment a map into rooms at the distance thresholds that yield the most rooms.
 
     Parameters
@@ -64,6 +66,10 @@ def segment_distance(occupancy: np.ndarray, resolution: float, min_room_area_m2:
     threshold_choice : {"per-region", "global"}
         Choose the threshold per branch of the component tree, or one threshold
         for the whole map as published.
+    clutter_area_m2 : float
+        Obstacle blobs (occupied or unknown) smaller than this, in m², are ignored
+        while room centres are searched (chairs, bins, pillars); segments still
+        cover only free pixels. 0 keeps every obstacle.
 
     Returns
     -------
@@ -87,7 +93,8 @@ def segment_distance(occupancy: np.ndarray, resolution: float, min_room_area_m2:
         return components(free)
     factor = max(int(round(threshold_step_m / resolution)), 1)
     return segment_on_grid(free, factor, lambda coarse: distance_centres(
-        coarse, min_px / factor**2, max_px / factor**2, per_region=threshold_choice == "per-region"))
+        coarse, min_px / factor**2, max_px / factor**2, per_region=threshold_choice == "per-region"),
+        seed_space=without_clutter(free, clutter_area_m2 / resolution**2))
 
 
 def distance_centres(free: np.ndarray, min_px: float, max_px: float, per_region: bool = True) -> np.ndarray:
@@ -160,6 +167,8 @@ class DistanceSegmenter(Segmenter):
                                         "(cell size of the threshold grid), m")
         threshold_choice: Literal["per-region", "global"] = Field(
             "per-region", description="choose the threshold per branch of the component tree, or one for the map")
+        clutter_area_m2: float = Field(0.25, ge=0, description="obstacle blobs smaller than this are ignored "
+                                       "while room centres are searched, m²")
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
         return segment_distance(occupancy.cells, occupancy.resolution, **self.params.model_dump())

@@ -27,12 +27,13 @@ from .common import (
     paint_levels,
     segment_on_grid,
     threshold_levels,
+    without_clutter,
 )
 
 
 def segment_morphological(occupancy: np.ndarray, resolution: float, min_room_area_m2: float = 0.4,
                           max_room_area_m2: float = 10.0, min_free_area_m2: float = 0.1,
-                          erosion_step_m: float = 0.1) -> np.ndarray:
+                          erosion_step_m: float = 0.1, clutter_area_m2: float = 0.25) -> np.ndarray:
     """Segment a map into rooms by repeated erosion of its free space.
 
     Parameters
@@ -53,6 +54,10 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, min_room_are
         take few steps). The erosion runs on a grid of this cell size (a cell is free
         if all its pixels are); the seeds it finds are grown back over the
         full-resolution map.
+    clutter_area_m2 : float
+        Obstacle blobs (occupied or unknown) smaller than this, in m², are ignored
+        while room cores are searched (chairs, bins, pillars); segments still cover
+        only free pixels. 0 keeps every obstacle.
 
     Returns
     -------
@@ -72,7 +77,8 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, min_room_are
     if free.sum() < min_px:
         return components(free)
     factor = max(int(round(erosion_step_m / resolution)), 1)
-    return segment_on_grid(free, factor, lambda coarse: erosion_seeds(coarse, min_px / factor**2, max_px / factor**2))
+    return segment_on_grid(free, factor, lambda coarse: erosion_seeds(coarse, min_px / factor**2, max_px / factor**2),
+                           seed_space=without_clutter(free, clutter_area_m2 / resolution**2))
 
 
 def erosion_seeds(free: np.ndarray, min_px: float, max_px: float) -> np.ndarray:
@@ -112,6 +118,8 @@ class MorphologicalSegmenter(Segmenter):
         max_room_area_m2: float = Field(10.0, gt=0, description="largest area of an eroded room core, m²")
         erosion_step_m: float = Field(0.1, gt=0, description="depth eroded between two examinations "
                                       "(cell size of the erosion grid), m")
+        clutter_area_m2: float = Field(0.25, ge=0, description="obstacle blobs smaller than this are ignored "
+                                       "while room cores are searched, m²")
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
         return segment_morphological(occupancy.cells, occupancy.resolution, **self.params.model_dump())
