@@ -76,6 +76,9 @@ class ChatServer:
     Records every request and the most requests it ever handled at once.
     """
 
+    reply = staticmethod(Reply)
+    answer = staticmethod(chat_answer)
+
     def __init__(self) -> None:
         self.script: list[Reply] = []
         self.responder: Callable[[dict[str, Any]], Reply] = echo_last_message
@@ -87,9 +90,6 @@ class ChatServer:
         self._server.daemon_threads = True
         self._server.block_on_close = False
         self._thread = threading.Thread(target=self._server.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True)
-
-    reply = staticmethod(Reply)
-    answer = staticmethod(chat_answer)
 
     @property
     def api_base(self) -> str:

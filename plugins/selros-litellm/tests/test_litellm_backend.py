@@ -156,7 +156,7 @@ def test_a_malformed_answer_then_a_good_one_succeeds(chat_server, make_backend):
 
 
 def test_timeouts_are_retried_then_reported(chat_server, make_backend):
-    chat_server.responder = lambda body: chat_server.answer("too late", delay_s=1.0)
+    chat_server.responder = lambda body: chat_server.answer("too late", delay_s=3.0)
     backend = make_backend(timeout_s=0.3, retries=1)
 
     started = time.monotonic()
@@ -167,7 +167,7 @@ def test_timeouts_are_retried_then_reported(chat_server, make_backend):
     assert len(chat_server.requests) == 2
     assert "after 2 attempts" in str(caught.value)
     assert "timeout_s = 0.3 s" in str(caught.value)
-    assert 0.6 <= elapsed < 1.8
+    assert 0.6 <= elapsed < 2.5  # two attempts of 0.3 s, not the server's 3 s
 
 
 def test_http_429_waits_for_retry_after_then_succeeds(chat_server, make_backend):
@@ -274,12 +274,12 @@ def test_complete_many_returns_a_failure_in_its_place(chat_server, make_backend)
 
 
 def test_requests_per_minute_spaces_the_request_starts(chat_server, make_backend):
-    backend = make_backend(concurrency=4, requests_per_minute=300)  # one start every 0.2 s
+    backend = make_backend(concurrency=4, requests_per_minute=200)  # one start every 0.3 s
     backend.complete(ask("warm-up"))  # litellm's first call in a process takes longer than the others
 
     backend.complete_many([ask(f"room {n}") for n in range(4)])
 
     starts = chat_server.starts()[1:]
     gaps = [later - earlier for earlier, later in zip(starts, starts[1:])]
-    assert min(gaps) >= 0.15
-    assert starts[-1] - starts[0] >= 0.55
+    assert min(gaps) >= 0.2  # 0.3 s less the jitter between a start and its arrival
+    assert starts[-1] - starts[0] >= 0.85
