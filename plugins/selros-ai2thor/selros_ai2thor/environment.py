@@ -9,6 +9,7 @@ import cv2
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 from selros_core import Environment, GroundTruth, OccupancyMap, Scene, SelrosError
+from selros_environments.procthor import house_to_scene, iter_houses
 
 from .geometry import occupancy_from_reachable, orthographic_extent, reachable_array, resample_labels
 from .metadata import world_objects_from_metadata
@@ -84,8 +85,6 @@ class AI2ThorEnvironment(Environment):
 
 def read_house(path: Path, index: int = 0) -> tuple[str, dict]:
     """The id and dict of house ``index`` of a ProcTHOR .json / .jsonl / .jsonl.gz file (the ProcTHOR reader's ids)."""
-    from selros_environments.procthor import iter_houses
-
     count = 0
     for house_id, house in iter_houses(path):
         if count == index:
@@ -196,8 +195,6 @@ def scene_from_controller(controller: Any, params: AI2ThorEnvironment.Params, ho
 
 def procthor_scene(house: dict, scene_id: str, resolution: float) -> Scene:
     """The house read by the ProcTHOR reader of selros-environments (map, ground truth, objects)."""
-    from selros_environments.procthor import house_to_scene
-
     return house_to_scene(house, resolution=resolution, house_id=scene_id)
 
 

@@ -12,6 +12,7 @@ import math
 import cv2
 import numpy as np
 import pytest
+from selros_environments.procthor import house_to_scene
 from selros_core import FREE, Registry, SelrosError, View
 from selros_ai2thor.detector import ThorMetadataDetector
 from selros_ai2thor.environment import (
@@ -295,7 +296,6 @@ def two_room_reachable():
 
 
 def test_house_ground_truth_is_resampled_onto_the_reachable_map():
-    pytest.importorskip("selros_environments.procthor")
     controller = FakeController([], reachable_xz=two_room_reachable())
     house = two_room_house()
     scene = scene_from_controller(controller, params(scene_name=None, house="two.json", top_view=False), house, "two")
@@ -312,12 +312,11 @@ def test_house_ground_truth_is_resampled_onto_the_reachable_map():
 
 
 def test_house_map_source_uses_the_procthor_reader_s_map():
-    procthor = pytest.importorskip("selros_environments.procthor")
     controller = FakeController([], reachable_xz=two_room_reachable())
     house = two_room_house()
     scene = scene_from_controller(controller, params(scene_name=None, house="two.json", map_source="house",
                                                      top_view=False), house, "two")
-    reader = procthor.house_to_scene(house, resolution=0.05, house_id="two")
+    reader = house_to_scene(house, resolution=0.05, house_id="two")
     assert np.array_equal(scene.map.cells, reader.map.cells) and scene.map.origin == reader.map.origin
     assert np.array_equal(scene.ground_truth.labels, reader.ground_truth.labels)
     assert scene.ground_truth.types == reader.ground_truth.types
@@ -348,7 +347,6 @@ def test_read_house_uses_the_procthor_reader_s_files_and_ids(tmp_path):
 
 
 def test_pipeline_observes_each_segment_through_the_simulator():
-    pytest.importorskip("selros_environments.procthor")
     from selros_core.interpret import RoomInfoInterpreter
     from selros_core.merge import AdjacencyMerger
     from selros_core.pipeline import Pipeline
