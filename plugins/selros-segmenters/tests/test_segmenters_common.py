@@ -17,6 +17,7 @@ from selros_segmenters.common import (
     relabel_sequential,
     threshold_levels,
     threshold_steps,
+    without_clutter,
 )
 from selros_segmenters.distance import segment_distance
 from selros_segmenters.morphological import segment_morphological
@@ -49,6 +50,20 @@ def floor_plan(resolution: float, furniture: bool = False) -> tuple[np.ndarray, 
         mask[wall:wall + room, left:left + room] = True
         rooms.append(mask & (cells == FREE))
     return cells, rooms
+
+
+def add_chair_ring(cells: np.ndarray, resolution: float) -> None:
+    """Chairs of 0.2 m x 0.2 m, 0.2 m apart, around a 2.4 m x 2.2 m table area in the first room."""
+    def px(metres: float) -> int:
+        return int(round(metres / resolution))
+
+    top, left, chair = px(1.2), px(1.0), px(0.2)
+    for step in range(0, px(2.4), px(0.4)):
+        cells[top:top + chair, left + step:left + step + chair] = OCCUPIED
+        cells[top + px(2.0):top + px(2.0) + chair, left + step:left + step + chair] = OCCUPIED
+    for step in range(0, px(2.2), px(0.4)):
+        cells[top + step:top + step + chair, left:left + chair] = OCCUPIED
+        cells[top + step:top + step + chair, left + px(2.2):left + px(2.2) + chair] = OCCUPIED
 
 
 def assert_rooms_found(labels: np.ndarray, cells: np.ndarray, rooms: list[np.ndarray]) -> None:
@@ -101,6 +116,18 @@ def test_free_space_errors():
     huge = np.broadcast_to(np.ones(1, dtype=bool), (10_001, 10_000))  # no memory behind it
     with pytest.raises(SelrosError, match="at most 10000x10000"):
         free_space(huge, 0.05)
+
+
+def test_without_clutter_fills_small_obstacle_blobs_only():
+    free = np.zeros((40, 60), dtype=bool)
+    free[1:39, 1:59] = True
+    free[10:13, 10:13] = False   # 9 px blob
+    free[20:30, 20:30] = False   # 100 px blob
+    cleared = without_clutter(free, 50)
+    assert cleared[10:13, 10:13].all()
+    assert not cleared[20:30, 20:30].any()
+    assert not cleared[0].any()  # the outline stays
+    assert (without_clutter(free, 0) == free).all()
 
 
 def test_area_limits_px():
@@ -210,6 +237,15 @@ def test_two_rooms_joined_by_a_doorway_give_two_segments(name, resolution, furni
     labels = SEGMENT_FUNCTIONS[name](cells, resolution)
     assert labels.dtype == np.int32 and labels.shape == cells.shape
     assert_rooms_found(labels, cells, rooms)
+
+
+@pytest.mark.parametrize("name", SEGMENT_FUNCTIONS)
+def test_a_ring_of_chairs_is_clutter_not_a_room(name):
+    cells, rooms = floor_plan(0.05)
+    add_chair_ring(cells, 0.05)
+    rooms = [room & (cells == FREE) for room in rooms]
+    assert_rooms_found(SEGMENT_FUNCTIONS[name](cells, 0.05), cells, rooms)
+    assert SEGMENT_FUNCTIONS[name](cells, 0.05, clutter_area_m2=0).max() == 3
 
 
 @pytest.mark.parametrize("name", SEGMENT_FUNCTIONS)
