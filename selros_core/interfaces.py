@@ -92,7 +92,7 @@ class Completion(BaseModel):
 class LLMBackend(Plugin, ABC):
     """Answers completion requests: a hosted or local LLM, a replay cassette, or the offline reasoner."""
 
-    supports_schema: ClassVar[bool] = False
+    supports_schema: bool = False  # may depend on the model, so instances can set it
 
     @abstractmethod
     def complete(self, request: CompletionRequest) -> Completion: ...
