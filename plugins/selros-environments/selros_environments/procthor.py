@@ -177,6 +177,8 @@ def _read_doors(house: dict, walls: dict[str, np.ndarray], skipped: list[str]) -
     openings = []
     for door in house.get("doors") or []:
         door_id = str(door.get("id", "?")) if isinstance(door, dict) else "?"
+        if isinstance(door, dict) and door.get("openness") == 0:
+            continue  # a closed door (ProcTHOR's front doors): the wall stays
         try:
             segment = walls.get(str(door["wall0"]))
             if segment is None:

@@ -84,6 +84,14 @@ def sample_points(obj: WorldObject) -> np.ndarray:
     return np.concatenate([centre, corners + (centre - corners) * CORNER_PULL])
 
 
+def object_size(obj: WorldObject) -> float:
+    """Largest dimension of an object in metres: its footprint's extents or its height."""
+    if len(obj.footprint) < 3:
+        return obj.height
+    corners = np.asarray(obj.footprint, dtype=float)
+    return float(max(np.ptp(corners[:, 0]), np.ptp(corners[:, 1]), obj.height))
+
+
 def _free_target(owners: np.ndarray, row: int, col: int, radius: int) -> tuple[int, int]:
     """For a point inside a wall (a painting, a mirror), the nearest see-through cell within ``radius``."""
     r0, c0 = max(row - radius, 0), max(col - radius, 0)
@@ -96,7 +104,8 @@ def _free_target(owners: np.ndarray, row: int, col: int, radius: int) -> tuple[i
 
 
 def visible_objects(scene: Scene, view: View, fov_deg: float = 90.0, range_m: float = 10.0,
-                    occluding_height: float = 1.2, owners: np.ndarray | None = None) -> list[int]:
+                    occluding_height: float = 1.2, min_angular_size_deg: float = 0.0,
+                    owners: np.ndarray | None = None) -> list[int]:
     """Indices into ``scene.world_objects`` of the objects seen from one view.
 
     Parameters
@@ -111,6 +120,9 @@ def visible_objects(scene: Scene, view: View, fov_deg: float = 90.0, range_m: fl
         Objects farther than this (metres) are not seen.
     occluding_height : float
         Furniture at least this tall (metres) hides what is behind it.
+    min_angular_size_deg : float
+        Objects whose largest dimension (footprint extent or height) spans a smaller
+        angle than this from the view are too small to be recognised.
     owners : ndarray, optional
         :func:`occluder_owners` of the scene, when already computed.
 
@@ -127,11 +139,12 @@ def visible_objects(scene: Scene, view: View, fov_deg: float = 90.0, range_m: fl
     height, width = owners.shape
     wall_radius = int(np.ceil(float(scene.meta.get("wall_thickness_m", 0.1)) / res)) + 1
 
-    samples, object_index = [], []
+    samples, object_index, sizes = [], [], []
     for index, obj in enumerate(scene.world_objects):
         points = sample_points(obj)
         samples.append(points)
         object_index.extend([index] * len(points))
+        sizes.append(object_size(obj))
     points = np.concatenate(samples)
     object_index = np.array(object_index)
 
@@ -139,7 +152,9 @@ def visible_objects(scene: Scene, view: View, fov_deg: float = 90.0, range_m: fl
     distance = np.hypot(offsets[:, 0], offsets[:, 1])
     bearing = np.degrees(np.arctan2(offsets[:, 1], offsets[:, 0]))
     off_axis = (bearing - view.heading + 180.0) % 360.0 - 180.0
-    candidate = (distance <= range_m) & (np.abs(off_axis) <= fov_deg / 2.0)
+    angular_size = np.degrees(2.0 * np.arctan2(np.array(sizes)[object_index] / 2.0, distance))
+    candidate = ((distance <= range_m) & (np.abs(off_axis) <= fov_deg / 2.0)
+                 & (angular_size >= min_angular_size_deg))
     if not candidate.any():
         return []
     points, object_index, distance = points[candidate], object_index[candidate], distance[candidate]
@@ -208,6 +223,8 @@ class VisibilityDetector(ObjectDetector):
         range_m: float = Field(default=10.0, gt=0, description="objects farther than this (metres) are not seen")
         occluding_height: float = Field(
             default=1.2, ge=0, description="furniture at least this tall (metres) hides what is behind it")
+        min_angular_size_deg: float = Field(
+            default=0.0, ge=0, description="objects spanning a smaller angle (degrees) are too small to recognise")
         miss_rate: float = Field(default=0.0, ge=0, le=1, description="probability of missing a visible object")
         false_positive_rate: float = Field(
             default=0.0, ge=0, le=1, description="false positives per truly visible object (at least one trial a view)")
@@ -224,7 +241,8 @@ class VisibilityDetector(ObjectDetector):
         vocabulary = tuple(p.vocabulary)
         results = []
         for view in views:
-            seen = visible_objects(scene, view, p.fov_deg, p.range_m, p.occluding_height, owners) if owners is not None else []
+            seen = (visible_objects(scene, view, p.fov_deg, p.range_m, p.occluding_height, p.min_angular_size_deg,
+                                    owners) if owners is not None else [])
             labels = [scene.world_objects[i].type for i in seen]
             labels = apply_noise(labels, _view_rng(p.seed, scene.id, view), p.miss_rate, p.false_positive_rate,
                                  p.confusion_rate, vocabulary)

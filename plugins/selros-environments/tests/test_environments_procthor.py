@@ -94,6 +94,14 @@ def test_small_house_map_ground_truth_and_objects():
     assert (objects["apple"].x, objects["apple"].y) == (6.0, 1.5)
 
 
+def test_closed_doors_leave_the_wall():
+    house = small_house()
+    house["doors"][0]["openness"] = 0
+    assert cell(house_to_scene(house), 4.0, 1.5) == OCCUPIED
+    house["doors"][0]["openness"] = 1
+    assert cell(house_to_scene(house), 4.0, 1.5) == FREE
+
+
 def test_resolution_and_wall_thickness_are_parameters():
     coarse = house_to_scene(small_house(), resolution=0.05, wall_thickness=0.3)
     assert coarse.map.resolution == 0.05
