@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -76,7 +77,7 @@ def run_measured(command: list[str]) -> dict[str, float]:
     seconds = time.perf_counter() - started
     if process.returncode != 0:
         raise SystemExit(f"{' '.join(command)} failed ({process.returncode}):\n{err}")
-    return {"seconds": seconds, "peak_tree_mb": peak_tree, "peak_main_mb": peak_main,
+    return {"seconds": seconds, "load": os.getloadavg()[0], "peak_tree_mb": peak_tree, "peak_main_mb": peak_main,
             "peak_worker_mb": peak_worker, "stdout": out}
 
 
@@ -96,7 +97,8 @@ def release(args: argparse.Namespace) -> None:
           f"  accuracy(S') {100 * mean['accuracy_improved']:.2f}")
     print(f"  wall time of `selros eval` end to end: {measured['seconds']:.2f} s (target < 10 s); "
           f"inside run_eval: {metrics['elapsed_s']:.2f} s for the homes")
-    print(f"  peak RSS: process tree {measured['peak_tree_mb']:.0f} MB")
+    print(f"  peak RSS: process tree {measured['peak_tree_mb']:.0f} MB; load average at the end "
+          f"{measured['load']:.1f} on {os.cpu_count()} cores")
 
 
 def generated(args: argparse.Namespace) -> None:
@@ -114,7 +116,8 @@ def generated(args: argparse.Namespace) -> None:
         print(f"  IoU {100 * mean['iou']:.2f}  MSIoU {100 * mean['msiou']:.2f}  accuracy(S) "
               f"{100 * (mean['accuracy'] or 0):.2f}  accuracy(S') {100 * (mean['accuracy_improved'] or 0):.2f}")
         print(f"  peak RSS: process tree {measured['peak_tree_mb']:.0f} MB, main {measured['peak_main_mb']:.0f} MB, "
-              f"largest worker {measured['peak_worker_mb']:.0f} MB")
+              f"largest worker {measured['peak_worker_mb']:.0f} MB; load average at the end {measured['load']:.1f} "
+              f"on {os.cpu_count()} cores")
         for home, error in list(metrics["failed"].items())[:3]:
             print(f"  failed {home}: {error}")
 

@@ -26,6 +26,7 @@ import json
 import logging
 import os
 import sys
+import threading
 import time
 import traceback
 from collections import Counter
@@ -57,10 +58,14 @@ _pipelines: dict[str, Any] = {}
 _readers: dict[str, Any] = {}
 
 
+def _pipeline_key(recipe: dict[str, Any]) -> str:
+    return json.dumps(recipe, sort_keys=True)
+
+
 def _cached_pipeline(recipe: dict[str, Any]):
     from .pipeline import Pipeline
 
-    key = json.dumps(recipe, sort_keys=True)
+    key = _pipeline_key(recipe)
     if key not in _pipelines:
         _pipelines[key] = Pipeline.from_recipe(Recipe.model_validate(recipe))
     return _pipelines[key]
@@ -155,36 +160,38 @@ def finished_summary(out: Path, fingerprint: str) -> dict[str, Any] | None:
 # ----------------------------------------------------------------------------- executors
 
 def _run_in_process(jobs: list[dict[str, Any]], workers: int, address: str | None) -> Iterator[dict[str, Any]]:
-    _pipelines.clear()
-    _readers.clear()
     for job in jobs:
         yield evaluate_home(job)
 
 
-def _plugin_modules(jobs: list[dict[str, Any]]) -> list[str]:
-    """Modules of every plugin the jobs use, so the fork server imports them once for all workers."""
+def _plugin_modules(recipes: list[dict[str, Any]], dataset_kind: str) -> list[str]:
+    """Modules of the pipeline, of every plugin the recipes use and of the dataset reader."""
     registry = default_registry()
-    modules = {"selros_core.pipeline"}
-    recipes = {json.dumps(job["recipe"], sort_keys=True): job["recipe"] for job in jobs}
-    for recipe in recipes.values():
+    modules = {"selros_core.pipeline", registry.spec("dataset", dataset_kind).target.partition(":")[0]}
+    for recipe in recipes:
         for kind in ("segmenter", "detector", "interpreter", "labeler", "backend", "merger"):
             config = recipe.get(kind)
             if config is not None and (kind != "backend" or recipe.get("labeler") is not None):
                 modules.add(registry.spec(kind, config["name"]).target.partition(":")[0])
-    if jobs:
-        modules.add(registry.spec("dataset", jobs[0]["dataset"]["kind"]).target.partition(":")[0])
     return sorted(modules)
 
 
-def _worker_context(jobs: list[dict[str, Any]]):
-    """A fork server with the pipeline and plugin modules preloaded (spawn where there is no fork)."""
+def _start_fork_server(modules: list[str]) -> None:
+    """Start the fork server now, importing these modules once for all workers, while this process goes on."""
+    import multiprocessing
+    from multiprocessing import forkserver
+
+    if "forkserver" in multiprocessing.get_all_start_methods():
+        multiprocessing.get_context("forkserver").set_forkserver_preload(modules)
+        forkserver.ensure_running()
+
+
+def _worker_context():
+    """Workers fork from the fork server (spawned where there is no fork)."""
     import multiprocessing
 
-    if "forkserver" not in multiprocessing.get_all_start_methods():
-        return multiprocessing.get_context("spawn")
-    context = multiprocessing.get_context("forkserver")
-    context.set_forkserver_preload(_plugin_modules(jobs))
-    return context
+    method = "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
+    return multiprocessing.get_context(method)
 
 
 def _init_worker() -> None:
@@ -205,7 +212,7 @@ def _run_process_pool(jobs: list[dict[str, Any]], workers: int, address: str | N
 
     queue = list(reversed(jobs))
     deaths: dict[str, int] = {}
-    context = _worker_context(jobs)
+    context = _worker_context()
     while queue:
         pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_init_worker)
         in_flight: dict[Any, dict[str, Any]] = {}
@@ -335,6 +342,11 @@ def markdown_table(methods: dict[str, dict[str, Any]], dataset: str) -> str:
         lines += ["", "Failed homes:", ""]
         lines += [f"- {n} / {home}: {error}" for n, home, error in failures]
     return "\n".join(lines) + "\n"
+
+
+def _import_plotting() -> None:
+    import matplotlib.backends.backend_agg  # noqa: F401  (what Figure.savefig uses for PNG)
+    import matplotlib.figure  # noqa: F401
 
 
 def write_plots(methods: dict[str, dict[str, Any]], out_dir: Path) -> list[Path]:
@@ -472,9 +484,14 @@ def run_eval(recipes: list[Path], dataset: str, out_dir: Path, overrides: list[s
     if duplicates:
         raise SelrosError(f"several recipes are named {', '.join(duplicates)}; give each recipe a distinct "
                           "name: (or file name) so their results do not overwrite each other")
-    for recipe in loaded:
-        Pipeline.from_recipe(recipe)  # every plugin and parameter checked before any home runs
-    reader = default_registry().create("dataset", kind, dataset_params, where="dataset")
+    recipe_data = [recipe.model_dump(mode="json") for recipe in loaded]
+    if executor == "process" and workers != 1:
+        _start_fork_server(_plugin_modules(recipe_data, kind))
+    _pipelines.clear()
+    _readers.clear()
+    for recipe, data in zip(loaded, recipe_data):  # every plugin and parameter checked before any home runs
+        _pipelines[_pipeline_key(data)] = Pipeline.from_recipe(recipe)
+    reader = _cached_reader({"kind": kind, "params": dataset_params})
     home_ids = reader.home_ids(location)
     if not home_ids:
         raise SelrosError(f"dataset {dataset} holds no homes")
@@ -486,12 +503,11 @@ def run_eval(recipes: list[Path], dataset: str, out_dir: Path, overrides: list[s
     dataset_job = {"kind": kind, "location": location, "params": dataset_params}
 
     jobs, reused = [], []
-    for recipe in loaded:
-        recipe_data = recipe.model_dump(mode="json")
-        fingerprint = _fingerprint(recipe_data, dataset_job)
+    for recipe, data in zip(loaded, recipe_data):
+        fingerprint = _fingerprint(data, dataset_job)
         base = out_dir if len(loaded) == 1 else out_dir / recipe.name
         for home in home_ids:
-            job = {"key": f"{recipe.name}/{home}", "recipe": recipe_data,
+            job = {"key": f"{recipe.name}/{home}", "recipe": data,
                    "dataset": dataset_job, "home": home, "out": str(base / home), "fingerprint": fingerprint}
             summary = finished_summary(base / home, fingerprint) if resume else None
             if summary is not None:
@@ -503,6 +519,8 @@ def run_eval(recipes: list[Path], dataset: str, out_dir: Path, overrides: list[s
     run = _run_in_process if count == 1 and executor == "process" else EXECUTORS[executor]
     if executor == "ray":
         count = workers  # None: as many as the cluster has CPUs
+    plotting = threading.Thread(target=_import_plotting, daemon=True)  # while the homes run
+    plotting.start()
     started = time.perf_counter()
     bar = Progress(len(jobs), label=f"eval {len(loaded)}x{len(home_ids)}", enabled=None if progress else False)
     outcomes: dict[str, dict[str, Any]] = {outcome["key"]: outcome for outcome in reused}
@@ -537,6 +555,7 @@ def run_eval(recipes: list[Path], dataset: str, out_dir: Path, overrides: list[s
     _write_json_atomic(out_dir / "metrics.json", document)
     table = markdown_table(methods, dataset)
     (out_dir / "results.md").write_text(table)
+    plotting.join()
     write_plots(methods, out_dir)
 
     print(table)

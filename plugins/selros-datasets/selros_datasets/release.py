@@ -162,7 +162,8 @@ def release_segmentation(bgr: np.ndarray, centres: list[Centre], min_segment_pix
         file follow in order of first appearance; black, white and unfilled dots are 0.
     centre_of : segment id -> its :class:`Centre`
     """
-    keys = _colour_keys(bgr).ravel()
+    image_keys = _colour_keys(bgr)
+    keys = image_keys.ravel()
     unique, first, counts = np.unique(keys, return_index=True, return_counts=True)
     present = dict(zip(unique.tolist(), counts.tolist()))
     ignored = {0, _key(WHITE_BGR), _key(CENTRE_DOT_BGR)}
@@ -182,7 +183,7 @@ def release_segmentation(bgr: np.ndarray, centres: list[Centre], min_segment_pix
         new_ids[position[key]] = segment
     labels = new_ids[np.searchsorted(unique, keys)].reshape(bgr.shape[:2])
     if fill_centre_dots and labels.any():
-        dots = _colour_keys(bgr) == _key(CENTRE_DOT_BGR)
+        dots = image_keys == _key(CENTRE_DOT_BGR)
         if dots.any():
             _, (rows, cols) = ndimage.distance_transform_edt(labels == 0, return_indices=True)
             labels[dots] = labels[rows[dots], cols[dots]]
@@ -327,7 +328,7 @@ def read_release_home(directory: str | Path, home_id: str, resolution: float = 0
         labels, objects = None, None
     elif segmentation != "vrf":
         raise SelrosError(f"segmentation must be vrf, selros-output or none, not {segmentation!r}")
-    free = _colour_keys(bgr) != 0
+    free = bgr.any(axis=2)
     return Scene(id=home_id, map=OccupancyMap.from_free(free, resolution), ground_truth=ground_truth,
                  segmentation=labels, objects=objects, skipped=skipped, meta=meta)
 
