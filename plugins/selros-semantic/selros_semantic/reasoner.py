@@ -5,9 +5,10 @@ behind them, in log-probability units:
 
 * each segment's objects give a type likelihood ``log q_s(t)`` — the sum of the
   objects' evidence weights (``knowledge/objects.yaml``), each object discounted
-  when it is seen from most segments of the home, and again when a neighbouring
-  segment saw it too (the detector looks through openings, so a shared object
-  may belong to either), turned into probabilities with the type prior;
+  when it is seen from most segments of the home, and shared out when a
+  neighbouring segment saw it too (the detector looks through openings): first
+  halved, then attributed in proportion to how well it fits each segment that saw
+  it; the sums are turned into probabilities with the type prior;
 * a room (a connected group of segments) of type ``t`` and area ``A`` scores
   ``sum_s log q_s(t) + log N(ln A; ln m_t, sd)`` (typical areas ``m_t``), minus a
   penalty when it is smaller than the smallest plausible room (a fragment);
@@ -40,7 +41,7 @@ class ReasonerSettings:
     evidence_scale: float = 1.0
     discount_from_share: float = 0.5
     fragment_penalty: float = 8.0
-    guess_weight: float = 1.0
+    guess_weight: float = 0.75
     shared_with_neighbour: float = 0.5
 
 
@@ -73,12 +74,41 @@ def segment_evidence(segments: list[SegmentFacts], knowledge: Knowledge, setting
                      home_wide: bool = True) -> Evidence:
     """Type log-likelihoods ``log q_s`` of every segment from its objects.
 
-    ``home_wide`` discounts objects seen from most segments; a room-level question
-    sees one segment and cannot.
+    ``home_wide`` discounts objects seen from most segments and shares out objects
+    that neighbouring segments saw too; a room-level question sees one segment and
+    can do neither. A shared object first counts ``settings.shared_with_neighbour``
+    in each segment; then it is attributed in proportion to how well it fits each
+    segment that saw it (the probability of the object's own room type in that
+    segment), so a bedroom does not become a kitchen from the kitchen it sees
+    through its door.
     """
     object_sets = [set(s.objects) for s in segments]
-    discounts = object_discounts(object_sets, settings.discount_from_share) if home_wide else {}
-    objects_of = {s.info.id: o for s, o in zip(segments, object_sets)}
+    if not home_wide:
+        return _evidence_pass(segments, object_sets, knowledge, settings, lambda seg, name: 1.0)
+    discounts = object_discounts(object_sets, settings.discount_from_share)
+    seen_by = {s.info.id: o for s, o in zip(segments, object_sets)}
+    sharers = {(s.info.id, name): [n for n in s.info.adjacent if name in seen_by.get(n, ())]
+               for s, objects in zip(segments, object_sets) for name in objects}
+
+    def first(seg: int, name: str) -> float:
+        return discounts[name] * (settings.shared_with_neighbour if sharers[(seg, name)] else 1.0)
+
+    evidence = _evidence_pass(segments, object_sets, knowledge, settings, first)
+    probability = {seg: np.exp(log_q) for seg, log_q in evidence.log_q.items()}
+
+    def attributed(seg: int, name: str) -> float:
+        others = sharers[(seg, name)]
+        if not others:
+            return discounts[name]
+        kind = int(np.argmax(knowledge.weights(name)))
+        own = probability[seg][kind]
+        return discounts[name] * own / (own + sum(probability[n][kind] for n in others))
+
+    return _evidence_pass(segments, object_sets, knowledge, settings, attributed)
+
+
+def _evidence_pass(segments: list[SegmentFacts], object_sets: list[set[str]], knowledge: Knowledge,
+                   settings: ReasonerSettings, factor_of) -> Evidence:
     log_prior = np.log(np.array([knowledge.rooms.type_prior[t] for t in TYPES]))
     log_q, support = {}, {}
     for segment, objects in zip(segments, object_sets):
@@ -88,9 +118,7 @@ def segment_evidence(segments: list[SegmentFacts], knowledge: Knowledge, setting
             weights = knowledge.weights(name)
             if weights is None:
                 continue
-            factor = discounts.get(name, 1.0)
-            if home_wide and any(name in objects_of.get(n, ()) for n in segment.info.adjacent):
-                factor *= settings.shared_with_neighbour
+            factor = factor_of(segment.info.id, name)
             score += weights * factor
             best = int(np.argmax(weights))
             if weights[best] * factor > 0:

@@ -18,13 +18,13 @@ area_log_sd: 0.45
 minimum_room_area_m2: 2.5
 
 # How many rooms of each type a home has: probability of 0, 1, 2, 3, ... rooms.
-# Usually one kitchen and one living room (some homes have none); bedrooms and
-# bathrooms vary. Counts past the end of a list take its last value.
+# Nearly every home has one kitchen; most have one living room (a few none or
+# two); bedrooms and bathrooms vary. Counts past the end of a list take its last value.
 count_probabilities:
-  Kitchen: [0.05, 0.9, 0.04, 0.01]
-  LivingRoom: [0.15, 0.8, 0.04, 0.01]
-  Bedroom: [0.15, 0.35, 0.35, 0.15]
-  Bathroom: [0.05, 0.5, 0.35, 0.1]
+  Kitchen: [0.05, 0.85, 0.08, 0.02]
+  LivingRoom: [0.15, 0.7, 0.12, 0.03]
+  Bedroom: [0.1, 0.3, 0.3, 0.2, 0.1]
+  Bathroom: [0.05, 0.45, 0.3, 0.15, 0.05]
 
 # Log-odds of "two neighbouring segments are one room", by the kind of their
 # shared border (opening: long shared border; passage: narrow, doorway-like;
