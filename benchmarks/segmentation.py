@@ -54,7 +54,16 @@ IPA_REFERENCE = {
     "voronoi": ("82.6", "80.1", "~2.5-3 s"),
     "vrf": ("78.5", "71.4", "33 s / 112 s median"),
 }
-HOME_REFERENCE = {"distance": "59.8", "voronoi": "61.3", "vrf": "64.8 (authors' VRF output)"}
+HOME_REFERENCE = {"distance": "- / 59.8", "voronoi": "- / 61.3", "vrf": "60.2 / 64.8 (authors' VRF output)"}
+# Issue 4's targets: IoU at least the reference on empty and furnished plans, median
+# time below the reference (VRF: ten times faster), and absolute limits in seconds.
+TARGETS = {
+    "morphological": {"iou": (58.7, 53.2), "median_s": (0.1, 0.1), "max_median_s": 0.2},
+    "distance": {"iou": (76.2, 63.0), "median_s": (0.15, 0.15), "max_median_s": 0.2},
+    "voronoi": {"iou": (82.6, 80.1), "median_s": (2.5, 2.5)},
+    "vrf": {"iou": (78.5, 71.4), "median_s": (3.3, 11.2), "max_wall_s": 5.0, "homes_iou": 60.2},
+}
+MEMORY_LIMIT_MIB = 1024
 MEMORY_MAP_SIZE = 2000
 GT_MIN_PIXELS = 50
 TIMING_REPEATS = 3  # the fastest of three calls per map: the least disturbed by other work on shared cores
@@ -201,6 +210,44 @@ def median_s(values: list[float]) -> str:
     return f"{statistics.median(values):.3f} s"
 
 
+def target_lines(results: dict[str, dict], memory: dict[str, tuple]) -> list[str]:
+    """The issue's targets, each marked met or not met from the measured figures."""
+    lines = ["", "## Targets of issue 4", "", "| segmenter | target | measured | met |", "|---|---|---|---|"]
+
+    def row(name: str, target: str, measured: str, met: bool) -> None:
+        lines.append(f"| `{name}` | {target} | {measured} | {'yes' if met else '**no**'} |")
+
+    for name, groups in results.items():
+        target = TARGETS[name]
+        for index, group in enumerate(("empty", "furnished")):
+            iou = 100 * statistics.fmean(groups[group]["iou"])
+            row(name, f"IoU {group} >= {target['iou'][index]}", f"{iou:.1f}", iou >= target["iou"][index])
+            cpu = statistics.median(groups[group]["cpu_seconds"])
+            row(name, f"median CPU time {group} < {target['median_s'][index]} s", f"{cpu:.3f} s",
+                cpu < target["median_s"][index])
+            if "max_median_s" in target:
+                row(name, f"median CPU time {group} < {target['max_median_s']} s", f"{cpu:.3f} s",
+                    cpu < target["max_median_s"])
+            if "max_wall_s" in target:
+                slowest = max(groups[group]["seconds"])
+                row(name, f"wall time < {target['max_wall_s']} s on every {group} plan", f"{slowest:.2f} s",
+                    slowest < target["max_wall_s"])
+        if "homes_iou" in target and "homes" in groups:
+            iou = 100 * statistics.fmean(groups["homes"]["iou"])
+            row(name, f"homes 01-10 IoU >= {target['homes_iou']} (authors' VRF)", f"{iou:.1f}",
+                iou >= target["homes_iou"])
+        if name in memory:
+            row(name, f"peak memory on a {MEMORY_MAP_SIZE}² map < {MEMORY_LIMIT_MIB} MiB",
+                f"{memory[name][0]:.0f} MiB", memory[name][0] < MEMORY_LIMIT_MIB)
+    if results:
+        best = max(results, key=lambda name: statistics.fmean(results[name]["furnished"]["iou"]))
+        best_iou = 100 * statistics.fmean(results[best]["furnished"]["iou"])
+        reference_best = max(target["iou"][1] for target in TARGETS.values())
+        row(best, f"our best furnished IoU > IPA's best ({reference_best})", f"{best_iou:.1f}",
+            best_iou > reference_best)
+    return lines
+
+
 def render(results: dict[str, dict], memory: dict[str, tuple], missing: list[str]) -> str:
     lines = [
         "# Geometric segmentation benchmark",
@@ -224,8 +271,9 @@ def render(results: dict[str, dict], memory: dict[str, tuple], missing: list[str
         "",
         f"Bormann ground truth: white regions of fewer than {GT_MIN_PIXELS} pixels are specks between",
         "anti-aliased line pixels, not rooms (`lab_ipa` has 268 of 1-20 pixels beside its 11 rooms);",
-        "they are left out. The last column gives our IoU with them counted as rooms, for",
-        "comparison in case the reference figures were measured that way.",
+        "they are left out. The last column of the first table gives our IoU with them counted as",
+        "rooms. The reference figures cannot have counted them: `lab_ipa` would then score at most",
+        "11/279 = 4 %, capping a five-map mean at 81 %, below the reference Voronoi's 82.6.",
         "",
         "## Bormann floor plans",
         "",
@@ -246,7 +294,7 @@ def render(results: dict[str, dict], memory: dict[str, tuple], missing: list[str
     if any("homes" in groups for groups in results.values()):
         lines += ["", "## SeLRoS release homes", "",
                   "| segmenter | IoU / MSIoU | median CPU time | median wall time "
-                  "| reference IoU on all 30 homes (IPA C++ / authors) |",
+                  "| reference IoU, homes 01-10 / all 30 homes |",
                   "|---|---|---|---|---|"]
         for name, groups in results.items():
             if "homes" in groups:
@@ -254,6 +302,7 @@ def render(results: dict[str, dict], memory: dict[str, tuple], missing: list[str
                 lines.append(f"| `{name}` | {mean_pct(homes['iou'])} / {mean_pct(homes['msiou'])} "
                              f"| {median_s(homes['cpu_seconds'])} | {median_s(homes['seconds'])} "
                              f"| {HOME_REFERENCE.get(name, '-')} |")
+    lines += target_lines(results, memory)
     if memory:
         lines += ["", f"## Peak memory on a {MEMORY_MAP_SIZE} x {MEMORY_MAP_SIZE} pixel map", "",
                   "The furnished `office_a` plan tiled to 2000 x 2000 pixels at 0.05 m/px, segmented once",

@@ -10,7 +10,7 @@ def selros_plugins() -> list[PluginSpec]:
         PluginSpec("segmenter", "morphological", "selros_segmenters.morphological:MorphologicalSegmenter",
                    "repeated erosion of free space; separating components within the room-area limits are rooms"),
         PluginSpec("segmenter", "distance", "selros_segmenters.distance:DistanceSegmenter",
-                   "distance-transform threshold with the most room-sized components, grown back"),
+                   "distance-transform thresholds (per region) with the most room-sized components, grown back"),
         PluginSpec("segmenter", "voronoi", "selros_segmenters.voronoi:VoronoiSegmenter",
                    "generalized Voronoi graph split at critical points (narrow passages)"),
         PluginSpec("segmenter", "vrf", "selros_segmenters.vrf:VRFSegmenter",
