@@ -22,6 +22,7 @@ import cv2
 import numpy as np
 from pydantic import Field
 
+from selros_core.errors import SelrosError
 from selros_core.interfaces import Segmenter
 from selros_core.types import OccupancyMap
 
@@ -43,7 +44,7 @@ from .skeleton import (
     working_factor,
 )
 from .voronoi import cut_at_critical_points, merge_pieces
-from .vrf_features import VoronoiGraph, node_features, voronoi_graph
+from .vrf_features import FEATURE_NAMES, VoronoiGraph, node_features, voronoi_graph
 from .vrf_model import DOORWAY, VRFModel
 
 SHIPPED_WEIGHTS = "vrf_weights.json"
@@ -60,8 +61,20 @@ def shipped_weights_path() -> Path:
 
 
 def load_model(path: str | Path | None = None) -> VRFModel:
-    """The VRF model from ``path``, or the shipped weights when None."""
-    return _load_model(str(Path(path) if path else shipped_weights_path()))
+    """The VRF model from ``path``, or the shipped weights when None.
+
+    Raises
+    ------
+    SelrosError
+        If the file is missing or damaged, or was trained on other features than
+        this version computes.
+    """
+    source = str(Path(path) if path else shipped_weights_path())
+    model = _load_model(source)
+    if model.feature_names != list(FEATURE_NAMES):
+        raise SelrosError(f"VRF weights {source} were trained on features {model.feature_names}, but this version "
+                          f"computes {list(FEATURE_NAMES)}; retrain them with python -m selros_segmenters.vrf_train")
+    return model
 
 
 @dataclass
@@ -126,8 +139,8 @@ def doorway_cuts(vrf: VRFGraph, doorway: np.ndarray, min_spacing_px: float) -> l
 
 
 def segment_vrf(free: np.ndarray, resolution: float, model: VRFModel | None = None, *,
-                doorway_threshold: float = 0.5, min_room_area_m2: float = 1.0, max_merge_area_m2: float = 4.0,
-                merge_border_fraction: float = 0.3, node_spacing_m: float = 0.3, min_cut_spacing_m: float = 0.6,
+                doorway_threshold: float = 0.1, min_room_area_m2: float = 1.0, max_merge_area_m2: float = 10.0,
+                merge_border_fraction: float = 0.2, node_spacing_m: float = 0.3, min_cut_spacing_m: float = 0.6,
                 spur_length_m: float = 0.3, small_obstacle_m: float = 0.6, working_resolution_m: float = 0.05,
                 bp_iterations: int = 30) -> np.ndarray:
     """VRF room segmentation of a free-space mask.
@@ -199,9 +212,9 @@ class VRFSegmenter(Segmenter):
         max_room_area_m2: float = Field(1000.0, gt=0, description="not used for splitting: VRF has no upper area limit, m²")
         min_free_area_m2: float = Field(0.1, ge=0, description="free-space specks smaller than this are dropped, m²")
         weights: str | None = Field(None, description="path of a VRF weights JSON file; the shipped weights when unset")
-        doorway_threshold: float = Field(0.5, gt=0, lt=1, description="a node is a doorway when its doorway marginal is at least this")
-        max_merge_area_m2: float = Field(4.0, gt=0, description="only pieces up to this area merge for sharing much border, m²")
-        merge_border_fraction: float = Field(0.3, gt=0, le=1, description="a piece sharing more than this fraction of its perimeter with one neighbour merges into it")
+        doorway_threshold: float = Field(0.1, gt=0, lt=1, description="a node is a doorway when its doorway marginal is at least this (low: cut generously, over-segment a little)")
+        max_merge_area_m2: float = Field(10.0, gt=0, description="only pieces up to this area merge for sharing much border, m²")
+        merge_border_fraction: float = Field(0.2, gt=0, le=1, description="a piece sharing more than this fraction of its perimeter with one neighbour merges into it")
         node_spacing_m: float = Field(0.3, gt=0, description="distance between Voronoi graph nodes along the skeleton, m")
         min_cut_spacing_m: float = Field(0.6, gt=0, description="of two doorway cuts closer than this only the narrower is kept, m")
         spur_length_m: float = Field(0.3, ge=0, description="skeleton side branches shorter than this plus the local clearance are pruned, m")

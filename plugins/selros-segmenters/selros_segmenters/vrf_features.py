@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import cv2
 import numpy as np
 
 from .skeleton import FreeSpaceSkeleton, SkeletonGraph, chain_profiles
@@ -43,6 +44,9 @@ FEATURE_NAMES = (
     "scan_gaps",          # jumps of more than 0.5 m between neighbouring rays
     "scan_elongation",    # longest / shortest axis of the scan's second moments
     "neighbour_clearance_ratio",  # mean clearance of graph neighbours / clearance
+    "near_obstacle_log_area",     # log10 m² of the obstacle the nearest obstacle pixel belongs to
+    "far_obstacle_log_area",      # same for the obstacle hit by the ray opposite the nearest obstacle
+    "on_bridge",                  # 1 when an edge of the node is a bridge of the graph (cutting it splits the graph)
 )
 
 NEAR_WINDOW_M = 0.75
@@ -151,11 +155,19 @@ def _profile_features(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, nodes: 
     return out
 
 
-def scan_features(free: np.ndarray, rows: np.ndarray, cols: np.ndarray, resolution: float) -> np.ndarray:
-    """Features of a simulated range scan from every node; columns in ``FEATURE_NAMES`` from scan_mean_m.
+def scan_features(free: np.ndarray, rows: np.ndarray, cols: np.ndarray,
+                  resolution: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Features of a simulated range scan from every node.
 
     Rays are cast on the free-space grid in ``SCAN_RAYS`` directions up to
     ``SCAN_RANGE_M``; the image border stops a ray.
+
+    Returns
+    -------
+    summary : (N, 10) array, the columns of ``FEATURE_NAMES`` from scan_mean_m to scan_elongation
+    angles : (SCAN_RAYS,) ray directions (radians, counter-clockwise from +col)
+    hit_rows, hit_cols : (N, SCAN_RAYS) int arrays, the obstacle pixel each ray stopped at
+        (outside the image for the border or the end of the range)
     """
     steps = max(2, int(np.ceil(SCAN_RANGE_M / resolution)))
     # A frame of obstacle as wide as the range stops every ray without bounds checks.
@@ -168,10 +180,13 @@ def scan_features(free: np.ndarray, rows: np.ndarray, cols: np.ndarray, resoluti
                + np.rint(np.outer(np.cos(angles), distance)).astype(np.int64))  # (rays, steps)
     origin = (rows + steps + 1) * stride + cols + steps + 1
     ranges = np.empty((rows.size, SCAN_RAYS), dtype=np.float64)
+    hit_pixels = np.empty((rows.size, SCAN_RAYS), dtype=np.int64)
     chunk = max(1, 2_000_000 // (SCAN_RAYS * steps))
     for begin in range(0, rows.size, chunk):
         hit = flat[origin[begin:begin + chunk, None, None] + offsets[None]]
-        ranges[begin:begin + chunk] = distance[hit.argmax(axis=2)]
+        first = hit.argmax(axis=2)
+        ranges[begin:begin + chunk] = distance[first]
+        hit_pixels[begin:begin + chunk] = origin[begin:begin + chunk, None] + offsets[np.arange(SCAN_RAYS)[None, :], first]
     ranges *= resolution
     x = ranges * np.cos(angles)
     y = ranges * np.sin(angles)
@@ -184,9 +199,13 @@ def scan_features(free: np.ndarray, rows: np.ndarray, cols: np.ndarray, resoluti
     xx, yy, xy = (x * x).mean(axis=1), (y * y).mean(axis=1), (x * y).mean(axis=1)
     spread = np.sqrt(((xx - yy) / 2) ** 2 + xy ** 2)
     major, minor = (xx + yy) / 2 + spread, np.maximum((xx + yy) / 2 - spread, 1e-9)
-    return np.stack([ranges.mean(axis=1), ranges.std(axis=1), ranges.min(axis=1), ranges.max(axis=1), scan_width,
-                     area, perimeter, 4 * np.pi * area / np.maximum(perimeter, 1e-9) ** 2, gaps,
-                     np.sqrt(major / minor)], axis=1)
+    summary = np.stack([ranges.mean(axis=1), ranges.std(axis=1), ranges.min(axis=1), ranges.max(axis=1), scan_width,
+                        area, perimeter, 4 * np.pi * area / np.maximum(perimeter, 1e-9) ** 2, gaps,
+                        np.sqrt(major / minor)], axis=1)
+    # Pixel (row, col) hit by each ray, in the unpadded image (-1 beyond the border).
+    hit_rows = hit_pixels // stride - (steps + 1)
+    hit_cols = hit_pixels % stride - (steps + 1)
+    return summary, angles, hit_rows, hit_cols
 
 
 def node_features(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, nodes: VoronoiGraph,
@@ -204,7 +223,8 @@ def node_features(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, nodes: Voro
     clearance_m = clearance_px * resolution
     profile = _profile_features(skeleton, graph, nodes, resolution)
     degree = nodes.degree().astype(np.float64)
-    scan = scan_features(skeleton.free, nodes.rows, nodes.cols, resolution)
+    scan, angles, hit_rows, hit_cols = scan_features(skeleton.free, nodes.rows, nodes.cols, resolution)
+    near_area, far_area = _obstacle_areas(skeleton, nodes, angles, hit_rows, hit_cols, resolution)
     width_ratio = scan[:, 4] / (2 * clearance_m)
     neighbour_sum = np.zeros(nodes.size)
     if nodes.edges.size:
@@ -215,6 +235,80 @@ def node_features(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, nodes: Voro
         clearance_m, profile[:, 0], profile[:, 1], profile[:, 2], profile[:, 3], profile[:, 4], profile[:, 5],
         degree, nodes.is_junction.astype(np.float64),
         scan[:, 0], scan[:, 1], scan[:, 2], scan[:, 3], scan[:, 4], width_ratio, scan[:, 5], scan[:, 6],
-        scan[:, 7], scan[:, 8], scan[:, 9], neighbour_ratio,
+        scan[:, 7], scan[:, 8], scan[:, 9], neighbour_ratio, near_area, far_area, bridge_nodes(nodes),
     ])
     return features
+
+
+def _obstacle_areas(skeleton: FreeSpaceSkeleton, nodes: VoronoiGraph, angles: np.ndarray, hit_rows: np.ndarray,
+                    hit_cols: np.ndarray, resolution: float) -> tuple[np.ndarray, np.ndarray]:
+    """log10 area (m²) of the obstacle nearest to each node and of the one straight across from it.
+
+    Obstacles are 8-connected components of non-free pixels; the image border and
+    rays that reach no obstacle count as one very large obstacle (10^4 m²).
+    """
+    count, parts, stats, _ = cv2.connectedComponentsWithStats((~skeleton.free).astype(np.uint8), connectivity=8)
+    log_area = np.log10(np.maximum(stats[:, cv2.CC_STAT_AREA], 1) * resolution ** 2)
+    height, width = skeleton.free.shape
+    touches_border = np.zeros(count, dtype=bool)
+    touches_border[np.unique(np.concatenate([parts[0], parts[-1], parts[:, 0], parts[:, -1]]))] = True
+    log_area[touches_border] = 4.0
+
+    def area_at(r: np.ndarray, c: np.ndarray) -> np.ndarray:
+        inside = (r >= 0) & (r < height) & (c >= 0) & (c < width)
+        out = np.full(r.shape, 4.0)
+        out[inside] = log_area[parts[r[inside], c[inside]]]
+        out[inside & (parts[np.clip(r, 0, height - 1), np.clip(c, 0, width - 1)] == 0)] = 4.0
+        return out
+
+    near_r = skeleton.nearest[nodes.rows, nodes.cols, 0].astype(np.int64)
+    near_c = skeleton.nearest[nodes.rows, nodes.cols, 1].astype(np.int64)
+    direction = np.arctan2(-(near_r - nodes.rows), near_c - nodes.cols)
+    opposite = np.rint(((direction + np.pi) % (2 * np.pi)) / (2 * np.pi / len(angles))).astype(np.int64) % len(angles)
+    index = np.arange(nodes.size)
+    return area_at(near_r, near_c), area_at(hit_rows[index, opposite], hit_cols[index, opposite])
+
+
+def bridge_nodes(nodes: VoronoiGraph) -> np.ndarray:
+    """1.0 for nodes with an edge whose removal disconnects the graph (a bridge), else 0.0.
+
+    Iterative Tarjan bridge search: a doorway between rooms is usually a bridge of
+    the Voronoi graph, a passage between furniture and a wall lies on a cycle.
+    """
+    size = nodes.size
+    adjacency: list[list[tuple[int, int]]] = [[] for _ in range(size)]
+    for edge, (a, b) in enumerate(nodes.edges.tolist()):
+        adjacency[a].append((b, edge))
+        adjacency[b].append((a, edge))
+    order = [-1] * size
+    low = [0] * size
+    on_bridge = np.zeros(size)
+    counter = 0
+    for root in range(size):
+        if order[root] >= 0:
+            continue
+        order[root] = low[root] = counter
+        counter += 1
+        stack = [(root, -1, iter(adjacency[root]))]
+        while stack:
+            node, via, neighbours = stack[-1]
+            advanced = False
+            for other, edge in neighbours:
+                if edge == via:
+                    continue
+                if order[other] < 0:
+                    order[other] = low[other] = counter
+                    counter += 1
+                    stack.append((other, edge, iter(adjacency[other])))
+                    advanced = True
+                    break
+                low[node] = min(low[node], order[other])
+            if advanced:
+                continue
+            stack.pop()
+            if stack:
+                parent = stack[-1][0]
+                low[parent] = min(low[parent], low[node])
+                if low[node] > order[parent]:
+                    on_bridge[node] = on_bridge[parent] = 1.0
+    return on_bridge

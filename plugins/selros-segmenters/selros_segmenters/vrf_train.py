@@ -294,7 +294,7 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description="Train the VRF weights on generated offices and simulated homes.")
     parser.add_argument("--out", required=True, help="where to write the weights JSON")
     parser.add_argument("--offices", type=int, default=40, help="number of generated office plans")
-    parser.add_argument("--homes", type=int, default=60, help="number of simulated homes")
+    parser.add_argument("--homes", type=int, default=100, help="number of simulated homes")
     parser.add_argument("--rounds", type=int, default=60, help="boosting rounds per label")
     parser.add_argument("--seed", type=int, default=7, help="seed of the maps and of the folds")
     args = parser.parse_args(argv)

@@ -1,0 +1,148 @@
+"""The Voronoi segmenter and the free-space skeleton it shares with VRF."""
+
+import numpy as np
+import pytest
+from selros_core.errors import SelrosError
+from selros_core.metrics import segmentation_metrics
+from selros_core.registry import default_registry
+from selros_core.types import FREE, OCCUPIED, UNKNOWN, OccupancyMap
+
+from selros_segmenters.skeleton import (
+    basis_points,
+    free_space_skeleton,
+    skeleton_branches,
+    skeleton_graph,
+    thin,
+)
+from selros_segmenters.voronoi import VoronoiSegmenter, critical_points, merge_pieces, segment_voronoi
+from selros_segmenters.vrf_train import generate_office
+
+
+def corridor_with_rooms(resolution: float) -> tuple[np.ndarray, np.ndarray]:
+    """A 2 m x 15 m corridor above three 5 m x 4 m rooms, each with a 0.9 m door; 0.2 m walls.
+
+    Returns the occupancy cells and the ground-truth rooms (1 = corridor, 2-4 = rooms).
+    """
+    def px(metres: float) -> int:
+        return int(round(metres / resolution))
+
+    rooms = np.zeros((px(6.6), px(15.6)), dtype=np.int32)
+    rooms[px(0.2):px(2.2), px(0.2):px(15.4)] = 1
+    for index in range(3):
+        x0 = 0.2 + index * 5.1
+        rooms[px(2.4):px(6.4), px(x0):px(x0 + 4.9)] = 2 + index
+        rooms[px(2.2):px(2.4), px(x0 + 2.0):px(x0 + 2.9)] = 2 + index  # the door
+    cells = np.where(rooms > 0, FREE, OCCUPIED).astype(np.uint8)
+    return cells, rooms
+
+
+def assert_rooms_found(labels: np.ndarray, rooms: np.ndarray, min_iou: float) -> None:
+    metrics = segmentation_metrics(rooms, labels, mask=rooms > 0)
+    assert metrics["iou"] >= min_iou, metrics
+
+
+def test_thinning_keeps_one_pixel_lines_and_holes():
+    free = np.zeros((40, 60), dtype=bool)
+    free[5:35, 5:55] = True
+    free[15:25, 25:35] = False  # a pillar: the skeleton must go round it
+    skeleton = thin(free)
+    assert skeleton.sum() > 0 and not skeleton[~free].any()
+    # One pixel wide: no 2 x 2 block is all skeleton.
+    blocks = skeleton[:-1, :-1] & skeleton[1:, :-1] & skeleton[:-1, 1:] & skeleton[1:, 1:]
+    assert not blocks.any()
+    # A loop around the pillar: the pillar's row and column cross the skeleton on both sides.
+    assert skeleton[20, :25].any() and skeleton[20, 35:].any()
+    assert skeleton[:15, 30].any() and skeleton[25:, 30].any()
+
+
+def test_skeleton_graph_splits_a_cross_into_four_chains_at_one_junction():
+    free = np.zeros((61, 61), dtype=bool)
+    free[27:34, 2:59] = True
+    free[2:59, 27:34] = True
+    skeleton = free_space_skeleton(free, spur_length_px=2)
+    graph = skeleton_graph(skeleton.skeleton)
+    assert len(graph.junctions) == 1
+    long_chains = [chain for chain in graph.chains if len(chain) > 10]
+    assert len(long_chains) == 4
+    assert all(ends[0] == 0 or ends[1] == 0 for ends in graph.chain_junctions)
+    assert (skeleton_branches(skeleton.skeleton) >= 3).sum() >= 1
+
+
+def test_critical_point_is_the_door_and_its_line_spans_the_door():
+    cells, _ = corridor_with_rooms(0.05)
+    free = cells == FREE
+    skeleton = free_space_skeleton(free, 0.3 / 0.05)
+    graph = skeleton_graph(skeleton.skeleton)
+    points = critical_points(skeleton, graph, 2.6 / 0.05, 1.5 / 0.05, 1.35, 0.8 / 0.05, 1.0)
+    door_rows = range(int(2.0 / 0.05), int(2.6 / 0.05))
+    in_doors = [p for p in points if p[0] in door_rows]
+    assert len(in_doors) == 3
+    for point in in_doors:
+        ends = basis_points(point, free, skeleton.clearance, skeleton.nearest)
+        assert ends is not None
+        (r0, c0), (r1, c1) = ends
+        assert abs(np.hypot(r1 - r0, c1 - c0) * 0.05 - 0.9) < 0.2  # the door's width
+
+
+@pytest.mark.parametrize("resolution", [0.05, 0.02])
+def test_corridor_and_three_rooms_are_four_segments(resolution):
+    cells, rooms = corridor_with_rooms(resolution)
+    labels = segment_voronoi(cells == FREE, resolution)
+    assert labels.max() == 4
+    assert_rooms_found(labels, rooms, 0.9)
+    assert ((labels > 0) == (cells == FREE)).all()
+
+
+def test_generated_office_rooms_are_found():
+    office = generate_office(11, furnished=True)
+    labels = VoronoiSegmenter().segment(OccupancyMap.from_free(office.free, office.resolution))
+    assert_rooms_found(labels, office.rooms, 0.75)
+
+
+def test_merge_joins_small_and_weakly_separated_pieces():
+    labels = np.zeros((20, 40), dtype=np.int32)
+    labels[:, :18] = 1
+    labels[:, 18:20] = 2     # a sliver: too small
+    labels[:, 20:] = 3
+    merged = merge_pieces(labels, min_area_px=50, max_merge_area_px=100, border_fraction=0.2)
+    assert merged.max() == 2
+    # Pieces 1 and 3 now share a 20-pixel border (of perimeters near 80): both are
+    # above the merge area limit, so they stay apart.
+    assert len(np.unique(merged[:, :18])) == 1 and merged[0, 0] != merged[0, 39]
+    merged = merge_pieces(labels, min_area_px=50, max_merge_area_px=1000, border_fraction=0.2)
+    assert merged.max() == 1
+
+
+def test_unknown_is_not_free_and_every_free_pixel_is_in_one_segment():
+    cells, _ = corridor_with_rooms(0.05)
+    cells[int(4 / 0.05):, :int(5 / 0.05)] = np.where(cells[int(4 / 0.05):, :int(5 / 0.05)] == FREE, UNKNOWN, OCCUPIED)
+    labels = VoronoiSegmenter().segment(OccupancyMap(cells=cells, resolution=0.05))
+    assert not labels[cells == UNKNOWN].any()
+    assert (labels[cells == FREE] > 0).all()
+    assert not labels[cells == OCCUPIED].any()
+
+
+def test_single_room_is_one_segment():
+    free = np.zeros((120, 160), dtype=bool)
+    free[10:110, 10:150] = True
+    assert segment_voronoi(free, 0.05).max() == 1
+
+
+def test_registry_builds_it_with_params_and_rejects_unknown_ones():
+    segmenter = default_registry().create("segmenter", "voronoi", {"min_room_area_m2": 2.0, "rise_ratio": 1.5})
+    cells, rooms = corridor_with_rooms(0.05)
+    assert_rooms_found(segmenter.segment(OccupancyMap(cells=cells, resolution=0.05)), rooms, 0.9)
+    with pytest.raises(SelrosError, match="rise_ration"):
+        default_registry().create("segmenter", "voronoi", {"rise_ration": 1.5})
+
+
+def test_bad_input_gets_a_clear_error():
+    segmenter = VoronoiSegmenter()
+    with pytest.raises(SelrosError, match="no free space"):
+        segmenter.segment(OccupancyMap(cells=np.full((50, 50), OCCUPIED, np.uint8), resolution=0.05))
+    with pytest.raises(SelrosError, match="less than one pixel"):
+        cells, _ = corridor_with_rooms(0.05)
+        segmenter.segment(OccupancyMap(cells=cells, resolution=2.0))
+    huge = OccupancyMap.model_construct(cells=np.broadcast_to(np.uint8(FREE), (10_001, 10_001)), resolution=0.05)
+    with pytest.raises(SelrosError, match="10000x10000"):
+        segmenter.segment(huge)

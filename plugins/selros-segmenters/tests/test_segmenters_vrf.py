@@ -1,0 +1,174 @@
+"""The VRF segmenter: features, model, training, shipped weights, segmentation."""
+
+import json
+
+import numpy as np
+import pytest
+from selros_core.errors import SelrosError
+from selros_core.metrics import segmentation_metrics
+from selros_core.registry import default_registry
+from selros_core.types import FREE, OCCUPIED, UNKNOWN, OccupancyMap
+
+from selros_segmenters.vrf import VRFSegmenter, build_vrf_graph, load_model, segment_vrf, shipped_weights_path
+from selros_segmenters.vrf_features import FEATURE_NAMES, bridge_nodes, VoronoiGraph
+from selros_segmenters.vrf_model import DOORWAY, LABELS, ROOM, VRFModel, loopy_belief_propagation
+from selros_segmenters.vrf_train import generate_office, map_examples, release_like, train
+
+
+def corridor_with_rooms(resolution: float) -> tuple[np.ndarray, np.ndarray]:
+    """A 2 m x 15 m corridor above three 5 m x 4 m rooms, each with a 0.9 m door; 0.2 m walls."""
+    def px(metres: float) -> int:
+        return int(round(metres / resolution))
+
+    rooms = np.zeros((px(6.6), px(15.6)), dtype=np.int32)
+    rooms[px(0.2):px(2.2), px(0.2):px(15.4)] = 1
+    for index in range(3):
+        x0 = 0.2 + index * 5.1
+        rooms[px(2.4):px(6.4), px(x0):px(x0 + 4.9)] = 2 + index
+        rooms[px(2.2):px(2.4), px(x0 + 2.0):px(x0 + 2.9)] = 2 + index
+    return np.where(rooms > 0, FREE, OCCUPIED).astype(np.uint8), rooms
+
+
+def iou(rooms: np.ndarray, labels: np.ndarray) -> float:
+    return segmentation_metrics(rooms, labels, mask=rooms > 0)["iou"]
+
+
+@pytest.fixture(scope="module")
+def tiny_training_set():
+    return [generate_office(seed, furnished=seed % 2 == 1) for seed in (1, 2, 3)]
+
+
+def test_shipped_weights_load_and_match_the_features():
+    assert shipped_weights_path().is_file()
+    model = load_model()
+    assert model.feature_names == list(FEATURE_NAMES)
+    assert len(model.stumps) == len(LABELS) and all(model.stumps)
+    assert "command" in model.meta and "vrf_train" in model.meta["command"]
+
+
+@pytest.mark.parametrize("resolution", [0.05, 0.02])
+def test_corridor_and_three_rooms_are_split_at_the_doors(resolution):
+    cells, rooms = corridor_with_rooms(resolution)
+    labels = segment_vrf(cells == FREE, resolution)
+    assert iou(rooms, labels) >= 0.85
+    assert ((labels > 0) == (cells == FREE)).all()
+    # No segment spills through a door: each room's pixels are mostly one segment of its own.
+    for room in (2, 3, 4):
+        values, counts = np.unique(labels[rooms == room], return_counts=True)
+        main = values[np.argmax(counts)]
+        assert counts.max() >= 0.8 * counts.sum()
+        assert (labels[rooms == 1] == main).mean() < 0.05
+
+
+def test_doorway_marginals_are_high_at_doors_and_low_in_rooms():
+    cells, rooms = corridor_with_rooms(0.05)
+    vrf = build_vrf_graph(cells == FREE, 0.05)
+    marginals = load_model().marginals(vrf.features, vrf.nodes.edges)
+    rows = vrf.nodes.rows * 0.05
+    in_doors = (rows > 2.1) & (rows < 2.5)
+    deep_in_rooms = rows > 3.5
+    assert in_doors.any() and deep_in_rooms.any()
+    assert marginals[in_doors, DOORWAY].max() > 0.5
+    assert marginals[in_doors, DOORWAY].max() > 3 * np.median(marginals[deep_in_rooms, DOORWAY])
+
+
+def test_training_is_deterministic_and_learns_doorways(tiny_training_set):
+    first = train(tiny_training_set, rounds=8, seed=3)
+    second = train(tiny_training_set, rounds=8, seed=3)
+    assert json.dumps(first.to_json()) == json.dumps(second.to_json())
+    features, labels, edges = map_examples(tiny_training_set[0])
+    boosted = first.boosted(features)
+    doorway, room = labels == DOORWAY, labels == ROOM
+    assert doorway.any() and room.any()
+    assert boosted[doorway, DOORWAY].mean() > boosted[room, DOORWAY].mean()
+
+
+def test_saved_weights_round_trip_and_drive_the_plugin(tmp_path, tiny_training_set):
+    model = train(tiny_training_set, rounds=5, seed=0)
+    path = tmp_path / "weights.json"
+    model.save(path)
+    loaded = VRFModel.load(path)
+    features, _, edges = map_examples(tiny_training_set[1])
+    assert np.allclose(loaded.marginals(features, edges), model.marginals(features, edges))
+    segmenter = default_registry().create("segmenter", "vrf", {"weights": str(path), "doorway_threshold": 0.3})
+    cells, _ = corridor_with_rooms(0.05)
+    labels = segmenter.segment(OccupancyMap(cells=cells, resolution=0.05))
+    assert ((labels > 0) == (cells == FREE)).all()
+
+
+def test_bad_weights_files_get_clear_errors(tmp_path):
+    with pytest.raises(SelrosError, match="does not exist"):
+        VRFSegmenter(VRFSegmenter.Params(weights=str(tmp_path / "missing.json")))
+    broken = tmp_path / "broken.json"
+    broken.write_text("{not json")
+    with pytest.raises(SelrosError, match="not valid JSON"):
+        load_model(broken)
+    other = tmp_path / "other.json"
+    other.write_text(json.dumps({"format": "something else"}))
+    with pytest.raises(SelrosError, match="not a VRF weights file"):
+        load_model(other)
+    data = load_model().to_json()
+    data["feature_names"] = data["feature_names"][:-1]
+    stale = tmp_path / "stale.json"
+    stale.write_text(json.dumps(data))
+    with pytest.raises(SelrosError, match="retrain"):
+        load_model(stale)
+
+
+def test_loopy_bp_is_exact_on_a_tree_and_agrees_with_its_node_potentials_without_edges():
+    node_log = np.log(np.array([[0.7, 0.2, 0.1], [0.1, 0.1, 0.8], [0.3, 0.3, 0.4]]))
+    pair = np.array([[1.0, 0.0, -1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 1.0]])
+    edges = np.array([[0, 1], [1, 2]])
+    marginals = loopy_belief_propagation(node_log, edges, pair, iterations=50, damping=0.0)
+    # Brute force over the 27 joint labellings of the chain 0 - 1 - 2.
+    joint = np.zeros((3, 3, 3))
+    for a in range(3):
+        for b in range(3):
+            for c in range(3):
+                joint[a, b, c] = np.exp(node_log[0, a] + node_log[1, b] + node_log[2, c] + pair[a, b] + pair[b, c])
+    joint /= joint.sum()
+    exact = np.stack([joint.sum(axis=(1, 2)), joint.sum(axis=(0, 2)), joint.sum(axis=(0, 1))])
+    assert np.allclose(marginals, exact, atol=1e-6)
+    alone = loopy_belief_propagation(node_log, np.empty((0, 2), np.int64), pair)
+    assert np.allclose(alone, np.exp(node_log))
+
+
+def test_bridges_are_found_outside_cycles():
+    # A triangle 0-1-2 with a tail 2-3-4.
+    nodes = VoronoiGraph(rows=np.zeros(5, np.int64), cols=np.arange(5), is_junction=np.zeros(5, bool),
+                         edges=np.array([[0, 1], [1, 2], [0, 2], [2, 3], [3, 4]]))
+    assert bridge_nodes(nodes).tolist() == [0.0, 0.0, 1.0, 1.0, 1.0]
+
+
+def test_release_like_homes_lose_thin_walls_but_keep_their_rooms():
+    office = generate_office(5, resolution=0.02, furnished=False)
+    quantised = release_like(office, np.random.default_rng(0))
+    opened = quantised.free & ~office.free & (office.rooms == 0)
+    assert opened.sum() > 0.01 * office.free.sum()   # wall pixels became free
+    assert set(np.unique(quantised.rooms)) == set(np.unique(office.rooms))
+    assert ((quantised.rooms > 0) == quantised.free).all()
+
+
+def test_unknown_is_not_free_and_bad_input_gets_a_clear_error():
+    cells, _ = corridor_with_rooms(0.05)
+    cells[:, :40] = np.where(cells[:, :40] == FREE, UNKNOWN, cells[:, :40])
+    segmenter = default_registry().create("segmenter", "vrf", {})
+    labels = segmenter.segment(OccupancyMap(cells=cells, resolution=0.05))
+    assert not labels[cells == UNKNOWN].any() and (labels[cells == FREE] > 0).all()
+    with pytest.raises(SelrosError, match="no free space"):
+        segmenter.segment(OccupancyMap(cells=np.full((40, 40), UNKNOWN, np.uint8), resolution=0.05))
+    with pytest.raises(SelrosError, match="less than one pixel"):
+        segmenter.segment(OccupancyMap(cells=cells, resolution=1.5))
+    huge = OccupancyMap.model_construct(cells=np.broadcast_to(np.uint8(FREE), (10_001, 10_001)), resolution=0.05)
+    with pytest.raises(SelrosError, match="10000x10000"):
+        segmenter.segment(huge)
+
+
+def test_single_room_and_tiny_free_space_are_one_segment():
+    free = np.zeros((100, 140), dtype=bool)
+    free[10:90, 10:130] = True
+    assert segment_vrf(free, 0.05).max() == 1
+    speck = np.zeros((30, 30), dtype=bool)
+    speck[10:16, 10:16] = True   # 0.09 m², below the smallest room: one segment, no error
+    labels = segment_vrf(speck, 0.05)
+    assert labels.max() == 1 and (labels[speck] == 1).all()
