@@ -1,8 +1,9 @@
 """Helpers shared by every segmenter: free space, area limits, region growing, labels.
 
-All functions work on numpy arrays. Connectivity is 4 everywhere (two free pixels
-that touch only at a corner are not connected), so a diagonal gap between two wall
-pixels never joins two rooms.
+All functions work on numpy arrays. Free space is 4-connected (two free pixels that
+touch only at a corner are not connected), so a diagonal gap between two wall pixels
+never joins two rooms; obstacle blobs, their complement, are 8-connected. The
+components of a thresholded distance map (room cores) are 8-connected.
 """
 
 from __future__ import annotations
@@ -114,10 +115,10 @@ def free_space(occupancy: np.ndarray, resolution: float, min_area_m2: float = 0.
                           "a segmenter needs free pixels (FREE cells or True in a free mask)")
     min_px = min_area_m2 / resolution**2
     if min_px > 1:
-        count, components, stats, _ = cv2.connectedComponentsWithStats(free.astype(np.uint8), connectivity=4)
+        _, pieces, stats, _ = cv2.connectedComponentsWithStats(free.astype(np.uint8), connectivity=4)
         keep = stats[:, cv2.CC_STAT_AREA] >= min_px
         keep[0] = False
-        free = keep[components]
+        free = keep[pieces]
         if not free.any():
             raise SelrosError(f"the map has no free area of at least {min_area_m2} m² at {resolution} m/px "
                               f"(largest free component: {stats[1:, cv2.CC_STAT_AREA].max() * resolution**2:.3g} m²); "
