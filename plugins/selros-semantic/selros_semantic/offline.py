@@ -91,13 +91,13 @@ class OfflineReasoner(LLMBackend):
     def _objects_only(self, query: Query) -> EnvironmentAnswer:
         """Objects only: each segment's type from its (home-wide discounted) objects, each its own room."""
         evidence = segment_evidence(query.segments, self.knowledge, self.settings)
-        rooms = [Room((s.info.id,), ROOM_TYPES[int(evidence.log_q[s.info.id].argmax())], 0.0)
+        rooms = [Room((s.info.id,), ROOM_TYPES[int(evidence.log_q[s.info.id].argmax())])
                  for s in query.segments]
         labels = room_labels(rooms)
         return EnvironmentAnswer(rooms=[
-            RoomLabel(room=s.info.id, label=labels[s.info.id],
-                      reason=_support_text(evidence.support[s.info.id], room_type))
-            for s, room_type in ((r_s, room.room_type) for r_s, room in zip(query.segments, rooms))])
+            RoomLabel(room=segment.info.id, label=labels[segment.info.id],
+                      reason=_support_text(evidence.support[segment.info.id], room.room_type))
+            for segment, room in zip(query.segments, rooms)])
 
 
 def _support_text(support: list[tuple[str, str, float]], room_type: str) -> str:

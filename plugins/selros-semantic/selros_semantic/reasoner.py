@@ -157,7 +157,6 @@ def room_level_type(segment: SegmentFacts, knowledge: Knowledge, settings: Reaso
 class Room:
     segments: tuple[int, ...]
     room_type: str
-    score: float
 
 
 def group_rooms(segments: list[SegmentFacts], knowledge: Knowledge, settings: ReasonerSettings,
@@ -217,7 +216,7 @@ def group_rooms(segments: list[SegmentFacts], knowledge: Knowledge, settings: Re
         order = sorted(range(len(trial_groups)), key=lambda k: trial_groups[k])
         groups = [trial_groups[k] for k in order]
         typing = [trial_typing[k] for k in order]
-    rooms = [Room(g, TYPES[t], float(room_scores(g)[t])) for g, t in zip(groups, typing)]
+    rooms = [Room(g, TYPES[t]) for g, t in zip(groups, typing)]
     return rooms, evidence
 
 

@@ -9,7 +9,7 @@ from selros_core.interpret import interpret_rooms
 from selros_semantic.knowledge import load_knowledge, normalise_object_name
 from selros_semantic.labeler import HierarchicalLabeler
 from selros_semantic.offline import OfflineReasoner
-from selros_semantic.reasoner import ReasonerSettings, object_discounts
+from selros_semantic.reasoner import object_discounts
 
 
 def _labels(segments, mode="selros"):
