@@ -39,8 +39,8 @@ CONDITIONS = {
 }
 
 
-def overrides(settings: dict[str, object], segmenter: str) -> list[str]:
-    return [f"segmenter.name={segmenter}"] + [f"{key}={value}" for key, value in settings.items()]
+def overrides(settings: dict[str, object], segmenter: str, extra: list[str]) -> list[str]:
+    return [f"segmenter.name={segmenter}"] + [f"{key}={value}" for key, value in settings.items()] + extra
 
 
 def read_houses(data: Path) -> tuple[list, dict[str, float]]:
@@ -79,8 +79,8 @@ def detector_speed(scenes: list) -> dict[str, float]:
     return {"ms_per_view": 1000 * (time.perf_counter() - start) / views}
 
 
-def run(scenes: list, segmenter: str) -> dict[str, dict[str, dict[str, float]]]:
-    pipelines = {name: Pipeline.from_recipe(load_recipe(RECIPE, overrides(settings, segmenter)))
+def run(scenes: list, segmenter: str, extra: list[str]) -> dict[str, dict[str, dict[str, float]]]:
+    pipelines = {name: Pipeline.from_recipe(load_recipe(RECIPE, overrides(settings, segmenter, extra)))
                  for name, settings in CONDITIONS.items()}
     first = next(iter(pipelines.values()))
     results: dict[str, dict[str, dict[str, float]]] = {name: {} for name in CONDITIONS}
@@ -104,11 +104,13 @@ def mean(values: dict[str, dict[str, float]], key: str) -> float:
     return float(np.mean([v[key] for v in values.values()]))
 
 
-def report(results, houses: dict, simulator: dict, detector: dict, segmenter: str, seconds: float) -> str:
+def report(results, houses: dict, simulator: dict, detector: dict, segmenter: str, extra: list[str],
+           seconds: float) -> str:
+    settings = "".join(f" --set {item}" for item in extra)
     lines = [
         "# Environments: ProcTHOR houses, the home simulator, visibility observations",
         "",
-        "Regenerate with `nice .venv/bin/python benchmarks/procthor_pipeline.py --write-docs`",
+        f"Regenerate with `nice .venv/bin/python benchmarks/procthor_pipeline.py{settings} --write-docs`",
         f"(segmenter `{segmenter}`, recipe `examples/procthor.yaml`; {seconds / 60:.1f} min on the shared machine).",
         "",
         "## The environments",
@@ -118,7 +120,8 @@ def report(results, houses: dict, simulator: dict, detector: dict, segmenter: st
         f"- Home simulator: {simulator['homes_per_cpu_s']:.0f} homes per second of CPU time "
         f"({simulator['homes_per_s']:.0f} per wall-clock second on the shared machine); 200 seeds, "
         f"{simulator['mean_rooms']:.1f} rooms on average, 0.02 m/px, furnished.",
-        f"- Visibility detector: {detector['ms_per_view']:.1f} ms per view (90 deg field of view, 10 m range).",
+        f"- Visibility detector: {detector['ms_per_view']:.1f} ms per view (default parameters: 90 deg field of "
+        "view, 8 m range, objects spanning less than 5 deg not recognised).",
         "",
         "## Full offline pipeline on the ProcTHOR houses",
         "",
@@ -166,6 +169,8 @@ def main() -> None:
     parser.add_argument("--data", type=Path, default=ROOT.parent / "shared" / "data" / "procthor")
     parser.add_argument("--segmenter", default="vrf", help="segmenter plugin (default: vrf, as in the recipe)")
     parser.add_argument("--limit", type=int, default=0, help="only the first N houses (0 = all)")
+    parser.add_argument("--set", action="append", default=[], metavar="DOTTED.KEY=VALUE",
+                        help="recipe override for every condition, e.g. segmenter.params.weights=FILE")
     parser.add_argument("--write-docs", action="store_true", help="write the figures to docs/environments.md")
     args = parser.parse_args()
     start = time.perf_counter()
@@ -175,8 +180,8 @@ def main() -> None:
     simulator = simulator_speed()
     detector = detector_speed(scenes)
     print(f"ProcTHOR: {houses}\nsimulator: {simulator}\ndetector: {detector}", flush=True)
-    results = run(scenes, args.segmenter)
-    text = report(results, houses, simulator, detector, args.segmenter, time.perf_counter() - start)
+    results = run(scenes, args.segmenter, args.set)
+    text = report(results, houses, simulator, detector, args.segmenter, args.set, time.perf_counter() - start)
     print(text)
     if args.write_docs:
         (ROOT / "docs" / "environments.md").write_text(text)

@@ -103,8 +103,8 @@ def _free_target(owners: np.ndarray, row: int, col: int, radius: int) -> tuple[i
     return int(nearest[0] + r0), int(nearest[1] + c0)
 
 
-def visible_objects(scene: Scene, view: View, fov_deg: float = 90.0, range_m: float = 10.0,
-                    occluding_height: float = 1.2, min_angular_size_deg: float = 0.0,
+def visible_objects(scene: Scene, view: View, fov_deg: float = 90.0, range_m: float = 8.0,
+                    occluding_height: float = 1.2, min_angular_size_deg: float = 5.0,
                     owners: np.ndarray | None = None) -> list[int]:
     """Indices into ``scene.world_objects`` of the objects seen from one view.
 
@@ -220,11 +220,13 @@ class VisibilityDetector(ObjectDetector):
     class Params(BaseModel):
         model_config = ConfigDict(extra="forbid")
         fov_deg: float = Field(default=90.0, gt=0, le=360, description="horizontal field of view in degrees")
-        range_m: float = Field(default=10.0, gt=0, description="objects farther than this (metres) are not seen")
+        range_m: float = Field(default=8.0, gt=0, description="objects farther than this (metres) are not seen")
         occluding_height: float = Field(
             default=1.2, ge=0, description="furniture at least this tall (metres) hides what is behind it")
         min_angular_size_deg: float = Field(
-            default=0.0, ge=0, description="objects spanning a smaller angle (degrees) are too small to recognise")
+            default=5.0, ge=0,
+            description="objects spanning a smaller angle (degrees) are too small to recognise (5 deg: 17 px of a "
+                        "300-px frame with a 90-deg field of view)")
         miss_rate: float = Field(default=0.0, ge=0, le=1, description="probability of missing a visible object")
         false_positive_rate: float = Field(
             default=0.0, ge=0, le=1, description="false positives per truly visible object (at least one trial a view)")

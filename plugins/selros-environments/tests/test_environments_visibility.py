@@ -32,6 +32,7 @@ def thing(name, x, y, size=0.3, height=0.5, obstacle=True):
 
 
 def seen(scene, view, **options):
+    options.setdefault("min_angular_size_deg", 0.0)
     return {scene.world_objects[i].id for i in visible_objects(scene, view, **options)}
 
 
@@ -47,6 +48,14 @@ def test_range_limits_what_is_seen():
     scene = two_room_scene([thing("near", 3.0, 5.0), thing("far", 4.6, 5.0)])
     assert seen(scene, View(x=0.5, y=5.0, heading=0), range_m=3.0) == {"near"}
     assert seen(scene, View(x=0.5, y=5.0, heading=0), range_m=5.0) == {"near", "far"}
+
+
+def test_objects_too_small_at_their_distance_are_not_recognised():
+    scene = two_room_scene([thing("cup", 1.5, 5.0, size=0.1, height=0.1), thing("far_cup", 4.0, 5.0, size=0.1, height=0.1),
+                            thing("far_sofa", 4.0, 6.0, size=2.0)])
+    view = View(x=0.5, y=5.0, heading=0)
+    assert seen(scene, view, min_angular_size_deg=5.0) == {"cup", "far_sofa"}
+    assert seen(scene, view) == {"cup", "far_cup", "far_sofa"}
 
 
 def test_tall_furniture_hides_what_is_behind_it_low_furniture_does_not():
