@@ -109,7 +109,8 @@ def segment_rectangle(start: np.ndarray, end: np.ndarray, half_width: float, ext
         direction = direction / length
     normal = np.array([-direction[1], direction[0]])
     a, b = start - direction * extend, end + direction * extend
-    return np.array([a + normal * half_width, b + normal * half_width, b - normal * half_width, a - normal * half_width])
+    side = normal * half_width
+    return np.array([a + side, b + side, b - side, a - side])
 
 
 class PixelFrame:

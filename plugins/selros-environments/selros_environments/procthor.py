@@ -56,7 +56,8 @@ class AssetDatabase:
         for entries in data.values():
             for entry in entries:
                 box = entry["boundingBox"]
-                assets[entry["assetId"]] = Asset(entry["objectType"], (float(box["x"]), float(box["y"]), float(box["z"])))
+                size = (float(box["x"]), float(box["y"]), float(box["z"]))
+                assets[entry["assetId"]] = Asset(entry["objectType"], size)
         return cls(assets)
 
     def lookup(self, asset_id: str) -> tuple[Asset, bool]:
@@ -155,7 +156,8 @@ def _read_rooms(house: dict, skipped: list[str]) -> list[PlanRoom]:
     return rooms
 
 
-def _read_walls(house: dict, rooms: list[PlanRoom], skipped: list[str]) -> tuple[list[np.ndarray], dict[str, np.ndarray]]:
+def _read_walls(house: dict, rooms: list[PlanRoom],
+                skipped: list[str]) -> tuple[list[np.ndarray], dict[str, np.ndarray]]:
     walls: list[np.ndarray] = []
     by_id: dict[str, np.ndarray] = {}
     for wall in house.get("walls") or []:

@@ -394,10 +394,12 @@ class _Furnisher:
             offset = (slot + 0.5) * long_side / per_side - w / 2
             if horizontal:
                 x = table.x0 + offset
-                chairs.append(Rect(x, table.y1, x + w, table.y1 + d) if side == 0 else Rect(x, table.y0 - d, x + w, table.y0))
+                chairs.append(Rect(x, table.y1, x + w, table.y1 + d) if side == 0
+                              else Rect(x, table.y0 - d, x + w, table.y0))
             else:
                 y = table.y0 + offset
-                chairs.append(Rect(table.x1, y, table.x1 + d, y + w) if side == 0 else Rect(table.x0 - d, y, table.x0, y + w))
+                chairs.append(Rect(table.x1, y, table.x1 + d, y + w) if side == 0
+                              else Rect(table.x0 - d, y, table.x0, y + w))
         return chairs
 
     def _place_wall_object(self, item: Furniture, width: float) -> None:

@@ -48,7 +48,8 @@ def small_house():
         "walls": walls,
         # the shared wall of room 1 runs from (4, 0) to (4, 3): a hole 1.0 .. 2.0 m from its first point
         "doors": [{"id": "door|1|2", "room0": "room|1", "room1": "room|2", "wall0": shared["id"],
-                   "wall1": shared["id"].replace("|1|", "|2|"), "holePolygon": [point(1.0, 0.0), point(2.0, 0.0, 2.1)]}],
+                   "wall1": shared["id"].replace("|1|", "|2|"),
+                   "holePolygon": [point(1.0, 0.0), point(2.0, 0.0, 2.1)]}],
         "windows": [],
         "objects": [
             obj("fridge", "Fridge_1", 0.6, 2.5, y=0.98),

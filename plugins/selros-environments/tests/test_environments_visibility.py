@@ -51,8 +51,8 @@ def test_range_limits_what_is_seen():
 
 
 def test_objects_too_small_at_their_distance_are_not_recognised():
-    scene = two_room_scene([thing("cup", 1.5, 5.0, size=0.1, height=0.1), thing("far_cup", 4.0, 5.0, size=0.1, height=0.1),
-                            thing("far_sofa", 4.0, 6.0, size=2.0)])
+    scene = two_room_scene([thing("cup", 1.5, 5.0, size=0.1, height=0.1),
+                            thing("far_cup", 4.0, 5.0, size=0.1, height=0.1), thing("far_sofa", 4.0, 6.0, size=2.0)])
     view = View(x=0.5, y=5.0, heading=0)
     assert seen(scene, view, min_angular_size_deg=5.0) == {"cup", "far_sofa"}
     assert seen(scene, view) == {"cup", "far_cup", "far_sofa"}
