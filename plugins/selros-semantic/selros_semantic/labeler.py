@@ -125,9 +125,9 @@ class HierarchicalLabeler(SemanticLabeler):
                     guesses[seg] = room_type
                     del pending[seg]
                     continue
-                failures[seg] = "no room type could be read from the answer"
                 problem = (f"the type must be one of {', '.join(ROOM_TYPES)}, got {room_type!r}" if room_type
                            else "no room type could be read from it")
+                failures[seg] = problem
                 pending[seg] = _follow_up(request, result.text, prompts.fill(
                     "reask_room", problems=problem, room_types=", ".join(ROOM_TYPES), room_name=room_name(seg),
                     answer_format=prompts.answer_format("room", structured, request.response_schema or {}, [seg])))
