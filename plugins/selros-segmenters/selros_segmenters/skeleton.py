@@ -302,11 +302,22 @@ def draw_critical_line(barrier: np.ndarray, point: tuple[int, int], ends: tuple[
     cv2.line(barrier, (int(col), int(row)), (int(c1), int(r1)), 1, 1, cv2.LINE_8)
 
 
-def working_factor(resolution: float, working_resolution: float) -> int:
-    """Integer downsampling factor that brings ``resolution`` closest to, but not coarser than, ``working_resolution``."""
-    if working_resolution <= 0:
-        return 1
-    return max(1, int(np.floor(working_resolution / resolution + 1e-6)))
+MAX_WORKING_PIXELS = 4_000_000
+
+
+def working_factor(resolution: float, working_resolution: float, shape: tuple[int, int] | None = None,
+                   max_pixels: int = MAX_WORKING_PIXELS) -> int:
+    """Integer downsampling factor from ``resolution`` to the working grid.
+
+    The factor brings ``resolution`` closest to, but not coarser than,
+    ``working_resolution``; for a map of ``shape`` it is raised further until the
+    working grid has at most ``max_pixels`` pixels, which bounds time and memory
+    on huge maps (a 10000 x 10000 map at 0.05 m/px is worked on at 0.25 m/px).
+    """
+    factor = max(1, int(np.floor(working_resolution / resolution + 1e-6))) if working_resolution > 0 else 1
+    if shape is not None:
+        factor = max(factor, int(np.ceil(np.sqrt(shape[0] * shape[1] / max_pixels))))
+    return factor
 
 
 @dataclass

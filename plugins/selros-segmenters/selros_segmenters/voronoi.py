@@ -255,7 +255,7 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
 def _segment_voronoi_crop(free, resolution, min_room_area_m2, max_merge_area_m2, max_passage_width_m,
                           rise_window_m, rise_ratio, min_critical_spacing_m, merge_border_fraction,
                           clearance_tolerance_m, spur_length_m, working_resolution_m) -> np.ndarray:
-    factor = working_factor(resolution, working_resolution_m)
+    factor = working_factor(resolution, working_resolution_m, free.shape)
     coarse = coarse_free(free, factor)
     step = resolution * factor
     min_area_px, max_merge_px = area_limits_px(min_room_area_m2, max(max_merge_area_m2, min_room_area_m2 * 1.001),

@@ -182,7 +182,7 @@ def segment_vrf(free: np.ndarray, resolution: float, model: VRFModel | None = No
     model = model if model is not None else load_model()
     window = bounding_slices(free, margin=1)
     crop = free[window]
-    factor = working_factor(resolution, working_resolution_m)
+    factor = working_factor(resolution, working_resolution_m, crop.shape)
     coarse = coarse_free(crop, factor)
     step = resolution * factor
     min_area_px, max_merge_px = area_limits_px(min_room_area_m2, max(max_merge_area_m2, min_room_area_m2 * 1.001),

@@ -229,7 +229,7 @@ def map_examples(sample: TrainingMap, working_resolution_m: float = 0.05, node_s
                  spur_length_m: float = 0.3) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Features, labels and edges of one training map, on the same working grid as inference."""
     window = bounding_slices(sample.free, margin=1)
-    factor = working_factor(sample.resolution, working_resolution_m)
+    factor = working_factor(sample.resolution, working_resolution_m, sample.free[window].shape)
     coarse = coarse_free(sample.free[window], factor)
     rooms = sample.rooms[window]
     pad = ((0, coarse.shape[0] * factor - rooms.shape[0]), (0, coarse.shape[1] * factor - rooms.shape[1]))
