@@ -18,11 +18,13 @@ area_log_sd: 0.45
 minimum_room_area_m2: 2.5
 
 # How many rooms of each type a home has: probability of 0, 1, 2, 3, ... rooms.
-# Nearly every home has one kitchen; most have one living room (a few none or
-# two); bedrooms and bathrooms vary. Counts past the end of a list take its last value.
+# Nearly every home has one kitchen; most have one living room (some none, some
+# two); bedrooms and bathrooms vary. Rounded, and in line with the room counts of
+# the 40 public ProcTHOR houses in ../shared/data/procthor (not a benchmark set).
+# Counts past the end of a list take its last value.
 count_probabilities:
   Kitchen: [0.05, 0.85, 0.08, 0.02]
-  LivingRoom: [0.15, 0.7, 0.12, 0.03]
+  LivingRoom: [0.15, 0.65, 0.15, 0.05]
   Bedroom: [0.1, 0.3, 0.3, 0.2, 0.1]
   Bathroom: [0.05, 0.45, 0.3, 0.15, 0.05]
 
