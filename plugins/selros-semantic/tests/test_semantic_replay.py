@@ -4,6 +4,7 @@ import pytest
 
 from selros_core import SelrosError, Transcript, default_registry
 from selros_semantic.labeler import HierarchicalLabeler
+from selros_semantic.prompts import PromptSet
 from selros_semantic.replay import ReplayBackend
 
 
@@ -36,8 +37,7 @@ def test_a_miss_names_the_request(tmp_path, home, segment):
     other = [segment(1, ["sofa"], area_m2=20.0)]
     with pytest.raises(SelrosError, match=r"has no answer for the room-level request 'room_guess' starting "
                                           r"'Room-level question: consider this one segment"):
-        player.complete(HierarchicalLabeler()._room_request(other[0], __import__(
-            "selros_semantic.prompts", fromlist=["PromptSet"]).PromptSet(), True))
+        player.complete(HierarchicalLabeler()._room_request(other[0], PromptSet(), True))
     info, transcript = _run(player, other)  # inside a run, a miss becomes a fallback with a warning
     assert transcript.entries[0].error.startswith("SelrosError: replay cassette")
     assert any("not labelled" in w for w in info.warnings)
