@@ -115,10 +115,12 @@ def free_space(occupancy: np.ndarray, resolution: float, min_area_m2: float = 0.
                           "a segmenter needs free pixels (FREE cells or True in a free mask)")
     min_px = min_area_m2 / resolution**2
     if min_px > 1:
-        _, pieces, stats, _ = cv2.connectedComponentsWithStats(free.astype(np.uint8), connectivity=4)
+        window = bounding_slices(free)
+        _, pieces, stats, _ = cv2.connectedComponentsWithStats(free[window].astype(np.uint8), connectivity=4)
         keep = stats[:, cv2.CC_STAT_AREA] >= min_px
         keep[0] = False
-        free = keep[pieces]
+        free = np.zeros(free.shape, dtype=bool)
+        free[window] = keep[pieces]
         if not free.any():
             raise SelrosError(f"the map has no free area of at least {min_area_m2} m² at {resolution} m/px "
                               f"(largest free component: {stats[1:, cv2.CC_STAT_AREA].max() * resolution**2:.3g} m²); "
@@ -164,7 +166,8 @@ def without_clutter(free: np.ndarray, max_area_px: float) -> np.ndarray:
 
     Obstacle blobs are the 8-connected components of the non-free pixels (occupied or
     unknown); chairs, table legs, bins and pillars inside a room are small ones, walls
-    are connected to the building's outline and are large.
+    are connected to the building's outline and are large. Everything beyond the map's
+    edge counts as one large obstacle.
 
     Parameters
     ----------
@@ -175,12 +178,18 @@ def without_clutter(free: np.ndarray, max_area_px: float) -> np.ndarray:
     -------
     (H, W) bool array
     """
-    if max_area_px <= 1:
+    if max_area_px <= 1 or not free.any():
         return free
-    _, blobs, stats, _ = cv2.connectedComponentsWithStats((~free).astype(np.uint8), connectivity=8)
+    # Outside the bounding box of free space everything is one obstacle region; a
+    # frame of obstacle pixels around the box stands for it.
+    window = bounding_slices(free)
+    obstacles = np.pad(~free[window], 1, constant_values=True)
+    _, blobs, stats, _ = cv2.connectedComponentsWithStats(obstacles.astype(np.uint8), connectivity=8)
     small = stats[:, cv2.CC_STAT_AREA] < max_area_px
     small[0] = False
-    return free | small[blobs]
+    cleared = free.copy()
+    cleared[window] |= small[blobs[1:-1, 1:-1]]
+    return cleared
 
 
 def bounding_slices(mask: np.ndarray, margin: int = 0) -> tuple[slice, slice]:
