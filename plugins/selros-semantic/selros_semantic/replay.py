@@ -59,12 +59,9 @@ class ReplayBackend(LLMBackend):
             cassette = self._read()
             self.supports_schema = bool(cassette.get("supports_schema", False))
         else:
-            inner = default_registry().create("backend", self.params.inner.name, self.params.inner.params,
-                                              where="backend.params.inner.params")
-            if not isinstance(inner, LLMBackend):
-                raise SelrosError(f"backend.params.inner must name an LLM backend, not {self.params.inner.name!r}")
-            self.inner = inner
-            self.supports_schema = bool(getattr(inner, "supports_schema", False))
+            self.inner = default_registry().create("backend", self.params.inner.name, self.params.inner.params,
+                                                   where="backend.params.inner.params")
+            self.supports_schema = bool(getattr(self.inner, "supports_schema", False))
             if self.path.is_file():
                 cassette = self._read()
                 if bool(cassette.get("supports_schema", False)) != self.supports_schema:
