@@ -58,11 +58,11 @@ def segment_distance(occupancy: np.ndarray, resolution: float, min_room_area_m2:
     min_free_area_m2 : float
         Free-space specks smaller than this (m²) are dropped first.
     threshold_step_m : float
-        Step, in metres, between two distance thresholds (after 20 steps the steps
-        grow to a tenth of the threshold reached, so huge open spaces take few
-        steps). The sweep runs on a grid of this cell size (a cell is free if all
-        its pixels are); the centres it finds are grown back over the
-        full-resolution map.
+        Step, in metres, between two distance thresholds (at least one pixel;
+        after 20 steps the steps grow to a tenth of the threshold reached, so huge
+        open spaces take few steps). The sweep runs on a grid of this cell size (a
+        cell is free if all its pixels are); the centres it finds are grown back
+        over the full-resolution map.
     threshold_choice : {"per-region", "global"}
         Choose the threshold per branch of the component tree, or one threshold
         for the whole map as published.

@@ -49,11 +49,11 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, min_room_are
     min_free_area_m2 : float
         Free-space specks smaller than this (m²) are dropped first.
     erosion_step_m : float
-        Depth, in metres, eroded between two examinations of the components (after
-        20 steps the steps grow to a tenth of the depth reached, so huge open spaces
-        take few steps). The erosion runs on a grid of this cell size (a cell is free
-        if all its pixels are); the seeds it finds are grown back over the
-        full-resolution map.
+        Depth, in metres, eroded between two examinations of the components (at
+        least one pixel; after 20 steps the steps grow to a tenth of the depth
+        reached, so huge open spaces take few steps). The erosion runs on a grid of
+        this cell size (a cell is free if all its pixels are); the seeds it finds
+        are grown back over the full-resolution map.
     clutter_area_m2 : float
         Obstacle blobs (occupied or unknown) smaller than this, in m², are ignored
         while room cores are searched (chairs, bins, pillars); segments still cover
