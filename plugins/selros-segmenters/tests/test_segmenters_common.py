@@ -3,7 +3,9 @@
 import cv2
 import numpy as np
 import pytest
+from selros_core.cli import main as selros_main
 from selros_core.errors import SelrosError
+from selros_core.mapio import read_label_image
 from selros_core.registry import default_registry
 from selros_core.types import FREE, OCCUPIED, UNKNOWN, OccupancyMap
 
@@ -254,6 +256,17 @@ def test_plugin_segments_an_occupancy_map(name):
     segmenter = default_registry().create("segmenter", name, {"min_free_area_m2": 0.2})
     labels = segmenter.segment(OccupancyMap(cells=cells, resolution=0.05))
     assert_rooms_found(labels, cells, rooms)
+
+
+@pytest.mark.parametrize("name", SEGMENT_FUNCTIONS)
+def test_selros_segment_command_writes_the_rooms(name, tmp_path):
+    cells, rooms = floor_plan(0.05)
+    grey = np.select([cells == FREE, cells == UNKNOWN], [254, 205], 0).astype(np.uint8)
+    cv2.imwrite(str(tmp_path / "plan.png"), grey)
+    out = tmp_path / "labels.png"
+    assert selros_main(["segment", str(tmp_path / "plan.png"), "--resolution", "0.05",
+                        "--algorithm", name, "--out", str(out)]) == 0
+    assert_rooms_found(read_label_image(out), cells, rooms)
 
 
 @pytest.mark.parametrize("name", SEGMENT_FUNCTIONS)
