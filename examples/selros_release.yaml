@@ -6,6 +6,8 @@
 # so segmentation and detection are skipped.
 name: selros-release-offline
 description: release VRF segmentation + object lists -> room info -> hierarchical query (offline reasoner) -> merge
+segmenter: null   # the release gives S
+detector: null    # and O_s
 interpreter: {name: room-info}
 labeler: {name: hierarchical, params: {mode: selros}}
 backend: {name: offline}

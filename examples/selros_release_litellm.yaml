@@ -8,6 +8,8 @@
 #   inner: {name: litellm, params: {model_env: SELROS_LLM_MODEL}}}}
 name: selros-release-litellm
 description: release VRF segmentation + object lists -> room info -> hierarchical query (LLM via litellm) -> merge
+segmenter: null   # the release gives S
+detector: null    # and O_s
 interpreter: {name: room-info}
 labeler: {name: hierarchical, params: {mode: selros, max_retries: 2}}
 backend:

@@ -53,7 +53,8 @@ def interpret_rooms(labels: np.ndarray, resolution: float, adjacency_m: float = 
     radius = max(1, int(round(adjacency_m / resolution)))
     kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * radius + 1, 2 * radius + 1))
     objects = _bounding_slices(labels, max(ids))
-    rooms: dict[int, RoomInfo] = {}
+    contacts: dict[int, np.ndarray] = {}
+    shapes: dict[int, tuple[float, float, tuple[float, float]]] = {}
     for seg in ids:
         rs, cs = objects[seg]
         r0, r1 = max(rs.start - radius, 0), min(rs.stop + radius, labels.shape[0])
@@ -61,17 +62,21 @@ def interpret_rooms(labels: np.ndarray, resolution: float, adjacency_m: float = 
         window = labels[r0:r1, c0:c1]
         mask = window == seg
         ring = cv2.dilate(mask.astype(np.uint8), kernel).astype(bool) & ~mask
-        touched = window[ring]
-        neighbour_counts = np.bincount(touched, minlength=1)
+        contacts[seg] = np.bincount(window[ring], minlength=max(ids) + 1)
+        rows, cols = np.nonzero(mask)
+        shapes[seg] = (*min_area_rectangle(mask, resolution), (float(rows.mean() + r0), float(cols.mean() + c0)))
+    rooms: dict[int, RoomInfo] = {}
+    for seg in ids:
         boundaries = []
-        for neighbour in np.nonzero(neighbour_counts)[0]:
+        for neighbour in np.nonzero(contacts[seg])[0]:
             if neighbour == 0 or neighbour == seg:
                 continue
-            length = neighbour_counts[neighbour] / radius * resolution
+            # the ring on each side counts the other's pixels; their mean makes the border symmetric
+            pixels = (contacts[seg][neighbour] + contacts[int(neighbour)][seg]) / 2
+            length = pixels / radius * resolution
             kind = "corner" if length < corner_m else "passage" if length < passage_m else "opening"
             boundaries.append(Boundary(neighbour=int(neighbour), length_m=round(float(length), 3), kind=kind))
-        length_m, width_m = min_area_rectangle(mask, resolution)
-        rows, cols = np.nonzero(mask)
+        length_m, width_m, centroid = shapes[seg]
         rooms[seg] = RoomInfo(
             id=seg,
             area_m2=round(float(counts[seg]) * resolution**2, 4),
@@ -80,7 +85,7 @@ def interpret_rooms(labels: np.ndarray, resolution: float, adjacency_m: float = 
             width_m=round(width_m, 3),
             adjacent=[b.neighbour for b in boundaries],
             boundaries=boundaries,
-            centroid=(float(rows.mean() + r0), float(cols.mean() + c0)),
+            centroid=centroid,
         )
     return rooms
 

@@ -29,7 +29,7 @@ def merge_segments(labels: np.ndarray, segment_labels: dict[int, str],
     mapping : dict of int -> int
         Old segment id -> new room id, for every segment of ``labels``.
     """
-    ids = sorted(int(v) for v in np.unique(labels) if v != 0)
+    ids = [int(v) for v in np.nonzero(np.bincount(labels.ravel()))[0] if v != 0]
     parent = {i: i for i in ids}
 
     def find(i: int) -> int:

@@ -59,12 +59,13 @@ class ViewpointConfig(_Strict):
 
 
 class Recipe(_Strict):
-    """A whole pipeline. Stages set to null are skipped (no labeler: S' = S)."""
+    """A whole pipeline. Stages set to null are skipped (no labeler: S' = S; no segmenter: the
+    input must give the segmentation)."""
 
     name: str = "selros"
     description: str = ""
     input: InputConfig | None = None
-    segmenter: StageConfig = Field(default_factory=lambda: StageConfig(name="vrf"))
+    segmenter: StageConfig | None = Field(default_factory=lambda: StageConfig(name="vrf"))
     viewpoint: ViewpointConfig = Field(default_factory=ViewpointConfig)
     detector: StageConfig | None = Field(default_factory=lambda: StageConfig(name="visibility"))
     interpreter: StageConfig = Field(default_factory=lambda: StageConfig(name="room-info"))

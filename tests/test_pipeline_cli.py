@@ -143,3 +143,19 @@ def test_plugins_command_lists_kinds_with_distribution(test_plugins, capsys):
     listing = json.loads(capsys.readouterr().out)
     assert {"name": "room-info", "distribution": "selros-core"}.items() <= listing["plugins"]["interpreter"][0].items()
     assert any(entry["name"] == "test-components" for entry in listing["plugins"]["segmenter"])
+
+
+def test_segments_a_labeler_skips_are_kept_with_a_warning(test_plugins):
+    from selros_core import SemanticInfo, SemanticLabeler
+
+    class ForgetfulLabeler(SemanticLabeler):
+        def label(self, segments, backend, transcript):
+            return SemanticInfo(labels={segments[0].info.id: "Bedroom1"})
+
+    recipe = parse_recipe(yaml.safe_load(TEST_RECIPE))
+    pipeline = Pipeline.from_recipe(recipe)
+    pipeline.labeler = ForgetfulLabeler()
+    result = pipeline.run(load_scene(recipe.input))
+    assert len(result.semantic.labels) == 3
+    assert sum(label.startswith("Unlabelled") for label in result.semantic.labels.values()) == 2
+    assert len(result.improved.rooms) == 3 and result.semantic.warnings
