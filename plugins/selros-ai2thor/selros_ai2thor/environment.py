@@ -170,7 +170,7 @@ def scene_from_controller(controller: Any, params: AI2ThorEnvironment.Params, ho
     reachable = reachable_array(step_result(controller, "GetReachablePositions").metadata["actionReturn"])
     skipped: list[str] = []
     ground_truth = None
-    house_scene = procthor_scene(house, scene_id, params.resolution) if house is not None and (
+    house_scene = house_to_scene(house, resolution=params.resolution, house_id=scene_id) if house is not None and (
         params.ground_truth or params.map_source == "house") else None
     reachable_map = occupancy_from_reachable(reachable[:, [0, 2]], params.grid_size, params.resolution,
                                              params.free_margin)
@@ -191,11 +191,6 @@ def scene_from_controller(controller: Any, params: AI2ThorEnvironment.Params, ho
     observer = ThorObserver(controller=controller, reachable=reachable, horizon=params.horizon)
     return Scene(id=scene_id, map=occupancy, ground_truth=ground_truth, world_objects=objects, render=observer,
                  skipped=skipped, meta=meta)
-
-
-def procthor_scene(house: dict, scene_id: str, resolution: float) -> Scene:
-    """The house read by the ProcTHOR reader of selros-environments (map, ground truth, objects)."""
-    return house_to_scene(house, resolution=resolution, house_id=scene_id)
 
 
 def top_view(controller: Any, path: str | None) -> dict[str, Any]:

@@ -12,6 +12,7 @@ import cv2
 import numpy as np
 import pytest
 from selros_core import FREE
+from selros_environments.procthor import house_to_scene
 from selros_ai2thor.environment import AI2ThorEnvironment, read_house, scene_from_controller
 
 HOUSES = Path(__file__).resolve().parents[3] / ".." / "shared" / "data" / "procthor" / "tiny-val.jsonl.gz"
@@ -49,8 +50,6 @@ def reachable_positions(reader_scene):
 @pytest.mark.skipif(not HOUSES.is_file(), reason="shared ProcTHOR data not present")
 @pytest.mark.parametrize("index", [0, 1, 2])
 def test_reachable_map_of_a_real_house_lies_in_its_rooms(index):
-    from selros_environments.procthor import house_to_scene
-
     house_id, house = read_house(HOUSES, index)
     reader = house_to_scene(house, resolution=0.05, house_id=house_id)
     controller = ReachableOnlyController(reachable_positions(reader))
