@@ -51,11 +51,11 @@ def read_houses(data: Path) -> tuple[list, dict[str, float]]:
     scenes, seconds = [], []
     for path in files:
         for house_id, house in iter_houses(path):
-            start = time.perf_counter()
+            start = time.process_time()
             scenes.append(house_to_scene(house, house_id=house_id, assets=assets))
-            seconds.append(time.perf_counter() - start)
+            seconds.append(time.process_time() - start)
     skipped = sum(len(s.skipped) for s in scenes)
-    return scenes, {"houses": len(scenes), "read_ms": 1000 * statistics.mean(seconds), "skipped": skipped}
+    return scenes, {"houses": len(scenes), "read_cpu_ms": 1000 * statistics.mean(seconds), "skipped": skipped}
 
 
 def simulator_speed(count: int = 200) -> dict[str, float]:
@@ -68,7 +68,7 @@ def simulator_speed(count: int = 200) -> dict[str, float]:
 
 def detector_speed(scenes: list) -> dict[str, float]:
     detector = VisibilityDetector()
-    views, start = 0, time.perf_counter()
+    views, start = 0, time.process_time()
     for scene in scenes[:10]:
         rows, cols = np.nonzero(scene.ground_truth.labels)
         picks = np.random.default_rng(0).integers(len(rows), size=8)
@@ -76,7 +76,7 @@ def detector_speed(scenes: list) -> dict[str, float]:
                  for h in (0, 90, 180, 270)]
         detector.detect(scene, batch)
         views += len(batch)
-    return {"ms_per_view": 1000 * (time.perf_counter() - start) / views}
+    return {"cpu_ms_per_view": 1000 * (time.process_time() - start) / views}
 
 
 def run(scenes: list, segmenter: str, extra: list[str]) -> dict[str, dict[str, dict[str, float]]]:
@@ -116,12 +116,13 @@ def report(results, houses: dict, simulator: dict, detector: dict, segmenter: st
         "## The environments",
         "",
         f"- ProcTHOR reader: {houses['houses']} houses of `../shared/data/procthor/tiny-{{train,val}}.jsonl.gz`, "
-        f"{houses['read_ms']:.0f} ms per house at 0.02 m/px, {houses['skipped']} items skipped.",
+        f"{houses['read_cpu_ms']:.0f} ms of CPU time per house at 0.02 m/px, {houses['skipped']} items skipped.",
         f"- Home simulator: {simulator['homes_per_cpu_s']:.0f} homes per second of CPU time "
         f"({simulator['homes_per_s']:.0f} per wall-clock second on the shared machine); 200 seeds, "
         f"{simulator['mean_rooms']:.1f} rooms on average, 0.02 m/px, furnished.",
-        f"- Visibility detector: {detector['ms_per_view']:.1f} ms per view (default parameters: 90 deg field of "
-        "view, 8 m range, objects spanning less than 5 deg not recognised).",
+        f"- Visibility detector: {detector['cpu_ms_per_view']:.1f} ms of CPU time per view (default parameters: 90 deg field of "
+        "view, 8 m range; objects spanning less than 5 deg, or with less than 60 % of their sample points in "
+        "sight, are not recognised).",
         "",
         "## Full offline pipeline on the ProcTHOR houses",
         "",

@@ -1,8 +1,9 @@
 """Observations without images: the scene's objects visible from a view, by ray casting on the map.
 
-An object is seen from a view when one of its sample points (footprint centre and
-corners pulled towards the centre) lies inside the view's field of view and range
-and the straight line to it crosses no occluder before reaching it. Occluders are
+An object is seen from a view when it is large enough at its distance to be
+recognised and enough of its sample points (footprint centre and corners pulled
+towards the centre) lie inside the view's field of view and range with no occluder
+on the straight line to them. Occluders are
 walls, everything outside the home, and furniture at least ``occluding_height``
 tall (lower furniture is seen over); the object's own footprint and the furniture
 it stands on do not hide it. A noise model then drops objects, swaps labels for
@@ -105,7 +106,7 @@ def _free_target(owners: np.ndarray, row: int, col: int, radius: int) -> tuple[i
 
 def visible_objects(scene: Scene, view: View, fov_deg: float = 90.0, range_m: float = 8.0,
                     occluding_height: float = 1.2, min_angular_size_deg: float = 5.0,
-                    owners: np.ndarray | None = None) -> list[int]:
+                    min_visible_share: float = 0.6, owners: np.ndarray | None = None) -> list[int]:
     """Indices into ``scene.world_objects`` of the objects seen from one view.
 
     Parameters
@@ -123,6 +124,9 @@ def visible_objects(scene: Scene, view: View, fov_deg: float = 90.0, range_m: fl
     min_angular_size_deg : float
         Objects whose largest dimension (footprint extent or height) spans a smaller
         angle than this from the view are too small to be recognised.
+    min_visible_share : float
+        Share of an object's sample points that must be in view and unoccluded for
+        it to be recognised (0: any one point).
     owners : ndarray, optional
         :func:`occluder_owners` of the scene, when already computed.
 
@@ -139,10 +143,11 @@ def visible_objects(scene: Scene, view: View, fov_deg: float = 90.0, range_m: fl
     height, width = owners.shape
     wall_radius = int(np.ceil(float(scene.meta.get("wall_thickness_m", 0.1)) / res)) + 1
 
-    samples, object_index, sizes = [], [], []
+    samples, object_index, sizes, point_counts = [], [], [], []
     for index, obj in enumerate(scene.world_objects):
         points = sample_points(obj)
         samples.append(points)
+        point_counts.append(len(points))
         object_index.extend([index] * len(points))
         sizes.append(object_size(obj))
     points = np.concatenate(samples)
@@ -184,7 +189,9 @@ def visible_objects(scene: Scene, view: View, fov_deg: float = 90.0, range_m: fl
     first_owner = along[np.arange(len(first)), first]
     accepted = (first_owner > 0) & ((first_owner == own) | (first_owner == support))
     seen = ~blocked | accepted
-    return sorted(set(object_index[seen].tolist()))
+    seen_points = np.bincount(object_index[seen], minlength=len(scene.world_objects))
+    enough = (seen_points > 0) & (seen_points >= min_visible_share * np.array(point_counts))
+    return np.nonzero(enough)[0].tolist()
 
 
 def _view_rng(seed: int, scene_id: str, view: View) -> np.random.Generator:
@@ -227,6 +234,9 @@ class VisibilityDetector(ObjectDetector):
             default=5.0, ge=0,
             description="objects spanning a smaller angle (degrees) are too small to recognise (5 deg: 17 px of a "
                         "300-px frame with a 90-deg field of view)")
+        min_visible_share: float = Field(
+            default=0.6, ge=0, le=1,
+            description="share of an object's sample points (centre, four corners) that must be visible")
         miss_rate: float = Field(default=0.0, ge=0, le=1, description="probability of missing a visible object")
         false_positive_rate: float = Field(
             default=0.0, ge=0, le=1, description="false positives per truly visible object (at least one trial a view)")
@@ -244,7 +254,7 @@ class VisibilityDetector(ObjectDetector):
         results = []
         for view in views:
             seen = (visible_objects(scene, view, p.fov_deg, p.range_m, p.occluding_height, p.min_angular_size_deg,
-                                    owners) if owners is not None else [])
+                                    p.min_visible_share, owners) if owners is not None else [])
             labels = [scene.world_objects[i].type for i in seen]
             labels = apply_noise(labels, _view_rng(p.seed, scene.id, view), p.miss_rate, p.false_positive_rate,
                                  p.confusion_rate, vocabulary)

@@ -33,6 +33,7 @@ def thing(name, x, y, size=0.3, height=0.5, obstacle=True):
 
 def seen(scene, view, **options):
     options.setdefault("min_angular_size_deg", 0.0)
+    options.setdefault("min_visible_share", 0.0)
     return {scene.world_objects[i].id for i in visible_objects(scene, view, **options)}
 
 
@@ -56,6 +57,17 @@ def test_objects_too_small_at_their_distance_are_not_recognised():
     view = View(x=0.5, y=5.0, heading=0)
     assert seen(scene, view, min_angular_size_deg=5.0) == {"cup", "far_sofa"}
     assert seen(scene, view) == {"cup", "far_cup", "far_sofa"}
+
+
+def test_mostly_hidden_objects_are_not_recognised():
+    # a wardrobe hides the left part of a sofa: one of its five sample points stays visible
+    wardrobe = thing("wardrobe", 2.5, 5.0, size=0.8, height=2.0)
+    sofa = WorldObject(id="sofa", type="Sofa", x=4.0, y=5.6, height=0.9,
+                       footprint=[(3.0, 5.2), (4.8, 5.2), (4.8, 6.0), (3.0, 6.0)])
+    scene = two_room_scene([wardrobe, sofa])
+    view = View(x=1.0, y=5.0, heading=0)
+    assert seen(scene, view) == {"wardrobe", "sofa"}
+    assert seen(scene, view, min_visible_share=0.6) == {"wardrobe"}
 
 
 def test_tall_furniture_hides_what_is_behind_it_low_furniture_does_not():
