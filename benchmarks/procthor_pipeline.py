@@ -26,7 +26,7 @@ from selros_core.pipeline import Pipeline
 from selros_core.recipe import load_recipe
 from selros_environments.procthor import house_to_scene, iter_houses, load_asset_database
 from selros_environments.simulator import generate_home
-from selros_environments.visibility import VisibilityDetector
+from selros_environments.visibility import VOCABULARY, VisibilityDetector, apply_noise
 
 ROOT = Path(__file__).resolve().parents[1]
 RECIPE = ROOT / "examples" / "procthor.yaml"
@@ -37,6 +37,8 @@ CONDITIONS = {
     "noisy, inside": {"viewpoint.method": "inside", **NOISE},
     "noisy, mean": {"viewpoint.method": "mean", **NOISE},
 }
+# Diagnostics: the same chain given each segment's true room contents instead of observations.
+ORACLES = {"room contents as objects": False, "room contents + noise": True}
 
 
 def overrides(settings: dict[str, object], segmenter: str, extra: list[str]) -> list[str]:
@@ -79,21 +81,45 @@ def detector_speed(scenes: list) -> dict[str, float]:
     return {"cpu_ms_per_view": 1000 * (time.process_time() - start) / views}
 
 
+def room_objects(scene, labels: np.ndarray, noisy: bool) -> dict[int, list[str]]:
+    """Oracle observations: for each segment, the objects of the ground-truth room it overlaps most.
+
+    With ``noisy`` the detector's noise model (20 % misses, 20 % false positives) is applied to them.
+    """
+    key_of = {room_id: key for key, room_id in scene.meta["rooms"].items()}
+    rng = np.random.default_rng(0)
+    objects = {}
+    for segment in np.unique(labels[labels > 0]):
+        rooms, counts = np.unique(scene.ground_truth.labels[labels == segment], return_counts=True)
+        counts[rooms == 0] = 0
+        room_key = key_of.get(int(rooms[np.argmax(counts)]))
+        truth = [o.type for o in scene.world_objects if o.room == room_key]
+        if noisy:
+            truth = apply_noise(truth, rng, 0.2, 0.2, 0.0, VOCABULARY)
+        objects[int(segment)] = sorted(set(truth))
+    return objects
+
+
+def scores(metrics: dict) -> dict[str, float]:
+    return {"iou": metrics["iou"], "msiou": metrics["msiou"], "accuracy": metrics["accuracy"],
+            "accuracy_improved": metrics["accuracy_improved"], "iou_input": metrics["input"]["iou"],
+            "segments": metrics["input"]["segments"], "rooms": metrics["improved"]["gt_rooms"]}
+
+
 def run(scenes: list, segmenter: str, extra: list[str]) -> dict[str, dict[str, dict[str, float]]]:
     pipelines = {name: Pipeline.from_recipe(load_recipe(RECIPE, overrides(settings, segmenter, extra)))
                  for name, settings in CONDITIONS.items()}
     first = next(iter(pipelines.values()))
-    results: dict[str, dict[str, dict[str, float]]] = {name: {} for name in CONDITIONS}
+    results: dict[str, dict[str, dict[str, float]]] = {name: {} for name in (*CONDITIONS, *ORACLES)}
     for scene in scenes:
         start = time.perf_counter()
-        segmented = scene.model_copy(update={"segmentation": first.segment(scene)})
+        labels = first.segment(scene)
+        segmented = scene.model_copy(update={"segmentation": labels})
         for name, pipeline in pipelines.items():
-            metrics = pipeline.run(segmented).metrics
-            results[name][scene.id] = {
-                "iou": metrics["iou"], "msiou": metrics["msiou"], "accuracy": metrics["accuracy"],
-                "accuracy_improved": metrics["accuracy_improved"], "iou_input": metrics["input"]["iou"],
-                "segments": metrics["input"]["segments"], "rooms": metrics["improved"]["gt_rooms"],
-            }
+            results[name][scene.id] = scores(pipeline.run(segmented).metrics)
+        for name, noisy in ORACLES.items():
+            given = segmented.model_copy(update={"objects": room_objects(scene, labels, noisy)})
+            results[name][scene.id] = scores(first.run(given).metrics)
         clean = results["clean, inside"][scene.id]
         print(f"{scene.id:14s} {time.perf_counter() - start:5.1f} s  IoU {clean['iou']:.3f}  "
               f"acc {clean['accuracy']:.3f}  segments {clean['segments']}  rooms {clean['rooms']}", flush=True)
@@ -130,7 +156,7 @@ def report(results, houses: dict, simulator: dict, detector: dict, segmenter: st
         "hierarchical query to the offline reasoner, adjacency merge S'. IoU / MSIoU of S' against the "
         "ground-truth rooms; semantic accuracy of the labels of S (the paper's Table II measure) and of S'. "
         "Noise: 20 % of the visible objects missed and 0.2 false positives per visible object (labels drawn "
-        "from the household vocabulary).",
+        "uniformly from the detector's household vocabulary, so most of them point at some room type).",
         "",
         "| condition | IoU | MSIoU | accuracy (S) | accuracy (S') | IoU of S |",
         "|---|---:|---:|---:|---:|---:|",
@@ -144,6 +170,12 @@ def report(results, houses: dict, simulator: dict, detector: dict, segmenter: st
         "",
         f"Noise costs {100 * (mean(clean, 'iou') - mean(noisy, 'iou')):.1f} points of IoU and "
         f"{100 * (mean(clean, 'accuracy') - mean(noisy, 'accuracy')):.1f} points of accuracy (viewpoint inside).",
+        "",
+        "The two last rows are diagnostics, not observations: each segment is given the objects of the "
+        "ground-truth room it overlaps most (with the same noise model in the last row). The gap between "
+        "'clean, inside' and 'room contents as objects' is what the observations cost (objects seen through "
+        "doorways, objects hidden from the viewpoint); the gap between the two diagnostic rows is what the "
+        "noise costs the reasoner when observations are otherwise perfect.",
         "",
         "### Viewpoint: inside the segment or at its pixel mean",
         "",
