@@ -20,6 +20,7 @@ from selros_core.types import FREE
 
 MAX_PIXELS = 10_000 * 10_000
 _CROSS = cv2.getStructuringElement(cv2.MORPH_CROSS, (3, 3))
+_CHUNK = 1 << 22
 
 
 class RoomAreaParams(BaseModel):
@@ -427,7 +428,10 @@ def relabel_sequential(labels: np.ndarray) -> np.ndarray:
     labels = np.asarray(labels)
     if labels.size == 0 or labels.max() <= 0:
         return np.zeros(labels.shape, dtype=np.int32)
-    present = np.bincount(labels.ravel(), minlength=int(labels.max()) + 1) > 0
+    present = np.zeros(int(labels.max()) + 1, dtype=bool)
+    flat = labels.reshape(-1)
+    for start in range(0, flat.size, _CHUNK):  # bounded temporaries on huge maps
+        present[np.bincount(flat[start:start + _CHUNK], minlength=present.size) > 0] = True
     present[0] = False
     lookup = np.zeros(present.size, dtype=np.int32)
     lookup[present] = np.arange(1, int(present.sum()) + 1, dtype=np.int32)
@@ -455,9 +459,10 @@ def grow_regions(labels: np.ndarray, free: np.ndarray) -> np.ndarray:
         The grown labels on free pixels, 0 elsewhere.
     """
     free = np.asarray(free, dtype=bool)
-    seeds = np.where(free, labels, 0).astype(np.int32)
+    seeds = np.where(free, labels, 0).astype(np.int32, copy=False)
     if seeds.max() <= 0:
         return np.zeros(free.shape, dtype=np.int32)
+    seeded = _seeded(free, seeds)
     # OpenCV's watershed floods from the markers in order of the grey step between
     # neighbours, first-in first-out within a step. With free = 0 and the non-free
     # pixels next to free space = 255 it is a breadth-first wavefront through free
@@ -469,12 +474,13 @@ def grow_regions(labels: np.ndarray, free: np.ndarray) -> np.ndarray:
     padded_free = np.pad(free, 1)
     near_free = cv2.dilate(padded_free.astype(np.uint8), _CROSS).astype(bool)
     markers = np.pad(seeds, 1)
+    del seeds
     markers[~near_free] = wall
     grey = np.where(padded_free | ~near_free, 0, 255).astype(np.uint8)
     cv2.watershed(cv2.merge([grey, grey, grey]), markers)
     grown = markers[1:-1, 1:-1]
     grown[~free] = 0
-    grown[free & ~_seeded(free, seeds)] = 0
+    grown[free & ~seeded] = 0
     rows, cols = np.nonzero(grown < 0)
     while rows.size:
         neighbour = np.zeros(rows.size, dtype=np.int32)
@@ -520,5 +526,5 @@ def complete_segmentation(seeds: np.ndarray, free: np.ndarray) -> np.ndarray:
     grown = grow_regions(seeds, free)
     unreached = free & (grown == 0)
     if unreached.any():
-        grown = np.where(unreached, components(unreached) + grown.max(), grown)
+        grown[unreached] = components(unreached)[unreached] + grown.max()
     return relabel_sequential(grown)
