@@ -240,6 +240,21 @@ def _run_process_pool(jobs: list[dict[str, Any]], workers: int, address: str | N
             pool.shutdown(wait=not broken, cancel_futures=True)
 
 
+def _check_reachable(address: str, timeout_s: float = 5.0) -> None:
+    """Fail fast when nothing listens at a ``host:port`` or ``ray://host:port`` address (Ray would retry for minutes)."""
+    import socket
+
+    host, sep, port = address.removeprefix("ray://").rpartition(":")
+    if not sep or not port.isdigit():
+        return  # "auto", "local" and other forms Ray resolves itself
+    try:
+        socket.create_connection((host, int(port)), timeout=timeout_s).close()
+    except OSError as error:
+        raise SelrosError(f"no Ray cluster answers at {address} ({error.strerror or error}); start one with "
+                          "`ray start --head` and pass the address it prints, or leave out --address for a "
+                          "local Ray instance") from None
+
+
 def _run_ray(jobs: list[dict[str, Any]], workers: int | None, address: str | None) -> Iterator[dict[str, Any]]:
     """Jobs as Ray tasks (one CPU each) on the cluster at ``address``, or on a local Ray instance."""
     try:
@@ -249,6 +264,8 @@ def _run_ray(jobs: list[dict[str, Any]], workers: int | None, address: str | Non
                           "pip install 'selros-core[ray]'") from None
     started_here = not ray.is_initialized()
     if started_here:
+        if address:
+            _check_reachable(address)
         try:
             if address:
                 ray.init(address=address, log_to_driver=False)

@@ -286,3 +286,19 @@ def test_address_without_ray_executor_is_refused(tmp_path, test_plugins):
     recipe = write_recipe(tmp_path / "components.yaml")
     with pytest.raises(SelrosError, match="--executor ray"):
         run_eval([recipe], f"map-folder:{tmp_path}", tmp_path / "out", [], address="127.0.0.1:6379")
+
+
+def test_unreachable_ray_address_is_a_clear_error(tmp_path, test_plugins, capsys):
+    pytest.importorskip("ray")
+    import socket
+
+    with socket.socket() as probe:  # a port nobody listens on once closed
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    data = write_map_folder(tmp_path / "maps", names=("alpha",))
+    recipe = write_recipe(tmp_path / "components.yaml")
+    code = main(["eval", str(recipe), "--dataset", f"map-folder:{data}", "--out", str(tmp_path / "out"),
+                 "--executor", "ray", "--address", f"127.0.0.1:{port}"])
+    err = capsys.readouterr().err
+    assert code == 2 and f"no Ray cluster answers at 127.0.0.1:{port}" in err
+    assert not (tmp_path / "out").exists()
