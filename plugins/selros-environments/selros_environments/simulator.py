@@ -21,14 +21,16 @@ from selros_core import ROOM_TYPES, Environment, Scene, SelrosError, WorldObject
 from .floorplan import FloorPlan, PlanRoom, plan_to_scene
 from .furniture import CATALOGUE, CHAIR, SMALL_OBJECT_SIZE, Furniture
 
-ROOM_AREA_M2 = {"Kitchen": (10.0, 26.0), "LivingRoom": (15.0, 38.0), "Bedroom": (10.0, 24.0), "Bathroom": (4.0, 11.0)}
+ROOM_AREA_M2 = {"Kitchen": (12.0, 32.0), "LivingRoom": (16.0, 42.0), "Bedroom": (11.0, 28.0), "Bathroom": (5.0, 14.0)}
 MIN_SIDE_M = {"Kitchen": 2.4, "LivingRoom": 3.0, "Bedroom": 2.6, "Bathroom": 1.7}
 MAX_ASPECT = 2.6
 MAX_ROOMS = 10
 LAYOUT_ATTEMPTS = 40
 PUBLIC = ("LivingRoom", "Kitchen")  # rooms the doors preferably lead from
 MIN_DOOR_WALL_M = 1.0  # shared walls shorter than this get no door
-DOOR_WIDTHS_M = (0.8, 0.9, 1.0)
+DOOR_WIDTHS_M = (0.8, 0.9, 1.0)  # single doors
+DOUBLE_DOOR_WIDTHS_M = (1.4, 1.9)  # range of double doorways, which most ProcTHOR houses have
+DOUBLE_DOOR_SHARE = 0.5
 DOOR_CLEARANCE_M = 1.0  # depth in front of a door that furniture leaves free
 CENTER_CLEARANCE_M = 0.65  # passage kept around furniture in the middle of a room
 NARROW_GAP_M = 0.45  # furniture stands touching its neighbour or at least this far from it, leaving no pockets
@@ -194,7 +196,11 @@ def _door_cost(type_a: str, type_b: str) -> float:
 def _door_on(rng: random.Random, border: np.ndarray) -> np.ndarray:
     """A door segment somewhere along a border segment."""
     length = float(np.hypot(*(border[1] - border[0])))
-    width = min(rng.choice(DOOR_WIDTHS_M), length - 0.3)
+    if rng.random() < DOUBLE_DOOR_SHARE:
+        wanted = rng.uniform(*DOUBLE_DOOR_WIDTHS_M)
+    else:
+        wanted = rng.choice(DOOR_WIDTHS_M)
+    width = min(wanted, length - 0.3)
     start = rng.uniform(0.15, length - width - 0.15)
     direction = (border[1] - border[0]) / length
     return np.array([border[0] + direction * start, border[0] + direction * (start + width)])
@@ -422,7 +428,7 @@ class _Furnisher:
     def _with_small_objects(self, item: Furniture, parent: WorldObject, rect: Rect) -> None:
         if not item.small:
             return
-        count = self.rng.randint(0, min(4, len(item.small)))
+        count = self.rng.randint(1, min(4, len(item.small)))
         half = SMALL_OBJECT_SIZE / 2
         for kind in self.rng.sample(item.small, count):
             x = self.rng.uniform(rect.x0 + half, max(rect.x0 + half, rect.x1 - half))
