@@ -49,19 +49,19 @@ SEGMENTERS = ("morphological", "distance", "voronoi", "vrf")
 # The IPA C++ ipa_room_segmentation figures quoted in issue 4 (same maps, IoU over
 # free pixels, time of the segmentation call alone): empty IoU, furnished IoU, time.
 IPA_REFERENCE = {
-    "morphological": ("58.7", "53.2", "~0.1 s"),
-    "distance": ("76.2", "63.0", "~0.15 s"),
-    "voronoi": ("82.6", "80.1", "~2.5-3 s"),
-    "vrf": ("78.5", "71.4", "33 s / 112 s median"),
+    "morphological": (58.7, 53.2, "~0.1 s"),
+    "distance": (76.2, 63.0, "~0.15 s"),
+    "voronoi": (82.6, 80.1, "~2.5-3 s"),
+    "vrf": (78.5, 71.4, "33 s / 112 s median"),
 }
 HOME_REFERENCE = {"distance": "- / 59.8", "voronoi": "- / 61.3", "vrf": "60.2 / 64.8 (authors' VRF output)"}
-# Issue 4's targets: IoU at least the reference on empty and furnished plans, median
-# time below the reference (VRF: ten times faster), and absolute limits in seconds.
+# Issue 4's targets besides IoU at least the reference's on empty and furnished plans:
+# median time below the reference's (VRF: ten times faster) and absolute limits.
 TARGETS = {
-    "morphological": {"iou": (58.7, 53.2), "median_s": (0.1, 0.1), "max_median_s": 0.2},
-    "distance": {"iou": (76.2, 63.0), "median_s": (0.15, 0.15), "max_median_s": 0.2},
-    "voronoi": {"iou": (82.6, 80.1), "median_s": (2.5, 2.5)},
-    "vrf": {"iou": (78.5, 71.4), "median_s": (3.3, 11.2), "max_wall_s": 5.0, "homes_iou": 60.2},
+    "morphological": {"median_s": (0.1, 0.1), "max_median_s": 0.2},
+    "distance": {"median_s": (0.15, 0.15), "max_median_s": 0.2},
+    "voronoi": {"median_s": (2.5, 2.5)},
+    "vrf": {"median_s": (3.3, 11.2), "max_wall_s": 5.0, "homes_iou": 60.2},
 }
 MEMORY_LIMIT_MIB = 1024
 MEMORY_MAP_SIZE = 2000
@@ -221,7 +221,8 @@ def target_lines(results: dict[str, dict], memory: dict[str, tuple]) -> list[str
         target = TARGETS[name]
         for index, group in enumerate(("empty", "furnished")):
             iou = 100 * statistics.fmean(groups[group]["iou"])
-            row(name, f"IoU {group} >= {target['iou'][index]}", f"{iou:.1f}", iou >= target["iou"][index])
+            reference = IPA_REFERENCE[name][index]
+            row(name, f"IoU {group} >= {reference}", f"{iou:.1f}", iou >= reference)
             cpu = statistics.median(groups[group]["cpu_seconds"])
             row(name, f"median CPU time {group} < {target['median_s'][index]} s", f"{cpu:.3f} s",
                 cpu < target["median_s"][index])
@@ -242,7 +243,7 @@ def target_lines(results: dict[str, dict], memory: dict[str, tuple]) -> list[str
     if results:
         best = max(results, key=lambda name: statistics.fmean(results[name]["furnished"]["iou"]))
         best_iou = 100 * statistics.fmean(results[best]["furnished"]["iou"])
-        reference_best = max(target["iou"][1] for target in TARGETS.values())
+        reference_best = max(reference[1] for reference in IPA_REFERENCE.values())
         row(best, f"our best furnished IoU > IPA's best ({reference_best})", f"{best_iou:.1f}",
             best_iou > reference_best)
     return lines
