@@ -243,10 +243,10 @@ def segment_on_grid(free: np.ndarray, factor: int, find_seeds: Callable[[np.ndar
                     seed_space: np.ndarray | None = None) -> np.ndarray:
     """Find seeds on a coarser grid, then grow them over the full-resolution free space.
 
-    The free space is cropped to its bounding box (aligned to the grid, so results do
-    not depend on where the free space lies), reduced by :func:`coarse_free`, seeded
-    by ``find_seeds``, spread back by :func:`fine_labels` and completed by
-    :func:`complete_segmentation`.
+    The free space is cropped to its bounding box (widened to whole grid cells of the
+    image, so the crop gives the same cells as the whole image), reduced by
+    :func:`coarse_free`, seeded by ``find_seeds``, spread back by :func:`fine_labels`
+    and completed by :func:`complete_segmentation`.
 
     Parameters
     ----------
