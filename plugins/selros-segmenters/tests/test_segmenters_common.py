@@ -16,7 +16,9 @@ from selros_segmenters.common import (
     fine_labels,
     free_space,
     grow_regions,
+    components,
     relabel_sequential,
+    segment_on_grid,
     threshold_levels,
     threshold_steps,
     without_clutter,
@@ -199,6 +201,18 @@ def test_coarse_free_and_fine_labels():
     fine = fine_labels(np.arange(12).reshape(3, 4), 2, free.shape)
     assert fine.shape == free.shape
     assert fine[3, 5] == 6 and fine[4, 6] == 11
+
+
+def test_segment_on_grid_crop_gives_the_same_cells_as_the_whole_image():
+    free = np.zeros((60, 70), dtype=bool)
+    free[7:30, 5:33] = True
+    free[33:55, 5:33] = True
+    free[30:33, 15:18] = True  # a narrow passage that vanishes on the 4-pixel grid
+    free[7:55, 36:66] = True
+    labels = segment_on_grid(free, 4, components)
+    whole = complete_segmentation(fine_labels(components(coarse_free(free, 4)), 4, free.shape), free)
+    assert (labels == whole).all()
+    assert labels.max() == 3 and (labels[free] > 0).all()
 
 
 def test_threshold_levels_link_components_to_their_parents():
