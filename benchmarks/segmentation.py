@@ -18,7 +18,8 @@ Regenerate the document (from the repository root)::
 
     nice .venv/bin/python benchmarks/segmentation.py
 
-Options: ``--only NAME`` (repeatable) runs a subset; ``--no-docs`` only prints.
+Options: ``--only NAME`` (repeatable) runs a subset; ``--no-docs`` only prints;
+``--set NAME.KEY=VALUE`` (repeatable) tries a non-default parameter (and only prints).
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ from pathlib import Path
 
 import cv2
 import numpy as np
+import yaml
 from selros_core.errors import SelrosError
 from selros_core.mapio import read_label_image
 from selros_core.metrics import segmentation_metrics
@@ -117,9 +119,9 @@ def home_cases(root: Path) -> list[Case]:
     return cases
 
 
-def run_segmenter(name: str, cases: list[Case]) -> dict[str, dict]:
-    """Scores and timings of one segmenter per group of cases."""
-    segmenter = default_registry().create("segmenter", name)
+def run_segmenter(name: str, cases: list[Case], params: dict | None = None) -> dict[str, dict]:
+    """Scores and timings of one segmenter (with non-default ``params``) per group of cases."""
+    segmenter = default_registry().create("segmenter", name, params)
     warm_up = cases[0]
     segmenter.segment(OccupancyMap.from_free(warm_up.free, warm_up.resolution))
     results: dict[str, dict] = {}
@@ -327,10 +329,25 @@ def render(results: dict[str, dict], memory: dict[str, tuple], missing: list[str
     return "\n".join(lines)
 
 
+def parse_overrides(settings: list[str]) -> dict[str, dict]:
+    """``["distance.threshold_choice=global"]`` -> ``{"distance": {"threshold_choice": "global"}}``."""
+    overrides: dict[str, dict] = {}
+    for setting in settings:
+        target, _, value = setting.partition("=")
+        name, _, key = target.partition(".")
+        if not (value and key and name in SEGMENTERS):
+            sys.exit(f"--set {setting}: expected NAME.KEY=VALUE with NAME one of {', '.join(SEGMENTERS)}")
+        overrides.setdefault(name, {})[key] = yaml.safe_load(value)
+    return overrides
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--only", action="append", choices=SEGMENTERS, help="benchmark only this segmenter")
     parser.add_argument("--no-docs", action="store_true", help="print only, do not write docs/segmentation.md")
+    parser.add_argument("--set", action="append", default=[], metavar="NAME.KEY=VALUE",
+                        help="a non-default parameter, e.g. distance.threshold_choice=global "
+                             "(implies --no-docs: the document shows the defaults)")
     parser.add_argument("--memory-child", help=argparse.SUPPRESS)
     args = parser.parse_args()
     cv2.setNumThreads(1)
@@ -339,20 +356,23 @@ def main() -> None:
         return
     if not (DATA / "ipa-maps").is_dir():
         sys.exit(f"benchmark data not found in {DATA}; see ../shared/data/README.md")
+    overrides = parse_overrides(args.set)
     names, missing = available(tuple(args.only or SEGMENTERS))
     for note in missing:
         print("skipping", note)
     cases = ipa_cases(DATA / "ipa-maps") + home_cases(DATA / "selros30-dev")
     results, memory = {}, {}
     for name in names:
-        results[name] = run_segmenter(name, cases)
+        results[name] = run_segmenter(name, cases, overrides.get(name))
         for group, values in results[name].items():
             print(f"{name:14s} {group:10s} IoU {mean_pct(values['iou'])}  MSIoU {mean_pct(values['msiou'])}  "
                   f"median CPU {median_s(values['cpu_seconds'])}  wall {median_s(values['seconds'])}")
+        if name in overrides:
+            continue  # the memory child runs the defaults
         memory[name] = measure_memory(name)
         print(f"{name:14s} 2000x2000 map: peak RSS {memory[name][0]:.0f} MiB "
               f"(+{memory[name][1]:.0f} MiB during the call), CPU {memory[name][2]:.2f} s")
-    if not args.no_docs:
+    if not (args.no_docs or overrides):
         (REPO / "docs" / "segmentation.md").write_text(render(results, memory, missing))
         print("wrote docs/segmentation.md")
 
