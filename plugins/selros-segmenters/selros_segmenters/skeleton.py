@@ -444,24 +444,19 @@ def _touching_junctions(padded_junctions: np.ndarray, pixel: np.ndarray) -> list
     return sorted({j - 1 for j in window if j > 0})
 
 
-def chain_clearance(graph: "SkeletonGraph", skeleton: FreeSpaceSkeleton, index: int) -> np.ndarray:
+def chain_clearance(graph: "SkeletonGraph", skeleton: FreeSpaceSkeleton, index: int,
+                    junction_clearance: np.ndarray) -> np.ndarray:
     """Clearance along chain ``index``, with the largest clearance of each end junction added at its end.
 
-    The junction values let a local minimum near the end of a short chain see the
-    wider space beyond the junction.
+    The junction values (``junction_clearance[j]``, the largest clearance of
+    junction j) let a local minimum near the end of a short chain see the wider
+    space beyond the junction.
     """
     chain = graph.chains[index]
-    values = skeleton.clearance[chain[:, 0], chain[:, 1]] if len(chain) else np.empty(0, np.float32)
     start, end = graph.chain_junctions[index]
-    parts = []
-    if start >= 0:
-        pixels = graph.junctions[start]
-        parts.append([skeleton.clearance[pixels[:, 0], pixels[:, 1]].max()])
-    parts.append(values)
-    if end >= 0:
-        pixels = graph.junctions[end]
-        parts.append([skeleton.clearance[pixels[:, 0], pixels[:, 1]].max()])
-    return np.concatenate([np.asarray(p, dtype=np.float32) for p in parts])
+    head = junction_clearance[[start]] if start >= 0 else np.empty(0, np.float32)
+    tail = junction_clearance[[end]] if end >= 0 else np.empty(0, np.float32)
+    return np.concatenate([head, skeleton.clearance[chain[:, 0], chain[:, 1]], tail]).astype(np.float32)
 
 
 @dataclass
@@ -495,12 +490,14 @@ def chain_profiles(graph: "SkeletonGraph", skeleton: FreeSpaceSkeleton, reach: i
     window crosses from one chain into another.
     """
     reach = max(1, int(reach))
+    junction_clearance = np.array([skeleton.clearance[p[:, 0], p[:, 1]].max() for p in graph.junctions],
+                                  dtype=np.float32)
     pieces, positions, chain_ids, pixel_list = [], [], [], []
     cursor = reach
     for index, chain in enumerate(graph.chains):
         if len(chain) == 0:
             continue
-        profile = chain_clearance(graph, skeleton, index)
+        profile = chain_clearance(graph, skeleton, index, junction_clearance)
         first = 1 if graph.chain_junctions[index][0] >= 0 else 0
         pieces.append(profile)
         pieces.append(np.full(reach, np.nan, dtype=np.float32))
