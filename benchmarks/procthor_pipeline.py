@@ -101,9 +101,12 @@ def room_objects(scene, labels: np.ndarray, noisy: bool) -> dict[int, list[str]]
 
 
 def scores(metrics: dict) -> dict[str, float]:
+    semantic = metrics["semantic"]
     return {"iou": metrics["iou"], "msiou": metrics["msiou"], "accuracy": metrics["accuracy"],
             "accuracy_improved": metrics["accuracy_improved"], "iou_input": metrics["input"]["iou"],
-            "segments": metrics["input"]["segments"], "rooms": metrics["improved"]["gt_rooms"]}
+            "segments": metrics["input"]["segments"], "rooms": metrics["improved"]["gt_rooms"],
+            "correct": semantic["input"]["correct"], "judged": semantic["input"]["judged"],
+            "correct_improved": semantic["improved"]["correct"], "judged_improved": semantic["improved"]["judged"]}
 
 
 def run(scenes: list, segmenter: str, extra: list[str]) -> dict[str, dict[str, dict[str, float]]]:
@@ -127,6 +130,11 @@ def run(scenes: list, segmenter: str, extra: list[str]) -> dict[str, dict[str, d
 
 
 def mean(values: dict[str, dict[str, float]], key: str) -> float:
+    """Mean over homes; for accuracies, the share of all segments of the dataset (SPEC.md section 3)."""
+    if key in ("accuracy", "accuracy_improved"):
+        suffix = key.removeprefix("accuracy")
+        judged = sum(v["judged" + suffix] for v in values.values())
+        return sum(v["correct" + suffix] for v in values.values()) / judged if judged else 0.0
     return float(np.mean([v[key] for v in values.values()]))
 
 
@@ -154,7 +162,8 @@ def report(results, houses: dict, simulator: dict, detector: dict, segmenter: st
         "",
         "VRF segmentation S, visibility observations from each segment's viewpoint in four directions, "
         "hierarchical query to the offline reasoner, adjacency merge S'. IoU / MSIoU of S' against the "
-        "ground-truth rooms; semantic accuracy of the labels of S (the paper's Table II measure) and of S'. "
+        "ground-truth rooms, mean over houses; semantic accuracy of the labels of S (the paper's Table II "
+        "measure) and of S', as the share of all segments of the 40 houses. "
         "Noise: 20 % of the visible objects missed and 0.2 false positives per visible object (labels drawn "
         "uniformly from the detector's household vocabulary, so most of them point at some room type).",
         "",
