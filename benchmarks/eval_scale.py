@@ -46,6 +46,17 @@ def _children() -> dict[int, list[int]]:
     return children
 
 
+TICKS = os.sysconf("SC_CLK_TCK")
+
+
+def _cpu_s(pid: int) -> float:
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return 0.0
+    return (int(fields[11]) + int(fields[12])) / TICKS  # utime + stime
+
+
 def _rss_mb(pid: int) -> float:
     try:
         for line in Path(f"/proc/{pid}/status").read_text().splitlines():
@@ -61,6 +72,7 @@ def run_measured(command: list[str]) -> dict[str, float]:
     started = time.perf_counter()
     process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     peak_tree = peak_main = peak_worker = 0.0
+    cpu: dict[int, float] = {}
     while process.poll() is None:
         children = _children()
         tree, stack = [], [process.pid]
@@ -69,6 +81,7 @@ def run_measured(command: list[str]) -> dict[str, float]:
             tree.append(pid)
             stack.extend(children.get(pid, []))
         sizes = {pid: _rss_mb(pid) for pid in tree}
+        cpu.update({pid: used for pid in tree if (used := _cpu_s(pid)) > 0})
         peak_tree = max(peak_tree, sum(sizes.values()))
         peak_main = max(peak_main, sizes.get(process.pid, 0.0))
         peak_worker = max([peak_worker] + [size for pid, size in sizes.items() if pid != process.pid])
@@ -77,7 +90,7 @@ def run_measured(command: list[str]) -> dict[str, float]:
     seconds = time.perf_counter() - started
     if process.returncode != 0:
         raise SystemExit(f"{' '.join(command)} failed ({process.returncode}):\n{err}")
-    return {"seconds": seconds, "load": os.getloadavg()[0], "peak_tree_mb": peak_tree, "peak_main_mb": peak_main,
+    return {"seconds": seconds, "cpu_s": sum(cpu.values()), "load": os.getloadavg()[0], "peak_tree_mb": peak_tree, "peak_main_mb": peak_main,
             "peak_worker_mb": peak_worker, "stdout": out}
 
 
@@ -95,6 +108,7 @@ def release(args: argparse.Namespace) -> None:
     print(f"release homes: {mean['homes']} scored, {len(metrics['failed'])} failed")
     print(f"  IoU {100 * mean['iou']:.2f}  MSIoU {100 * mean['msiou']:.2f}  accuracy(S) {100 * mean['accuracy']:.2f}"
           f"  accuracy(S') {100 * mean['accuracy_improved']:.2f}")
+    print(f"  CPU time of the process tree {measured['cpu_s']:.1f} s")
     print(f"  wall time of `selros eval` end to end: {measured['seconds']:.2f} s (target < 10 s); "
           f"inside run_eval: {metrics['elapsed_s']:.2f} s for the homes")
     print(f"  peak RSS: process tree {measured['peak_tree_mb']:.0f} MB; load average at the end "
@@ -113,6 +127,8 @@ def generated(args: argparse.Namespace) -> None:
         print(f"generated:{count} with {recipe.name}, {args.workers} workers: {mean['homes']} scored, "
               f"{len(metrics['failed'])} failed in {measured['seconds']:.1f} s "
               f"({count / measured['seconds']:.2f} homes/s)")
+        print(f"  CPU time of the process tree {measured['cpu_s']:.0f} s "
+              f"({measured['cpu_s'] / count:.2f} s per home; on 2 idle cores about {measured['cpu_s'] / 2:.0f} s)")
         print(f"  IoU {100 * mean['iou']:.2f}  MSIoU {100 * mean['msiou']:.2f}  accuracy(S) "
               f"{100 * (mean['accuracy'] or 0):.2f}  accuracy(S') {100 * (mean['accuracy_improved'] or 0):.2f}")
         print(f"  peak RSS: process tree {measured['peak_tree_mb']:.0f} MB, main {measured['peak_main_mb']:.0f} MB, "
