@@ -24,6 +24,7 @@ import numpy as np
 from selros_core import View
 from selros_core.pipeline import Pipeline
 from selros_core.recipe import load_recipe
+from selros_core.viewpoints import choose_viewpoint
 from selros_environments.procthor import house_to_scene, iter_houses, load_asset_database
 from selros_environments.simulator import generate_home
 from selros_environments.visibility import VOCABULARY, VisibilityDetector, apply_noise
@@ -109,6 +110,23 @@ def scores(metrics: dict) -> dict[str, float]:
             "correct_improved": semantic["improved"]["correct"], "judged_improved": semantic["improved"]["judged"]}
 
 
+def label_noise(scenes: list) -> dict[str, float]:
+    """What 20 % misses and 20 % false positives do to the object lists O_s seen from each true room's viewpoint."""
+    clean = VisibilityDetector()
+    noisy = VisibilityDetector(VisibilityDetector.Params(miss_rate=0.2, false_positive_rate=0.2))
+    false_share, lost_share = [], []
+    for scene in scenes:
+        for room_id in scene.ground_truth.types:
+            row, col = choose_viewpoint(scene.ground_truth.labels == room_id, "inside")
+            x, y = scene.map.pixel_to_world(row, col)
+            views = [View(x=x, y=y, heading=h) for h in (0, 90, 180, 270)]
+            truth = {d.label for per_view in clean.detect(scene, views) for d in per_view}
+            seen = {d.label for per_view in noisy.detect(scene, views) for d in per_view}
+            false_share.append(len(seen - truth) / max(1, len(seen)))
+            lost_share.append(len(truth - seen) / max(1, len(truth)))
+    return {"false_share": float(np.mean(false_share)), "lost_share": float(np.mean(lost_share))}
+
+
 def run(scenes: list, segmenter: str, extra: list[str]) -> dict[str, dict[str, dict[str, float]]]:
     pipelines = {name: Pipeline.from_recipe(load_recipe(RECIPE, overrides(settings, segmenter, extra)))
                  for name, settings in CONDITIONS.items()}
@@ -141,6 +159,7 @@ def mean(values: dict[str, dict[str, float]], key: str) -> float:
 def report(results, houses: dict, simulator: dict, detector: dict, segmenter: str, extra: list[str],
            seconds: float) -> str:
     settings = "".join(f" --set {item}" for item in extra)
+    houses_run = len(results["clean, inside"])
     lines = [
         "# Environments: ProcTHOR houses, the home simulator, visibility observations",
         "",
@@ -154,18 +173,20 @@ def report(results, houses: dict, simulator: dict, detector: dict, segmenter: st
         f"- Home simulator: {simulator['homes_per_cpu_s']:.0f} homes per second of CPU time "
         f"({simulator['homes_per_s']:.0f} per wall-clock second on the shared machine); 200 seeds, "
         f"{simulator['mean_rooms']:.1f} rooms on average, 0.02 m/px, furnished.",
-        f"- Visibility detector: {detector['cpu_ms_per_view']:.1f} ms of CPU time per view (default parameters: 90 deg field of "
-        "view, 8 m range; objects spanning less than 5 deg, or with less than 60 % of their sample points in "
-        "sight, are not recognised).",
+        f"- Visibility detector: {detector['cpu_ms_per_view']:.1f} ms of CPU time per view (default parameters: "
+        "90 deg field of view, 8 m range; objects spanning less than 5 deg, or with less than 60 % of their "
+        "sample points in sight, are not recognised).",
         "",
         "## Full offline pipeline on the ProcTHOR houses",
         "",
         "VRF segmentation S, visibility observations from each segment's viewpoint in four directions, "
         "hierarchical query to the offline reasoner, adjacency merge S'. IoU / MSIoU of S' against the "
         "ground-truth rooms, mean over houses; semantic accuracy of the labels of S (the paper's Table II "
-        "measure) and of S', as the share of all segments of the 40 houses. "
+        f"measure) and of S', as the share of all segments of the {houses_run} houses. "
         "Noise: 20 % of the visible objects missed and 0.2 false positives per visible object (labels drawn "
-        "uniformly from the detector's household vocabulary, so most of them point at some room type).",
+        "uniformly from the detector's household vocabulary, so most of them point at some room type). "
+        f"Seen from each true room's viewpoint, this makes {100 * detector['false_share']:.0f} % of the "
+        f"labels of a room's object list false and loses {100 * detector['lost_share']:.0f} % of its true labels.",
         "",
         "| condition | IoU | MSIoU | accuracy (S) | accuracy (S') | IoU of S |",
         "|---|---:|---:|---:|---:|---:|",
@@ -220,7 +241,7 @@ def main() -> None:
     if args.limit:
         scenes = scenes[: args.limit]
     simulator = simulator_speed()
-    detector = detector_speed(scenes)
+    detector = detector_speed(scenes) | label_noise(scenes)
     print(f"ProcTHOR: {houses}\nsimulator: {simulator}\ndetector: {detector}", flush=True)
     results = run(scenes, args.segmenter, args.set)
     text = report(results, houses, simulator, detector, args.segmenter, args.set, time.perf_counter() - start)
