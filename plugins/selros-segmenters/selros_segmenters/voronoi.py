@@ -13,6 +13,8 @@ cut lines so every free pixel lies in one segment.
 
 from __future__ import annotations
 
+import heapq
+
 import cv2
 import numpy as np
 from pydantic import Field
@@ -90,18 +92,15 @@ def critical_points(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, max_passa
 
 def region_borders(labels: np.ndarray) -> dict[tuple[int, int], int]:
     """Length in pixel edges of the border between every pair of 4-adjacent labels (both > 0)."""
-    borders: dict[tuple[int, int], int] = {}
+    base = int(labels.max(initial=0)) + 1
+    keys = []
     for a, b in ((labels[:, :-1], labels[:, 1:]), (labels[:-1, :], labels[1:, :])):
         differ = (a != b) & (a > 0) & (b > 0)
-        if not differ.any():
-            continue
         low = np.minimum(a[differ], b[differ]).astype(np.int64)
         high = np.maximum(a[differ], b[differ]).astype(np.int64)
-        keys, counts = np.unique(low * (int(labels.max()) + 1) + high, return_counts=True)
-        for key, count in zip(keys, counts):
-            pair = (int(key // (int(labels.max()) + 1)), int(key % (int(labels.max()) + 1)))
-            borders[pair] = borders.get(pair, 0) + int(count)
-    return borders
+        keys.append(low * base + high)
+    unique, counts = np.unique(np.concatenate(keys), return_counts=True)
+    return {(int(key // base), int(key % base)): int(count) for key, count in zip(unique, counts)}
 
 
 def piece_perimeters(labels: np.ndarray) -> np.ndarray:
@@ -130,9 +129,6 @@ class PieceGraph:
             self.neighbours[b][a] = length
         self.owner = np.arange(count + 1)
 
-    def alive(self) -> list[int]:
-        return sorted(self.neighbours, key=lambda label: (self.area[label], label))
-
     def longest_border(self, label: int) -> tuple[int, int] | None:
         """The neighbour sharing the longest border with ``label`` and that length, or None."""
         if not self.neighbours[label]:
@@ -150,20 +146,27 @@ class PieceGraph:
             self.neighbours[other][destination] = self.neighbours[destination][other]
         self.area[destination] += self.area[source]
         self.perimeter[destination] += self.perimeter[source] - 2 * shared
-        self.owner[self.owner == source] = destination
+        self.owner[source] = destination
 
     def result(self) -> np.ndarray:
-        return relabel_sequential(self.owner[self.labels])
+        owner = self.owner.copy()
+        while True:  # follow merge chains to their final piece
+            jumped = owner[owner]
+            if (jumped == owner).all():
+                break
+            owner = jumped
+        return relabel_sequential(owner[self.labels])
 
 
 def merge_pieces(labels: np.ndarray, min_area_px: float, max_merge_area_px: float,
                  border_fraction: float) -> np.ndarray:
     """Merge pieces that are too small or weakly separated from a neighbour.
 
-    Repeats until nothing changes: the smallest piece below ``min_area_px`` joins the
-    neighbour it shares the longest border with; then a piece not larger than
-    ``max_merge_area_px`` that shares more than ``border_fraction`` of its
-    perimeter with one neighbour joins it.
+    First, smallest first, every piece below ``min_area_px`` joins the neighbour it
+    shares the longest border with. Then, smallest first, a piece not larger than
+    ``max_merge_area_px`` that shares more than ``border_fraction`` of its perimeter
+    with one neighbour joins it (and the pieces around the grown one are examined
+    again). Merging only grows pieces, so the first rule never applies again.
 
     Parameters
     ----------
@@ -176,29 +179,33 @@ def merge_pieces(labels: np.ndarray, min_area_px: float, max_merge_area_px: floa
     (H, W) int32 array, sequential labels.
     """
     graph = PieceGraph(labels)
-    while True:
-        target = _merge_target(graph, min_area_px, max_merge_area_px, border_fraction)
-        if target is None:
-            return graph.result()
-        graph.merge(*target)
 
+    def small(label: int) -> int | None:
+        best = graph.longest_border(label)
+        return best[0] if best is not None and graph.area[label] < min_area_px else None
 
-def _merge_target(graph: PieceGraph, min_area_px: float, max_merge_area_px: float,
-                  border_fraction: float) -> tuple[int, int] | None:
-    order = graph.alive()
-    for label in order:
-        if graph.area[label] >= min_area_px:
-            break
+    def weakly_separated(label: int) -> int | None:
         best = graph.longest_border(label)
-        if best is not None:
-            return label, best[0]
-    for label in order:
-        if graph.area[label] > max_merge_area_px:
-            break
-        best = graph.longest_border(label)
-        if best is not None and best[1] > border_fraction * graph.perimeter[label]:
-            return label, best[0]
-    return None
+        if best is None or graph.area[label] > max_merge_area_px:
+            return None
+        return best[0] if best[1] > border_fraction * graph.perimeter[label] else None
+
+    for rule in (small, weakly_separated):
+        heap = [(int(graph.area[label]), label) for label in graph.neighbours]
+        heapq.heapify(heap)
+        while heap:
+            area, label = heapq.heappop(heap)
+            if label not in graph.neighbours or area != graph.area[label]:
+                continue  # merged away, or grown since it was queued
+            destination = rule(label)
+            if destination is None:
+                continue
+            graph.merge(label, destination)
+            heapq.heappush(heap, (int(graph.area[destination]), destination))
+            if rule is weakly_separated:
+                for other in graph.neighbours[destination]:
+                    heapq.heappush(heap, (int(graph.area[other]), other))
+    return graph.result()
 
 
 def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: float = 1.5,
