@@ -178,6 +178,13 @@ def test_the_observation_cache_is_bounded():
     assert [action for action, _ in controller.calls].count("TeleportFull") == 4
 
 
+def test_closing_the_observer_stops_the_simulator():
+    controller = FakeController(OBJECTS)
+    scene = scene_from_controller(controller, params(top_view=False), house=None, scene_id="FloorPlan1")
+    scene.render.close()
+    assert controller.stopped
+
+
 def test_a_refused_teleport_is_one_clear_error():
     controller = FakeController(OBJECTS, refuse={(1.5, 1.0)})
     scene = scene_from_controller(controller, params(top_view=False), house=None, scene_id="FloorPlan1")
