@@ -194,10 +194,6 @@ class FreeSpaceSkeleton:
     clearance: np.ndarray
     nearest: np.ndarray
 
-    @property
-    def branches(self) -> np.ndarray:
-        return skeleton_branches(self.skeleton)
-
 
 def nearest_obstacle(free: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Clearance and nearest non-free pixel of every pixel.

@@ -25,7 +25,6 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import minimize
 from scipy.sparse import csr_matrix
-from scipy.special import logsumexp
 
 from selros_core.errors import SelrosError
 
@@ -188,7 +187,6 @@ def gentle_boost(features: np.ndarray, target: np.ndarray, weights: np.ndarray, 
     thresholds = _quantile_bins(features, bins)
     codes = [np.searchsorted(t, column, side="left") for t, column in zip(thresholds, features.T)]
     w = weights / weights.sum()
-    score = np.zeros(len(target))
     stumps: list[Stump] = []
     for _ in range(rounds):
         best = None
@@ -213,7 +211,6 @@ def gentle_boost(features: np.ndarray, target: np.ndarray, weights: np.ndarray, 
         stump = Stump(feature, threshold, below, above)
         stumps.append(stump)
         step = np.where(features[:, feature] <= threshold, below, above)
-        score += step
         w = w * np.exp(-target * step)
         w /= w.sum()
     return stumps
@@ -274,7 +271,7 @@ def train_crf(boosted: np.ndarray, labels: np.ndarray, edges: np.ndarray, class_
     def objective(params: np.ndarray) -> float:
         scale, bias, pair = _pack(params)
         logits = f * scale + bias + n @ pair.T
-        log_z = logsumexp(logits, axis=1)
+        log_z = _logsumexp(logits, axis=1)
         return float(-(weight * (logits[np.arange(y.size), y] - log_z)).sum() + regularisation * (params ** 2).sum())
 
     start = np.concatenate([np.ones(3), np.zeros(3), np.zeros(6)])
