@@ -12,7 +12,8 @@ from selros_core.types import FREE, OCCUPIED, UNKNOWN, OccupancyMap
 from selros_segmenters.vrf import VRFSegmenter, build_vrf_graph, load_model, segment_vrf, shipped_weights_path
 from selros_segmenters.vrf_features import FEATURE_NAMES, bridge_nodes, VoronoiGraph
 from selros_segmenters.vrf_model import DOORWAY, LABELS, ROOM, VRFModel, loopy_belief_propagation
-from selros_segmenters.vrf_train import generate_office, map_examples, release_like, train
+from selros_segmenters.skeleton import working_factor
+from selros_segmenters.vrf_train import generate_office, main, map_examples, release_like, train
 
 
 def corridor_with_rooms(resolution: float) -> tuple[np.ndarray, np.ndarray]:
@@ -172,3 +173,20 @@ def test_single_room_and_tiny_free_space_are_one_segment():
     speck[10:16, 10:16] = True   # 0.09 m², below the smallest room: one segment, no error
     labels = segment_vrf(speck, 0.05)
     assert labels.max() == 1 and (labels[speck] == 1).all()
+
+
+def test_training_command_writes_weights_the_segmenter_accepts(tmp_path, capsys):
+    out = tmp_path / "cli.json"
+    main(["--out", str(out), "--offices", "3", "--homes", "0", "--rounds", "3", "--seed", "2"])
+    assert "trained on 3 maps" in capsys.readouterr().out
+    model = load_model(out)
+    assert model.meta["command"].endswith("--offices 3 --homes 0 --rounds 3 --seed 2")
+    cells, _ = corridor_with_rooms(0.05)
+    VRFSegmenter(VRFSegmenter.Params(weights=str(out))).segment(OccupancyMap(cells=cells, resolution=0.05))
+
+
+def test_working_grid_follows_the_resolution_and_stays_small_on_huge_maps():
+    assert working_factor(0.05, 0.05) == 1
+    assert working_factor(0.02, 0.05) == 2
+    assert working_factor(0.1, 0.05) == 1
+    assert working_factor(0.05, 0.05, (10_000, 10_000)) == 5
