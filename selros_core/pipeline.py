@@ -308,6 +308,9 @@ def write_outputs(result: RunResult, out_dir: str | Path) -> Path:
         with open(staging / "transcript.jsonl", "w") as handle:
             for entry in result.transcript.entries:
                 handle.write(entry.model_dump_json() + "\n")
+        top_view = result.scene.meta.get("top_view")
+        if isinstance(top_view, dict) and isinstance(top_view.get("image"), np.ndarray):
+            cv2.imwrite(str(staging / "top_view.png"), cv2.cvtColor(top_view["image"], cv2.COLOR_RGB2BGR))
         if result.recipe:
             (staging / "recipe.yaml").write_text(yaml.safe_dump(result.recipe, sort_keys=False))
         if result.metrics is not None:

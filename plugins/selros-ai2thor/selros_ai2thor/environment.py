@@ -5,7 +5,6 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Literal
 
-import cv2
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 from selros_core import Environment, GroundTruth, OccupancyMap, Scene, SelrosError
@@ -62,7 +61,6 @@ class AI2ThorEnvironment(Environment):
         ground_truth: bool = Field(True, description="room ground truth from the house file via the ProcTHOR "
                                                      "reader (houses only)")
         top_view: bool = Field(True, description="render an orthographic top-down image into scene.meta['top_view']")
-        top_view_path: str | None = Field(None, description="also write the top-down image to this PNG file")
 
         @model_validator(mode="after")
         def _one_source(self) -> "AI2ThorEnvironment.Params":
@@ -187,18 +185,18 @@ def scene_from_controller(controller: Any, params: AI2ThorEnvironment.Params, ho
     meta: dict[str, Any] = {"source": "ai2thor", "grid_size": params.grid_size,
                             "reachable_positions": int(len(reachable))}
     if params.top_view:
-        meta["top_view"] = top_view(controller, params.top_view_path)
+        meta["top_view"] = top_view(controller)
     observer = ThorObserver(controller=controller, reachable=reachable, horizon=params.horizon)
     return Scene(id=scene_id, map=occupancy, ground_truth=ground_truth, world_objects=objects, render=observer,
                  skipped=skipped, meta=meta)
 
 
-def top_view(controller: Any, path: str | None) -> dict[str, Any]:
+def top_view(controller: Any) -> dict[str, Any]:
     """An orthographic top-down image of the house and the world extent it covers.
 
     Returns ``{"image": (H, W, 3) uint8 RGB, "extent": (x_min, x_max, y_min, y_max)
-    in map metres, "camera": the camera properties used}``; writes the image to
-    ``path`` as PNG when given.
+    in map metres, "camera": the camera properties used}``; ``selros run`` writes the
+    image as ``top_view.png`` with the run's other outputs.
     """
     camera = step_result(controller, "GetMapViewCameraProperties").metadata["actionReturn"]
     event = step_result(controller, "AddThirdPartyCamera", skyboxColor="white", **camera)
@@ -206,9 +204,4 @@ def top_view(controller: Any, path: str | None) -> dict[str, Any]:
         raise SelrosError("AI2-THOR added the top-view camera but returned no frame for it")
     image = np.asarray(event.third_party_camera_frames[-1], dtype=np.uint8)
     extent = orthographic_extent(camera, image.shape[1], image.shape[0])
-    if path is not None:
-        target = Path(path)
-        target.parent.mkdir(parents=True, exist_ok=True)
-        if not cv2.imwrite(str(target), cv2.cvtColor(image, cv2.COLOR_RGB2BGR)):
-            raise SelrosError(f"could not write the top view to {target}")
     return {"image": image, "extent": extent, "camera": camera}

@@ -215,16 +215,22 @@ def test_metadata_detector_refuses_scenes_of_other_environments():
         ThorMetadataDetector(ThorMetadataDetector.Params()).detect(scene, [View(x=0, y=0, heading=0)])
 
 
-def test_top_view_is_georeferenced_and_written_as_png(tmp_path):
+def test_top_view_is_georeferenced_and_written_with_the_outputs(tmp_path):
+    from selros_core.pipeline import Pipeline, write_outputs
+    from selros_core.interpret import RoomInfoInterpreter
+    from selros_core.merge import AdjacencyMerger
+
     controller = FakeController(OBJECTS)
-    path = tmp_path / "views" / "top.png"
-    scene = scene_from_controller(controller, params(top_view_path=str(path)), None, "FloorPlan1")
+    scene = scene_from_controller(controller, params(), None, "FloorPlan1")
     top = scene.meta["top_view"]
     assert top["image"].shape == (40, 60, 3)
     assert top["extent"] == (1.5 - 2.25, 1.5 + 2.25, 1.0 - 1.5, 1.0 + 1.5)
     added = [arguments for action, arguments in controller.calls if action == "AddThirdPartyCamera"]
     assert added[0]["orthographic"] is True and added[0]["rotation"] == {"x": 90.0, "y": 0.0, "z": 0.0}
-    written = cv2.imread(str(path))
+    scene.segmentation = scene.map.free.astype(np.int32)
+    result = Pipeline(segmenter=None, interpreter=RoomInfoInterpreter(), merger=AdjacencyMerger()).run(scene)
+    write_outputs(result, tmp_path / "run")
+    written = cv2.imread(str(tmp_path / "run" / "top_view.png"))
     assert written.shape == (40, 60, 3) and tuple(written[0, 0]) == (0, 0, 255)  # BGR on disk
 
 
