@@ -249,7 +249,15 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
     Returns
     -------
     (H, W) int32 array, segments 1..N on free pixels, 0 elsewhere.
+
+    Raises
+    ------
+    SelrosError
+        If the mask is empty, has no free pixel or more than 10000 x 10000 pixels, or
+        the resolution is not positive or so coarse that the smallest room is less
+        than one pixel.
     """
+    free = free_space(free, resolution, min_area_m2=0.0)  # checks shape, resolution and that something is free
     window = bounding_slices(free, margin=1)
     labels = np.zeros(free.shape, dtype=np.int32)
     labels[window] = _segment_voronoi_crop(

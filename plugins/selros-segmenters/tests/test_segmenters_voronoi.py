@@ -146,3 +146,12 @@ def test_bad_input_gets_a_clear_error():
     huge = OccupancyMap.model_construct(cells=np.broadcast_to(np.uint8(FREE), (10_001, 10_001)), resolution=0.05)
     with pytest.raises(SelrosError, match="10000x10000"):
         segmenter.segment(huge)
+
+
+def test_plain_function_rejects_masks_without_free_space_or_pixels():
+    with pytest.raises(SelrosError, match="no free space"):
+        segment_voronoi(np.zeros((30, 30), dtype=bool), 0.05)
+    with pytest.raises(SelrosError, match="empty"):
+        segment_voronoi(np.zeros((0, 30), dtype=bool), 0.05)
+    with pytest.raises(SelrosError, match="resolution"):
+        segment_voronoi(np.ones((30, 30), dtype=bool), -1.0)

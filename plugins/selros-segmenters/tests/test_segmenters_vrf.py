@@ -190,3 +190,10 @@ def test_working_grid_follows_the_resolution_and_stays_small_on_huge_maps():
     assert working_factor(0.02, 0.05) == 2
     assert working_factor(0.1, 0.05) == 1
     assert working_factor(0.05, 0.05, (10_000, 10_000)) == 5
+
+
+def test_plain_function_rejects_masks_without_free_space_or_pixels():
+    with pytest.raises(SelrosError, match="no free space"):
+        segment_vrf(np.zeros((30, 30), dtype=bool), 0.05)
+    with pytest.raises(SelrosError, match="empty"):
+        segment_vrf(np.zeros((30, 0), dtype=bool), 0.05)
