@@ -17,6 +17,7 @@ from selros_core import FREE, OCCUPIED, ROOM_TYPES, UNKNOWN, GroundTruth, Occupa
 SUBPIXEL_BITS = 4
 SUBPIXEL_SCALE = 1 << SUBPIXEL_BITS
 MAX_MAP_PIXELS = 10_000 * 10_000
+POINT_LIMIT = 2.0 ** 24  # sub-pixel units
 
 
 @dataclass
@@ -127,7 +128,9 @@ class PixelFrame:
         scale = SUBPIXEL_SCALE / self.resolution
         shift = np.array([(-self.origin_x / self.resolution - 0.5) * SUBPIXEL_SCALE,
                           (self.height + self.origin_y / self.resolution - 0.5) * SUBPIXEL_SCALE])
-        return np.rint(polygon * np.array([scale, -scale]) + shift).astype(np.int32)
+        points = polygon * np.array([scale, -scale]) + shift
+        # far-off points (bad input) are clipped well outside the image instead of overflowing int32
+        return np.rint(np.clip(points, -POINT_LIMIT, POINT_LIMIT)).astype(np.int32)
 
     def fill(self, image: np.ndarray, polygons: list[np.ndarray], value: int, convex: bool = False) -> None:
         # one call per polygon: cv2 fills several polygons of one call by the even-odd rule,

@@ -115,14 +115,33 @@ def load_asset_database(path: str | None = None) -> AssetDatabase:
                           f"objectType, boundingBox}}]}} ({type(error).__name__}: {error})") from None
 
 
+UNREADABLE = (KeyError, TypeError, ValueError, AttributeError, IndexError)
+
+
 def _xz(point: Any) -> tuple[float, float]:
-    return float(point["x"]), float(point["z"])
+    x, z = float(point["x"]), float(point["z"])
+    if not (np.isfinite(x) and np.isfinite(z)):
+        raise ValueError("non-finite coordinate")
+    return x, z
+
+
+def _entries(container: Any, key: str, where: str, skipped: list[str]) -> list:
+    """``container[key]`` when it is a list; an absent key is an empty list, anything else is reported."""
+    value = container.get(key) if isinstance(container, dict) else None
+    if value is None:
+        return []
+    if not isinstance(value, list):
+        skipped.append(f"{where}{key} is a {type(value).__name__}, not a list; left out")
+        return []
+    return value
 
 
 def _floor_segment(wall: dict) -> np.ndarray:
     """The wall's segment on the floor: its lowest two distinct points, in polygon order."""
     points = wall["polygon"]
     floor_y = min(float(p["y"]) for p in points)
+    if not np.isfinite(floor_y):
+        raise ValueError("non-finite height")
     ends: list[tuple[float, float]] = []
     for point in points:
         if abs(float(point["y"]) - floor_y) < 1e-6 and _xz(point) not in ends:
@@ -134,14 +153,14 @@ def _floor_segment(wall: dict) -> np.ndarray:
 
 def _read_rooms(house: dict, skipped: list[str]) -> list[PlanRoom]:
     rooms = []
-    for index, room in enumerate(house.get("rooms") or []):
+    for index, room in enumerate(_entries(house, "rooms", "", skipped)):
         key = str(room.get("id", f"room#{index}")) if isinstance(room, dict) else f"room#{index}"
         if not isinstance(room, dict) or not room.get("floorPolygon"):
             skipped.append(f"{key}: no floorPolygon; room left out")
             continue
         try:
             polygon = np.array([_xz(p) for p in room["floorPolygon"]], dtype=float)
-        except (KeyError, TypeError, ValueError):
+        except UNREADABLE:
             skipped.append(f"{key}: floorPolygon points need numeric x and z; room left out")
             continue
         problem = polygon_problem(polygon)
@@ -160,11 +179,11 @@ def _read_walls(house: dict, rooms: list[PlanRoom],
                 skipped: list[str]) -> tuple[list[np.ndarray], dict[str, np.ndarray]]:
     walls: list[np.ndarray] = []
     by_id: dict[str, np.ndarray] = {}
-    for wall in house.get("walls") or []:
+    for wall in _entries(house, "walls", "", skipped):
         wall_id = str(wall.get("id", "?")) if isinstance(wall, dict) else "?"
         try:
             segment = _floor_segment(wall)
-        except (KeyError, TypeError, ValueError, AttributeError) as error:
+        except UNREADABLE as error:
             skipped.append(f"wall {wall_id}: unreadable polygon ({error}); wall left out")
             continue
         walls.append(segment)
@@ -177,7 +196,7 @@ def _read_walls(house: dict, rooms: list[PlanRoom],
 
 def _read_doors(house: dict, walls: dict[str, np.ndarray], skipped: list[str]) -> list[np.ndarray]:
     openings = []
-    for door in house.get("doors") or []:
+    for door in _entries(house, "doors", "", skipped):
         door_id = str(door.get("id", "?")) if isinstance(door, dict) else "?"
         if isinstance(door, dict) and door.get("openness") == 0:
             continue  # a closed door (ProcTHOR's front doors): the wall stays
@@ -187,12 +206,12 @@ def _read_doors(house: dict, walls: dict[str, np.ndarray], skipped: list[str]) -
                 skipped.append(f"door {door_id}: its wall0 {door['wall0']!r} is not among the walls; door left out")
                 continue
             start, end = sorted(float(p["x"]) for p in door["holePolygon"][:2])
-        except (KeyError, TypeError, ValueError, IndexError):
+        except UNREADABLE:
             skipped.append(f"door {door_id}: needs wall0 and a holePolygon of two points; door left out")
             continue
         direction = segment[1] - segment[0]
         length = float(np.hypot(*direction))
-        if length == 0 or start >= end:
+        if length == 0 or not start < end:
             skipped.append(f"door {door_id}: empty hole; door left out")
             continue
         unit = direction / length
@@ -200,10 +219,10 @@ def _read_doors(house: dict, walls: dict[str, np.ndarray], skipped: list[str]) -
     return openings
 
 
-def _read_objects(entries: Any, assets: AssetDatabase, robot_height: float, skipped: list[str],
+def _read_objects(entries: list, assets: AssetDatabase, robot_height: float, skipped: list[str],
                   on_floor: bool = True) -> list[WorldObject]:
     objects: list[WorldObject] = []
-    for entry in entries or []:
+    for entry in entries:
         if not isinstance(entry, dict):
             skipped.append(f"object entry {entry!r} is not an object; left out")
             continue
@@ -212,8 +231,11 @@ def _read_objects(entries: Any, assets: AssetDatabase, robot_height: float, skip
         try:
             x, y_up, z = (float(entry["position"][k]) for k in ("x", "y", "z"))
             yaw = float((entry.get("rotation") or {}).get("y", 0.0))
-        except (KeyError, TypeError, ValueError):
-            skipped.append(f"object {object_id} ({asset_id}): no numeric position; left out with its children")
+            if not np.isfinite([x, y_up, z, yaw]).all():
+                raise ValueError("non-finite")
+        except UNREADABLE:
+            skipped.append(f"object {object_id} ({asset_id}): no numeric position and rotation; left out with its "
+                           "children")
             continue
         asset, known = assets.lookup(asset_id)
         if not known:
@@ -226,7 +248,8 @@ def _read_objects(entries: Any, assets: AssetDatabase, robot_height: float, skip
             id=object_id, type=asset.object_type, x=x, y=z,
             footprint=[tuple(p) for p in footprint.round(4).tolist()], height=size_y,
             obstacle=on_floor and bottom < robot_height))
-        objects.extend(_read_objects(entry.get("children"), assets, robot_height, skipped, on_floor=False))
+        children = _entries(entry, "children", f"object {object_id}: ", skipped)
+        objects.extend(_read_objects(children, assets, robot_height, skipped, on_floor=False))
     return objects
 
 
@@ -272,9 +295,10 @@ def house_to_scene(house: dict, resolution: float = 0.02, house_id: str = "house
     rooms = _read_rooms(house, skipped)
     walls, walls_by_id = _read_walls(house, rooms, skipped)
     openings = _read_doors(house, walls_by_id, skipped)
-    objects = _read_objects(house.get("objects"), assets, robot_height, skipped)
+    objects = _read_objects(_entries(house, "objects", "", skipped), assets, robot_height, skipped)
     plan = FloorPlan(rooms=rooms, walls=walls, openings=openings, objects=objects, skipped=skipped)
-    meta = {"source": "procthor", "room_spec": (house.get("metadata") or {}).get("roomSpecId")}
+    metadata = house.get("metadata")
+    meta = {"source": "procthor", "room_spec": metadata.get("roomSpecId") if isinstance(metadata, dict) else None}
     return plan_to_scene(plan, house_id, resolution=resolution, wall_thickness=wall_thickness, meta=meta)
 
 

@@ -136,6 +136,30 @@ def test_bad_input_is_read_as_far_as_possible_and_reported():
     assert mystery.type == "Sofa" and mystery.obstacle and cell(scene, 2.0, 1.5) == OCCUPIED
 
 
+def test_malformed_fields_are_reported_not_raised():
+    house = small_house()
+    house["objects"][0]["position"] = {"x": float("nan"), "y": 0.5, "z": 1.0}
+    house["objects"][1]["children"] = {"not": "a list"}
+    house["objects"][2]["rotation"] = 7
+    house["objects"].append("a string")
+    house["walls"][0]["polygon"] = 3
+    house["doors"][0]["holePolygon"] = [None, None]
+    house["windows"] = "ignored"
+    house["metadata"] = ["odd"]
+    scene = house_to_scene(house, house_id="malformed")
+    report = "\n".join(scene.skipped)
+    assert "object fridge (Fridge_1): no numeric position" in report
+    assert "object table: children is a dict, not a list" in report
+    assert "object painting (Wall_Decor_Painting_1): no numeric position and rotation" in report
+    assert "object entry 'a string' is not an object" in report
+    assert f"wall {house['walls'][0]['id']}: unreadable polygon" in report
+    assert "door door|1|2: needs wall0 and a holePolygon" in report
+    assert {o.id for o in scene.world_objects} == {"table"}
+    assert scene.ground_truth.types == {1: "Kitchen", 2: "LivingRoom"}
+    house["objects"] = {"not": "a list"}
+    assert "objects is a dict, not a list; left out" in house_to_scene(house).skipped
+
+
 def test_house_without_usable_rooms_is_one_clear_error():
     with pytest.raises(SelrosError, match="no usable room"):
         house_to_scene({"rooms": [{"id": "room|1"}], "objects": []}, house_id="empty")
