@@ -162,7 +162,7 @@ def visible_objects(scene: Scene, view: View, fov_deg: float = 90.0, range_m: fl
                  & (angular_size >= min_angular_size_deg))
     if not candidate.any():
         return []
-    points, object_index, distance = points[candidate], object_index[candidate], distance[candidate]
+    points, object_index = points[candidate], object_index[candidate]
 
     ox, oy = occupancy.origin[0], occupancy.origin[1]
     target_rows = np.clip(np.floor(height - (points[:, 1] - oy) / res).astype(int), 0, height - 1)
@@ -247,9 +247,18 @@ class VisibilityDetector(ObjectDetector):
             description="labels false positives and confusions are drawn from (default: the household object types)")
         seed: int = Field(default=0, description="seed of the noise model")
 
+    def __init__(self, params: BaseModel | None = None) -> None:
+        super().__init__(params)
+        self._last: tuple[Scene, np.ndarray] | None = None  # the pipeline asks for one scene segment by segment
+
+    def _owners(self, scene: Scene) -> np.ndarray:
+        if self._last is None or self._last[0] is not scene:
+            self._last = (scene, occluder_owners(scene, self.params.occluding_height))
+        return self._last[1]
+
     def detect(self, scene: Scene, views: list[View]) -> list[list[DetectedObject]]:
         p = self.params
-        owners = occluder_owners(scene, p.occluding_height) if scene.world_objects else None
+        owners = self._owners(scene) if scene.world_objects else None
         vocabulary = tuple(p.vocabulary)
         results = []
         for view in views:
