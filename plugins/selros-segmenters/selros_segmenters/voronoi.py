@@ -1,9 +1,9 @@
 """Voronoi segmentation (Bormann et al., ICRA 2016).
 
 The generalized Voronoi diagram (skeleton) of free space is followed chain by
-chain; where the clearance along it has a local minimum that is clearly narrower
-than the space on both sides, the point is a *critical point* (a doorway or a
-narrow passage). The *critical line* from its nearest obstacle point through the
+chain; where the clearance along it has a local minimum (nothing nearby along
+the skeleton is narrower) and the space clearly widens on at least one side, the
+point is a *critical point* (a doorway or a narrow passage). The *critical line* from its nearest obstacle point through the
 point to the nearest obstacle point on the opposite side closes the passage.
 Free space cut along all critical lines falls into pieces; pieces that are too
 small, or that share much of their border with a neighbour (the line crossed open
@@ -58,10 +58,11 @@ def critical_points(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, max_passa
     max_passage_px : float
         Only passages narrower than this (twice the clearance) are critical.
     window_px : float
-        The clearance must rise by ``rise_ratio`` within this distance along the
-        skeleton on both sides of the point.
+        Along the skeleton, nothing within this distance on either side may be
+        narrower than the point, and the clearance must rise by ``rise_ratio``
+        within it on at least one side.
     rise_ratio : float
-        How much wider (factor) the space must become on both sides.
+        How much wider (factor) the space must become on one side at least.
     min_spacing_px : float
         Of two critical points closer than this, only the narrower one is kept.
     tolerance_px : float
@@ -210,7 +211,7 @@ def merge_pieces(labels: np.ndarray, min_area_px: float, max_merge_area_px: floa
 
 def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: float = 1.5,
                     max_merge_area_m2: float = 12.0, max_passage_width_m: float = 2.6,
-                    rise_window_m: float = 1.5, rise_ratio: float = 1.35, min_critical_spacing_m: float = 0.8,
+                    rise_window_m: float = 2.5, rise_ratio: float = 1.5, min_critical_spacing_m: float = 0.8,
                     merge_border_fraction: float = 0.2, clearance_tolerance_m: float = 0.05, spur_length_m: float = 0.3,
                     working_resolution_m: float = 0.05) -> np.ndarray:
     """Voronoi room segmentation of a free-space mask.
@@ -228,10 +229,10 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
     max_passage_width_m : float
         Passages wider than this are never cut.
     rise_window_m : float
-        Distance along the skeleton within which the space must widen on both sides
-        of a critical point.
+        Distance along the skeleton on both sides of a critical point within which
+        nothing is narrower and the space widens on at least one side.
     rise_ratio : float
-        Factor by which the clearance must grow on both sides.
+        Factor by which the clearance must grow on one side at least.
     min_critical_spacing_m : float
         Critical points closer than this keep only the narrowest.
     merge_border_fraction : float
@@ -305,8 +306,8 @@ class VoronoiSegmenter(Segmenter):
         min_free_area_m2: float = Field(0.1, ge=0, description="free-space specks smaller than this are dropped, m²")
         max_merge_area_m2: float = Field(12.0, gt=0, description="only pieces up to this area merge for sharing much border, m²")
         max_passage_width_m: float = Field(2.6, gt=0, description="passages wider than this are never cut, m")
-        rise_window_m: float = Field(1.5, gt=0, description="the space must widen within this distance along the skeleton on both sides of a critical point, m")
-        rise_ratio: float = Field(1.35, gt=1, description="factor by which the clearance must grow on both sides of a critical point")
+        rise_window_m: float = Field(2.5, gt=0, description="along the skeleton, nothing within this distance of a critical point is narrower, and the space widens within it on one side at least, m")
+        rise_ratio: float = Field(1.5, gt=1, description="factor by which the clearance must grow on one side of a critical point at least")
         min_critical_spacing_m: float = Field(0.8, gt=0, description="of critical points closer than this only the narrowest is kept, m")
         merge_border_fraction: float = Field(0.2, gt=0, le=1, description="a piece sharing more than this fraction of its perimeter with one neighbour merges into it")
         clearance_tolerance_m: float = Field(0.05, ge=0, description="a point is a clearance minimum when nothing within the window is narrower by more than this, m")
