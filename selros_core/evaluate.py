@@ -17,6 +17,11 @@ Layout of the output directory (one recipe)::
 
 With several recipes every recipe gets ``DIR/<recipe name>/`` holding its own
 ``metrics.json`` and home folders; ``DIR/metrics.json`` then holds every method.
+
+A home folder is finished when its ``score.json`` exists (written last, after the
+run's files); ``resume`` keeps finished homes of the same recipe and dataset. On a
+Ray cluster every node needs the same packages and must see the dataset path and
+the output directory at the same place (a shared file system).
 """
 
 from __future__ import annotations
@@ -497,6 +502,10 @@ def run_eval(recipes: list[Path], dataset: str, out_dir: Path, overrides: list[s
     dataset_params, recipe_overrides = split_overrides(overrides)
     loaded = [load_recipe(path, recipe_overrides) for path in recipes]
     names = [recipe.name for recipe in loaded]
+    unsafe = [name for name in names if not name or name in (".", "..") or "/" in name or "\\" in name]
+    if unsafe and len(loaded) > 1:
+        raise SelrosError(f"recipe name {unsafe[0]!r} cannot name an output folder; use letters, digits, '-', '_' "
+                          "or '.' (set name: in the recipe)")
     duplicates = sorted({name for name in names if names.count(name) > 1})
     if duplicates:
         raise SelrosError(f"several recipes are named {', '.join(duplicates)}; give each recipe a distinct "
