@@ -127,7 +127,7 @@ def generate_office(seed: int, resolution: float = 0.05, furnished: bool = True)
             previous = room_id
             if furnished:
                 _furnish(rooms, rng, ox + a + wall / 2, oy + y0 + wall / 2, ox + b - wall / 2, oy + y1 - wall / 2,
-                         room_id, resolution, door_x=(ox + position, ox + position + door),
+                         resolution, door_x=(ox + position, ox + position + door),
                          door_at_far_wall=(side == "below"))
     for room_id, x0, y0, x1, y1 in doors:
         _rect(rooms, x0, y0, x1, y1, room_id, resolution)
@@ -137,7 +137,7 @@ def generate_office(seed: int, resolution: float = 0.05, furnished: bool = True)
 
 
 def _furnish(rooms: np.ndarray, rng: np.random.Generator, x0: float, y0: float, x1: float, y1: float,
-             room_id: int, resolution: float, door_x: tuple[float, float], door_at_far_wall: bool) -> None:
+             resolution: float, door_x: tuple[float, float], door_at_far_wall: bool) -> None:
     """Tables with chairs and desks against walls, keeping the door's approach clear."""
     keep_clear = (door_x[0] - 0.4, (y1 - 1.2) if door_at_far_wall else y0, door_x[1] + 0.4,
                   y1 if door_at_far_wall else y0 + 1.2)
