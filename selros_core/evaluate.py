@@ -342,13 +342,26 @@ TABLE_ROWS = (
 )
 
 
+SAME_WITHOUT_MERGE = {"input_iou": "iou", "input_msiou": "msiou", "rooms": "segments"}
+
+
 def markdown_table(methods: dict[str, dict[str, Any]], dataset: str) -> str:
-    """The comparison table (methods as columns, like the paper's Tables I and II) and per-home scores."""
+    """The comparison table (methods as columns, like the paper's Tables I and II) and per-home scores.
+
+    Rows no method has a value for, and the before-merge rows when no method merged
+    anything, are left out.
+    """
     names = list(methods)
     header = "| | " + " | ".join(names) + " |\n|---|" + "---:|" * len(names) + "\n"
     lines = [f"Dataset `{dataset}`; scores in %.\n", header.rstrip("\n")]
     for title, key, show in TABLE_ROWS:
-        lines.append(f"| {title} | " + " | ".join(show(methods[n]["mean"].get(key)) for n in names) + " |")
+        values = [methods[n]["mean"].get(key) for n in names]
+        if all(value is None for value in values):
+            continue  # e.g. accuracy when no method labels segments
+        if key in SAME_WITHOUT_MERGE and all(methods[n]["mean"][key] == methods[n]["mean"][SAME_WITHOUT_MERGE[key]]
+                                             for n in names):
+            continue  # no method merged anything: S = S'
+        lines.append(f"| {title} | " + " | ".join(show(value) for value in values) + " |")
     lines.append("| homes scored / failed | " + " | ".join(
         f"{len(methods[n]['homes'])} / {len(methods[n]['failed'])}" for n in names) + " |")
     homes = sorted({home for n in names for home in (*methods[n]["homes"], *methods[n]["failed"])})

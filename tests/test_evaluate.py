@@ -75,6 +75,7 @@ def test_eval_scores_every_home_and_writes_its_files(tmp_path, test_plugins, cap
 
     table = (out / "results.md").read_text()
     assert "| IoU | " + f"{100 * mean_iou:.2f}" in table and "| alpha |" in table
+    assert "accuracy" not in table and "before merge" not in table  # no labeler: nothing to show there
     for plot in ("per_home.png", "iou_vs_segments.png"):
         image = cv2.imread(str(out / plot))
         assert image is not None and image.shape[0] > 100
@@ -238,6 +239,9 @@ def test_accuracy_is_pooled_over_all_judged_segments(tmp_path, test_plugins):
     assert document["mean"]["accuracy_counts"] == [3, 4]
     # S': home a has 2 rooms, both right; home b's room is wrong
     assert document["mean"]["accuracy_improved"] == pytest.approx(2 / 3)
+    table = (tmp_path / "out" / "results.md").read_text()
+    assert "| semantic accuracy (S) | 75.00 |" in table and "| semantic accuracy (S') | 66.67 |" in table
+    assert "| segments per home (S) | 1.7 |" in table and "| rooms per home (S') | 1.3 |" in table
 
 
 # --------------------------------------------------------------------------- parallel executors
