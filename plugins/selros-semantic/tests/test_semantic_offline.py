@@ -42,6 +42,15 @@ def test_two_full_size_bedrooms_behind_a_doorway_stay_apart(segment):
     assert info.labels == {1: "Bedroom1", 2: "Bedroom2"}
 
 
+def test_a_toilet_room_is_not_made_the_missing_kitchen(segment):
+    # Two 4 m x 4 m rooms behind a 1 m door, as a robot's map may show them: the toilet
+    # and the sink are seen in the first, the bed in the second is seen through the door.
+    segments = [segment(1, ["Toilet", "Sink", "Bed"], area_m2=16.25, neighbours=[(2, "passage", 1.0)],
+                        length_m=4.0, width_m=4.0),
+                segment(2, ["Bed"], area_m2=16.25, neighbours=[(1, "passage", 1.0)], length_m=4.0, width_m=4.0)]
+    assert _labels(segments)[0].labels == {1: "Bathroom1", 2: "Bedroom1"}
+
+
 def test_a_fragment_joins_its_room(segment):
     segments = [segment(1, ["sofa", "coffee_table", "remote_control"], area_m2=19.0, neighbours=[(2, "passage", 0.6)]),
                 segment(2, ["cushion", "vase"], area_m2=0.8, neighbours=[(1, "passage", 0.6)])]

@@ -10,23 +10,26 @@ type_prior: {Kitchen: 0.2, LivingRoom: 0.25, Bedroom: 0.3, Bathroom: 0.25}
 # area_log_sd in natural-log units). A segment is often only part of a room, so
 # the reasoner applies this to its merged rooms, and to single segments only
 # when they are at least minimum_room_area_m2.
-typical_area_m2: {Kitchen: 10, LivingRoom: 20, Bedroom: 12, Bathroom: 5}
+# A bathroom with a tub or shower and a toilet has 5-8 m²; larger ones are not rare.
+typical_area_m2: {Kitchen: 10, LivingRoom: 20, Bedroom: 12, Bathroom: 6}
 area_log_sd: 0.45
 
 # Below this area a space is a fragment of a neighbouring room, not a room of
 # its own (the smallest real rooms, a WC or a box room, have about 2-3 m²).
 minimum_room_area_m2: 2.5
 
-# How many rooms of each type a home has: probability of 0, 1, 2, 3, ... rooms.
-# Nearly every home has one kitchen; most have one living room (some none, some
-# two); bedrooms and bathrooms vary. Rounded, and in line with the room counts of
-# the 40 public ProcTHOR houses in ../shared/data/procthor (not a benchmark set).
-# Counts past the end of a list take its last value.
+# How many rooms of each type the mapped part of a home has: probability of 0,
+# 1, 2, 3, ... rooms. Most homes have one kitchen and at least one bathroom, but
+# a robot's map may cover only part of a home, so "none in this map" is not
+# rare (0.15): the prior must never turn a room whose objects say otherwise
+# (a toilet) into the missing kitchen. Most have one living room (some none, some
+# two); bedrooms and bathrooms vary. Rounded; counts past the end of a list take
+# its last value.
 count_probabilities:
-  Kitchen: [0.05, 0.85, 0.08, 0.02]
+  Kitchen: [0.15, 0.75, 0.08, 0.02]
   LivingRoom: [0.15, 0.65, 0.15, 0.05]
   Bedroom: [0.1, 0.3, 0.3, 0.2, 0.1]
-  Bathroom: [0.05, 0.45, 0.3, 0.15, 0.05]
+  Bathroom: [0.15, 0.35, 0.3, 0.15, 0.05]
 
 # Log-odds of "two neighbouring segments are one room", by the kind of their
 # shared border (opening: long shared border; passage: narrow, doorway-like;
