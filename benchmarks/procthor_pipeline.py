@@ -38,6 +38,10 @@ CONDITIONS = {
     "noisy, inside": {"viewpoint.method": "inside", **NOISE},
     "noisy, mean": {"viewpoint.method": "mean", **NOISE},
 }
+# Sensitivity of the clean chain to the detector's recognition limits (one parameter changed at a time).
+SENSITIVITY = {f"clean, inside, {key}={value}": {"viewpoint.method": "inside", f"detector.params.{key}": value}
+               for key, values in (("min_angular_size_deg", (0, 5)), ("min_visible_share", (0, 0.8)),
+                                   ("range_m", (5, 12))) for value in values}
 # Diagnostics: the same chain given each segment's true room contents instead of observations.
 ORACLES = {"room contents as objects": False, "room contents + noise": True}
 
@@ -129,9 +133,9 @@ def label_noise(scenes: list) -> dict[str, float]:
 
 def run(scenes: list, segmenter: str, extra: list[str]) -> dict[str, dict[str, dict[str, float]]]:
     pipelines = {name: Pipeline.from_recipe(load_recipe(RECIPE, overrides(settings, segmenter, extra)))
-                 for name, settings in CONDITIONS.items()}
+                 for name, settings in (CONDITIONS | SENSITIVITY).items()}
     first = next(iter(pipelines.values()))
-    results: dict[str, dict[str, dict[str, float]]] = {name: {} for name in (*CONDITIONS, *ORACLES)}
+    results: dict[str, dict[str, dict[str, float]]] = {name: {} for name in (*CONDITIONS, *SENSITIVITY, *ORACLES)}
     for scene in scenes:
         start = time.perf_counter()
         labels = first.segment(scene)
@@ -174,7 +178,7 @@ def report(results, houses: dict, simulator: dict, detector: dict, segmenter: st
         f"({simulator['homes_per_s']:.0f} per wall-clock second on the shared machine); 200 seeds, "
         f"{simulator['mean_rooms']:.1f} rooms on average, 0.02 m/px, furnished.",
         f"- Visibility detector: {detector['cpu_ms_per_view']:.1f} ms of CPU time per view (default parameters: "
-        "90 deg field of view, 8 m range; objects spanning less than 5 deg, or with less than 60 % of their "
+        "90 deg field of view, 8 m range; objects spanning less than 3 deg, or with less than 60 % of their "
         "sample points in sight, are not recognised).",
         "",
         "## Full offline pipeline on the ProcTHOR houses",
@@ -192,6 +196,8 @@ def report(results, houses: dict, simulator: dict, detector: dict, segmenter: st
         "|---|---:|---:|---:|---:|---:|",
     ]
     for name, values in results.items():
+        if name in SENSITIVITY:
+            continue
         lines.append(f"| {name} | {100 * mean(values, 'iou'):.1f} | {100 * mean(values, 'msiou'):.1f} | "
                      f"{100 * mean(values, 'accuracy'):.1f} | {100 * mean(values, 'accuracy_improved'):.1f} | "
                      f"{100 * mean(values, 'iou_input'):.1f} |")
@@ -213,6 +219,19 @@ def report(results, houses: dict, simulator: dict, detector: dict, segmenter: st
         f"mean {100 * mean(results['clean, mean'], 'accuracy'):.1f} % without noise; "
         f"inside {100 * mean(noisy, 'accuracy'):.1f} %, mean {100 * mean(results['noisy, mean'], 'accuracy'):.1f} % "
         "with noise.",
+        "",
+        "### Sensitivity to the detector's recognition limits",
+        "",
+        "The clean chain (viewpoint inside) with one detector parameter changed from the recipe's "
+        "(`min_angular_size_deg: 3`, `min_visible_share: 0.6`, `range_m: 8`); 0 switches a limit off.",
+        "",
+        "| detector parameter | IoU | accuracy (S) | accuracy (S') |",
+        "|---|---:|---:|---:|",
+        f"| recipe values | {100 * mean(clean, 'iou'):.1f} | {100 * mean(clean, 'accuracy'):.1f} | "
+        f"{100 * mean(clean, 'accuracy_improved'):.1f} |",
+        *[f"| {name.removeprefix('clean, inside, ')} | {100 * mean(results[name], 'iou'):.1f} | "
+          f"{100 * mean(results[name], 'accuracy'):.1f} | {100 * mean(results[name], 'accuracy_improved'):.1f} |"
+          for name in SENSITIVITY],
         "",
         "### Per house (viewpoint inside)",
         "",

@@ -9,7 +9,7 @@ name: procthor-offline
 description: ProcTHOR house -> VRF -> visibility observations -> offline reasoner (hierarchical) -> merge
 segmenter: {name: vrf}
 viewpoint: {method: inside}
-detector: {name: visibility, params: {fov_deg: 90, range_m: 8, min_angular_size_deg: 5, min_visible_share: 0.6}}
+detector: {name: visibility, params: {fov_deg: 90, range_m: 8, min_angular_size_deg: 3, min_visible_share: 0.6}}
 interpreter: {name: room-info}
 labeler: {name: hierarchical, params: {mode: selros}}
 backend: {name: offline}

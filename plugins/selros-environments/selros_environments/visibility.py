@@ -105,7 +105,7 @@ def _free_target(owners: np.ndarray, row: int, col: int, radius: int) -> tuple[i
 
 
 def visible_objects(scene: Scene, view: View, fov_deg: float = 90.0, range_m: float = 8.0,
-                    occluding_height: float = 1.2, min_angular_size_deg: float = 5.0,
+                    occluding_height: float = 1.2, min_angular_size_deg: float = 3.0,
                     min_visible_share: float = 0.6, owners: np.ndarray | None = None) -> list[int]:
     """Indices into ``scene.world_objects`` of the objects seen from one view.
 
@@ -231,8 +231,8 @@ class VisibilityDetector(ObjectDetector):
         occluding_height: float = Field(
             default=1.2, ge=0, description="furniture at least this tall (metres) hides what is behind it")
         min_angular_size_deg: float = Field(
-            default=5.0, ge=0,
-            description="objects spanning a smaller angle (degrees) are too small to recognise (5 deg: 17 px of a "
+            default=3.0, ge=0,
+            description="objects spanning a smaller angle (degrees) are too small to recognise (3 deg: 10 px of a "
                         "300-px frame with a 90-deg field of view)")
         min_visible_share: float = Field(
             default=0.6, ge=0, le=1,
