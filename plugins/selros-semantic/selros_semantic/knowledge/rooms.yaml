@@ -21,8 +21,9 @@ minimum_room_area_m2: 2.5
 # How many rooms of each type the mapped part of a home has: probability of 0,
 # 1, 2, 3, ... rooms. Most homes have one kitchen and at least one bathroom, but
 # a robot's map may cover only part of a home, so "none in this map" is not
-# rare (0.15): the prior must never turn a room whose objects say otherwise
-# (a toilet) into the missing kitchen. Most have one living room (some none, some
+# rare (0.15; in ProcTHOR's tiny-train houses, not a benchmark set, 6 of 20
+# have no kitchen and 7 of 20 no bathroom): the prior must never turn a room
+# whose objects say otherwise (a toilet) into the missing kitchen. Most have one living room (some none, some
 # two); bedrooms and bathrooms vary. Rounded; counts past the end of a list take
 # its last value.
 count_probabilities:
