@@ -104,8 +104,8 @@ def semantic_accuracy(gt: np.ndarray, gt_types: dict[int, str], pred: np.ndarray
     """Share of predicted segments whose type matches the ground-truth room they overlap most.
 
     Labels are normalised to types (``"LivingRoom2"`` -> ``LivingRoom``). Segments that
-    overlap no ground-truth room cannot be judged and are left out; segments without a
-    label count as wrong.
+    overlap no ground-truth room, or whose room has no type in ``gt_types``, cannot be
+    judged and are left out; segments without a label count as wrong.
 
     Returns
     -------
@@ -118,7 +118,9 @@ def semantic_accuracy(gt: np.ndarray, gt_types: dict[int, str], pred: np.ndarray
         if inter[:, column].max() == 0:
             continue
         true_room = int(gt_ids[np.argmax(inter[:, column])])
-        true_type = room_type_of(gt_types.get(true_room, "Unknown"))
+        if true_room not in gt_types:
+            continue
+        true_type = room_type_of(gt_types[true_room])
         predicted = room_type_of(pred_labels[int(seg)]) if int(seg) in pred_labels else None
         per_segment[int(seg)] = {"predicted": predicted, "true": true_type, "correct": predicted == true_type}
     correct = sum(v["correct"] for v in per_segment.values())

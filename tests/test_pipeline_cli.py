@@ -159,3 +159,14 @@ def test_segments_a_labeler_skips_are_kept_with_a_warning(test_plugins):
     assert len(result.semantic.labels) == 3
     assert sum(label.startswith("Unlabelled") for label in result.semantic.labels.values()) == 2
     assert len(result.improved.rooms) == 3 and result.semantic.warnings
+
+
+def test_accuracy_leaves_out_segments_of_untyped_rooms():
+    from selros_core.metrics import semantic_accuracy
+
+    gt = np.zeros((4, 6), np.int32)
+    gt[:, :3], gt[:, 3:] = 1, 2
+    pred = gt.copy()
+    result = semantic_accuracy(gt, {1: "Kitchen"}, pred, {1: "kitchen2", 2: "Bedroom1"})
+    assert (result["correct"], result["judged"]) == (1, 1)
+    assert result["per_segment"][1] == {"predicted": "Kitchen", "true": "Kitchen", "correct": True}
