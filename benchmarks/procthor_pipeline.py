@@ -160,6 +160,11 @@ def mean(values: dict[str, dict[str, float]], key: str) -> float:
     return float(np.mean([v[key] for v in values.values()]))
 
 
+def part(values: dict[str, dict[str, float]], prefix: str) -> dict[str, dict[str, float]]:
+    """The houses of one file (ids ``<file stem>-<line>``)."""
+    return {house: value for house, value in values.items() if house.rsplit("-", 1)[0] == prefix}
+
+
 def report(results, houses: dict, simulator: dict, detector: dict, segmenter: str, extra: list[str],
            seconds: float) -> str:
     settings = "".join(f" --set {item}" for item in extra)
@@ -212,6 +217,13 @@ def report(results, houses: dict, simulator: dict, detector: dict, segmenter: st
         "'clean, inside' and 'room contents as objects' is what the observations cost (objects seen through "
         "doorways, objects hidden from the viewpoint); the gap between the two diagnostic rows is what the "
         "noise costs the reasoner when observations are otherwise perfect.",
+        "",
+        "By house file (viewpoint inside), IoU / accuracy (S), clean -> noisy:",
+        "",
+        *[f"- `{prefix}`: {100 * mean(part(clean, prefix), 'iou'):.1f} / "
+          f"{100 * mean(part(clean, prefix), 'accuracy'):.1f} -> {100 * mean(part(noisy, prefix), 'iou'):.1f} / "
+          f"{100 * mean(part(noisy, prefix), 'accuracy'):.1f}"
+          for prefix in sorted({house.rsplit('-', 1)[0] for house in clean})],
         "",
         "### Viewpoint: inside the segment or at its pixel mean",
         "",
