@@ -51,6 +51,20 @@ def test_a_toilet_room_is_not_made_the_missing_kitchen(segment):
     assert _labels(segments)[0].labels == {1: "Bathroom1", 2: "Bedroom1"}
 
 
+def test_a_room_seeing_the_kitchen_through_its_door_stays_a_room_of_its_own(segment):
+    # Both are first guessed Kitchen (the second sees the fridge and the counter through
+    # the door); its dresser and side table, and the shared objects given back to the
+    # kitchen, keep two full-size rooms behind a doorway apart.
+    kitchen = ["Fridge", "StoveBurner", "CounterTop", "Microwave"]
+    for own in (["Dresser", "SideTable"], ["Dresser", "SideTable", "Bed"]):
+        segments = [segment(1, kitchen, area_m2=11.0, neighbours=[(2, "passage", 0.9)]),
+                    segment(2, ["Fridge", "CounterTop", "Microwave", *own], area_m2=11.0,
+                            neighbours=[(1, "passage", 0.9)])]
+        info, _ = _labels(segments)
+        assert info.first_guess == {1: "Kitchen", 2: "Kitchen"}
+        assert info.labels == {1: "Kitchen1", 2: "Bedroom1"}
+
+
 def test_a_fragment_joins_its_room(segment):
     segments = [segment(1, ["sofa", "coffee_table", "remote_control"], area_m2=19.0, neighbours=[(2, "passage", 0.6)]),
                 segment(2, ["cushion", "vase"], area_m2=0.8, neighbours=[(1, "passage", 0.6)])]
