@@ -32,6 +32,7 @@ from selros_core import ROOM_TYPES, SegmentFacts
 from .knowledge import Knowledge
 
 TYPES = list(ROOM_TYPES)
+FEWEST_SEGMENTS_TO_DISCOUNT = 5
 
 
 @dataclass(frozen=True)
@@ -56,16 +57,19 @@ class Evidence:
 def object_discounts(object_sets: list[set[str]], discount_from_share: float) -> dict[str, float]:
     """Weight factor of each object: 1, falling linearly to 0 as the share of segments seeing it goes to 1.
 
-    The fall starts above ``discount_from_share`` of the segments; with fewer than
-    three segments nothing is discounted (two segments seeing the same bed may well
-    be one bedroom).
+    The fall starts above ``discount_from_share`` of the segments. In a home of
+    fewer than ``FEWEST_SEGMENTS_TO_DISCOUNT`` segments nothing is discounted: there
+    most segments neighbour each other, so a real object seen through the openings
+    from all of them is as likely as a detector's label reported everywhere (two
+    segments seeing the same bed may well be one bedroom; a fridge seen from all four
+    segments of an open-plan flat is still a fridge).
     """
     count = len(object_sets)
     seen: dict[str, int] = {}
     for objects in object_sets:
         for name in objects:
             seen[name] = seen.get(name, 0) + 1
-    if count < 3 or discount_from_share >= 1:
+    if count < FEWEST_SEGMENTS_TO_DISCOUNT or discount_from_share >= 1:
         return {name: 1.0 for name in seen}
     return {name: min(1.0, max(0.0, (1 - n / count) / (1 - discount_from_share))) for name, n in seen.items()}
 

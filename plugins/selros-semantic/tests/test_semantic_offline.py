@@ -82,9 +82,11 @@ def test_one_segment_and_no_objects(segment):
 
 
 def test_objects_seen_everywhere_count_less():
-    discounts = object_discounts([{"bed", "tv"}, {"tv"}, {"tv", "sofa"}, {"tv"}], discount_from_share=0.5)
+    discounts = object_discounts([{"bed", "tv"}, {"tv"}, {"tv", "sofa"}, {"tv"}, {"tv", "bed"}], discount_from_share=0.5)
     assert discounts["tv"] == 0.0 and discounts["bed"] == 1.0
-    assert object_discounts([{"bed"}, {"bed"}], 0.5)["bed"] == 1.0  # two segments: no basis to discount
+    assert object_discounts([{"bed", "tv"}, {"tv"}, {"tv"}, {"tv"}, {"sofa"}], 0.5)["tv"] == pytest.approx(0.4)
+    # a small home: a fridge seen from all four segments through their openings keeps its weight
+    assert object_discounts([{"fridge"}, {"fridge", "sofa"}, {"fridge"}, {"fridge", "bed"}], 0.5)["fridge"] == 1.0
 
 
 def test_detector_tv_everywhere_does_not_make_living_rooms(segment):
