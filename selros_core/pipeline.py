@@ -30,6 +30,7 @@ from .metrics import segmentation_metrics, semantic_accuracy
 from .recipe import InputConfig, Recipe
 from .registry import Registry, default_registry
 from .types import (
+    DetectedObject,
     GroundTruth,
     ImprovedSegmentation,
     RoomInfo,
@@ -48,6 +49,25 @@ log = logging.getLogger("selros")
 STAGES = ("segment", "interpret", "observe", "label", "merge")
 
 
+class Observation(BaseModel):
+    """What was seen from one viewpoint: the union of labels, and in how many views each was seen."""
+
+    objects: list[str] = Field(default_factory=list)
+    sightings: dict[str, int] = Field(default_factory=dict)
+    best_score: dict[str, float] = Field(default_factory=dict)
+
+    @classmethod
+    def from_detections(cls, per_view: list[list[DetectedObject]]) -> "Observation":
+        sightings: dict[str, int] = {}
+        best_score: dict[str, float] = {}
+        for detections in per_view:
+            for label in {d.label for d in detections}:
+                sightings[label] = sightings.get(label, 0) + 1
+            for d in detections:
+                best_score[d.label] = max(best_score.get(d.label, 0.0), d.score)
+        return cls(objects=sorted(sightings), sightings=sightings, best_score=best_score)
+
+
 class RunResult(BaseModel):
     """Everything one run produced."""
 
@@ -56,7 +76,7 @@ class RunResult(BaseModel):
     scene: Scene
     segmentation: Segmentation
     viewpoints: dict[int, Viewpoint]
-    objects: dict[int, list[str]]
+    observations: dict[int, Observation]
     semantic: SemanticInfo
     improved: ImprovedSegmentation
     room_viewpoints: dict[int, Viewpoint]
@@ -64,6 +84,11 @@ class RunResult(BaseModel):
     metrics: dict[str, Any] | None = None
     timings: dict[str, float] = Field(default_factory=dict)
     recipe: dict[str, Any] = Field(default_factory=dict)
+
+    @property
+    def objects(self) -> dict[int, list[str]]:
+        """O_s: the object labels seen from each segment's viewpoint."""
+        return {seg: observation.objects for seg, observation in self.observations.items()}
 
 
 class Pipeline:
@@ -126,20 +151,19 @@ class Pipeline:
                               f"but its map is {scene.map.shape[1]}x{scene.map.shape[0]}")
         return labels.astype(np.int32)
 
-    def observe(self, scene: Scene, labels: np.ndarray) -> tuple[dict[int, Viewpoint], dict[int, list[str]]]:
-        """Stage 2: a viewpoint per segment and the union of objects seen from it (O_s)."""
+    def observe(self, scene: Scene, labels: np.ndarray) -> tuple[dict[int, Viewpoint], dict[int, Observation]]:
+        """Stage 2: a viewpoint per segment and what is seen from it (O_s, with per-label sightings)."""
         viewpoints = viewpoints_for(labels, scene, self.viewpoint_method)
         if scene.objects is not None:
-            objects = {seg: sorted(set(scene.objects.get(seg, []))) for seg in viewpoints}
-            return viewpoints, objects
+            return viewpoints, {seg: Observation(objects=sorted(set(scene.objects.get(seg, []))))
+                                for seg in viewpoints}
         if self.detector is None:
-            return viewpoints, {seg: [] for seg in viewpoints}
-        objects = {}
+            return viewpoints, {seg: Observation() for seg in viewpoints}
+        observations = {}
         for seg, viewpoint in viewpoints.items():
             views = [View(x=viewpoint.x, y=viewpoint.y, heading=h) for h in self.headings]
-            detections = self.detector.detect(scene, views)
-            objects[seg] = sorted({d.label for per_view in detections for d in per_view})
-        return viewpoints, objects
+            observations[seg] = Observation.from_detections(self.detector.detect(scene, views))
+        return viewpoints, observations
 
     def label(self, facts: list[SegmentFacts], transcript: Transcript) -> SemanticInfo:
         """Stage 4: semantic information I; every segment ends up with a label."""
@@ -172,9 +196,11 @@ class Pipeline:
         mark("segment")
         rooms = self.interpreter.interpret(labels, resolution)
         mark("interpret")
-        viewpoints, objects = self.observe(scene, labels)
+        viewpoints, observations = self.observe(scene, labels)
         mark("observe")
-        facts = [SegmentFacts(info=rooms[seg], objects=objects[seg], viewpoint=viewpoints[seg]) for seg in rooms]
+        facts = [SegmentFacts(info=rooms[seg], objects=observations[seg].objects,
+                              sightings=observations[seg].sightings, best_score=observations[seg].best_score,
+                              viewpoint=viewpoints[seg]) for seg in rooms]
         transcript = Transcript()
         semantic = self.label(facts, transcript)
         mark("label")
@@ -192,7 +218,7 @@ class Pipeline:
         metrics = score(scene.ground_truth, labels, semantic.labels, improved) if scene.ground_truth else None
         recipe = self.recipe.model_dump(mode="json") if self.recipe else {}
         return RunResult(scene=scene, segmentation=Segmentation(labels=labels, rooms=rooms), viewpoints=viewpoints,
-                         objects=objects, semantic=semantic, improved=improved, room_viewpoints=room_viewpoints,
+                         observations=observations, semantic=semantic, improved=improved, room_viewpoints=room_viewpoints,
                          transcript=transcript, metrics=metrics, timings=timings, recipe=recipe)
 
 
@@ -243,13 +269,14 @@ def semantic_document(result: RunResult) -> dict[str, Any]:
             "id": room, "label": label, "type": room_type_of(label),
             "area_m2": info.area_m2, "area_pct": info.area_pct, "length_m": info.length_m, "width_m": info.width_m,
             "adjacent": info.adjacent,
-            "objects": sorted({o for s in segs for o in result.objects.get(s, [])}),
+            "objects": sorted({o for s in segs for o in result.observations[s].objects}),
             "merged_from": segs,
             "viewpoint": result.room_viewpoints[room].model_dump() if room in result.room_viewpoints else None,
         })
     segments = [{
         "id": seg, "label": result.semantic.labels.get(seg), "first_guess": result.semantic.first_guess.get(seg),
-        "room": result.improved.mapping.get(seg), "objects": result.objects.get(seg, []),
+        "room": result.improved.mapping.get(seg), "objects": result.observations[seg].objects,
+        "sightings": result.observations[seg].sightings,
         "viewpoint": result.viewpoints[seg].model_dump(), **info.model_dump(exclude={"id"}),
     } for seg, info in sorted(result.segmentation.rooms.items())]
     return {

@@ -142,6 +142,9 @@ class SegmentFacts(BaseModel):
 
     info: RoomInfo
     objects: list[str] = Field(default_factory=list)
+    sightings: dict[str, int] = Field(
+        default_factory=dict, description="label -> number of views it was detected in (empty for given lists)")
+    best_score: dict[str, float] = Field(default_factory=dict, description="label -> highest detection score")
     viewpoint: Viewpoint | None = None
 
 

@@ -170,3 +170,17 @@ def test_accuracy_leaves_out_segments_of_untyped_rooms():
     result = semantic_accuracy(gt, {1: "Kitchen"}, pred, {1: "kitchen2", 2: "Bedroom1"})
     assert (result["correct"], result["judged"]) == (1, 1)
     assert result["per_segment"][1] == {"predicted": "Kitchen", "true": "Kitchen", "correct": True}
+
+
+def test_observation_counts_views_per_label_and_keeps_best_score():
+    from selros_core import DetectedObject
+    from selros_core.pipeline import Observation
+
+    observation = Observation.from_detections([
+        [DetectedObject(label="Bed", score=0.4), DetectedObject(label="Bed", score=0.9)],
+        [DetectedObject(label="Bed", score=0.5), DetectedObject(label="Lamp", score=0.3)],
+        [],
+    ])
+    assert observation.objects == ["Bed", "Lamp"]
+    assert observation.sightings == {"Bed": 2, "Lamp": 1}
+    assert observation.best_score == {"Bed": 0.9, "Lamp": 0.3}
