@@ -74,8 +74,18 @@ class Knowledge:
         return self._lookups[name]
 
     def log_count_probability(self, room_type: str, count: int) -> float:
+        """``log P(count rooms of this type)``; past the end of the list the probability keeps falling.
+
+        Each count past the last listed one is less likely than the one before by the ratio of
+        the list's last two entries (at most 1), so a home of ten kitchens is not as likely as
+        one of three.
+        """
         probabilities = self.rooms.count_probabilities[room_type]
-        return float(np.log(max(probabilities[min(count, len(probabilities) - 1)], 1e-9)))
+        last = len(probabilities) - 1
+        if count <= last or last == 0:
+            return float(np.log(max(probabilities[min(count, last)], 1e-9)))
+        fall = min(1.0, probabilities[last] / max(probabilities[last - 1], 1e-9))
+        return float(np.log(max(probabilities[last] * fall ** (count - last), 1e-9)))
 
 
 def normalise_object_name(name: str) -> str:

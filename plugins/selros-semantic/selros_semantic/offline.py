@@ -42,6 +42,10 @@ class OfflineReasoner(LLMBackend):
                                         "minimum room area (it is more likely part of a neighbour)")
         shared_with_neighbour: float = Field(DEFAULTS.shared_with_neighbour, ge=0, le=1, description="weight factor of an object that "
                                              "a neighbouring segment saw too (it may belong to either)")
+        false_label_share: float = Field(DEFAULTS.false_label_share, ge=0, lt=1, description="chance that a label reported "
+                                         "once (in one view, by no neighbouring segment) is a false detection: such a "
+                                         "label makes no type more than 1/share times likelier than another (0: every "
+                                         "label is trusted)")
         guess_weight: float = Field(DEFAULTS.guess_weight, ge=0, description="log-odds bonus, per segment, for keeping the "
                                     "room-level first guess at the environment level")
 
@@ -51,7 +55,8 @@ class OfflineReasoner(LLMBackend):
         self.knowledge = load_knowledge(p.objects_knowledge, p.rooms_knowledge)
         self.settings = ReasonerSettings(evidence_scale=p.evidence_scale, discount_from_share=p.discount_from_share,
                                          fragment_penalty=p.fragment_penalty, guess_weight=p.guess_weight,
-                                         shared_with_neighbour=p.shared_with_neighbour)
+                                         shared_with_neighbour=p.shared_with_neighbour,
+                                         false_label_share=p.false_label_share)
 
     def complete(self, request: CompletionRequest) -> Completion:
         query = request.query

@@ -44,6 +44,7 @@ class ReasonerSettings:
     fragment_penalty: float = 8.0
     guess_weight: float = 0.75
     shared_with_neighbour: float = 0.5
+    false_label_share: float = 0.1
 
 
 @dataclass
@@ -88,7 +89,8 @@ def segment_evidence(segments: list[SegmentFacts], knowledge: Knowledge, setting
     """
     object_sets = [set(s.objects) for s in segments]
     if not home_wide:
-        return _evidence_pass(segments, object_sets, knowledge, settings, lambda seg, name: 1.0)
+        return _evidence_pass(segments, object_sets, knowledge, settings, lambda seg, name: 1.0,
+                              lambda seg, name: 0)
     discounts = object_discounts(object_sets, settings.discount_from_share)
     seen_by = {s.info.id: o for s, o in zip(segments, object_sets)}
     sharers = {(s.info.id, name): [n for n in s.info.adjacent if name in seen_by.get(n, ())]
@@ -97,7 +99,10 @@ def segment_evidence(segments: list[SegmentFacts], knowledge: Knowledge, setting
     def first(seg: int, name: str) -> float:
         return discounts[name] * (settings.shared_with_neighbour if sharers[(seg, name)] else 1.0)
 
-    evidence = _evidence_pass(segments, object_sets, knowledge, settings, first)
+    def corroborated(seg: int, name: str) -> int:
+        return 1 if sharers[(seg, name)] else 0
+
+    evidence = _evidence_pass(segments, object_sets, knowledge, settings, first, corroborated)
     probability = {seg: np.exp(log_q) for seg, log_q in evidence.log_q.items()}
 
     def attributed(seg: int, name: str) -> float:
@@ -108,11 +113,11 @@ def segment_evidence(segments: list[SegmentFacts], knowledge: Knowledge, setting
         own = probability[seg][kind]
         return discounts[name] * own / (own + sum(probability[n][kind] for n in others))
 
-    return _evidence_pass(segments, object_sets, knowledge, settings, attributed)
+    return _evidence_pass(segments, object_sets, knowledge, settings, attributed, corroborated)
 
 
 def _evidence_pass(segments: list[SegmentFacts], object_sets: list[set[str]], knowledge: Knowledge,
-                   settings: ReasonerSettings, factor_of) -> Evidence:
+                   settings: ReasonerSettings, factor_of, corroborated_by) -> Evidence:
     log_prior = np.log(np.array([knowledge.rooms.type_prior[t] for t in TYPES]))
     log_q, support = {}, {}
     for segment, objects in zip(segments, object_sets):
@@ -123,7 +128,10 @@ def _evidence_pass(segments: list[SegmentFacts], object_sets: list[set[str]], kn
             if weights is None:
                 continue
             factor = factor_of(segment.info.id, name)
-            score += weights * factor
+            reports = segment.sightings.get(name, 0)
+            if reports:
+                reports += corroborated_by(segment.info.id, name)
+            score += robust_weights(weights, settings.false_label_share, reports) * factor
             best = int(np.argmax(weights))
             if weights[best] * factor > 0:
                 reasons.append((name, TYPES[best], float(weights[best] * factor)))
@@ -131,6 +139,24 @@ def _evidence_pass(segments: list[SegmentFacts], object_sets: list[set[str]], kn
         log_q[segment.info.id] = logits - _logsumexp(logits)
         support[segment.info.id] = sorted(reasons, key=lambda r: -r[2])
     return Evidence(log_q, support)
+
+
+def robust_weights(weights: np.ndarray, false_share: float, reports: int) -> np.ndarray:
+    """An object's evidence when its label may be a false detection.
+
+    ``reports`` counts the independent reports of the label: the views of the segment's
+    viewpoint it was detected in, plus one when a neighbouring segment saw it too. A label
+    reported once is false with probability ``false_share``, and then says nothing about the
+    room; the mixture ``(1 - share) exp(w_t) + share exp(max w)`` keeps the weight of the
+    object's own type and raises the others towards it, so that no single report makes one
+    type more than ``1 / false_share`` times likelier than another. A label reported at least
+    twice is trusted (a detector's false labels do not recur across views), and so is every
+    label of a list given without view counts (``reports == 0``: nothing is known about it).
+    """
+    if false_share <= 0 or reports != 1:
+        return weights
+    top = float(weights.max())
+    return top + np.log((1 - false_share) * np.exp(weights - top) + false_share)
 
 
 def area_log_likelihood(area_m2: float, knowledge: Knowledge, fragment_penalty: float) -> np.ndarray:

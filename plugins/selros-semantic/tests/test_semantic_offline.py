@@ -9,7 +9,7 @@ from selros_core.interpret import interpret_rooms
 from selros_semantic.knowledge import load_knowledge, normalise_object_name
 from selros_semantic.labeler import HierarchicalLabeler
 from selros_semantic.offline import OfflineReasoner
-from selros_semantic.reasoner import object_discounts
+from selros_semantic.reasoner import ReasonerSettings, object_discounts, robust_weights, room_level_type
 
 
 def _labels(segments, mode="selros"):
@@ -141,3 +141,36 @@ def test_fast_on_a_twelve_segment_home():
         seconds.append(time.perf_counter() - start)
     assert min(seconds) < 0.05
     assert sorted(info.labels) == list(range(1, 13))
+
+
+def _seen(segment, sightings):
+    """The segment with per-label view counts, as the pipeline's detectors report them."""
+    return segment.model_copy(update={"sightings": sightings})
+
+
+def test_one_false_label_does_not_flip_a_clearly_typed_segment(segment):
+    # A pillow and a watch, each seen in two of the four views, and a toilet in one view only
+    # (a detector's false label): the bedroom stays a bedroom. 2 m² is below the minimum
+    # room area, so no area term takes part.
+    bedroom = segment(1, ["pillow", "watch", "toilet"], area_m2=2.0)
+    seen = _seen(bedroom, {"pillow": 2, "watch": 2, "toilet": 1})
+    assert room_level_type(seen, load_knowledge(), ReasonerSettings(), use_area=True)[0] == "Bedroom"
+    # Trusted as a given list without view counts (the release), the toilet decides.
+    assert room_level_type(bedroom, load_knowledge(), ReasonerSettings(), use_area=True)[0] == "Bathroom"
+    # The same when the toilet is the only object: a lone label still types the segment.
+    lone = _seen(segment(2, ["toilet"], area_m2=2.0), {"toilet": 1})
+    assert room_level_type(lone, load_knowledge(), ReasonerSettings(), use_area=True)[0] == "Bathroom"
+
+
+def test_a_label_seen_by_the_neighbour_too_is_trusted():
+    weights = np.array([0.0, 0.0, 0.0, 3.0])
+    assert np.array_equal(robust_weights(weights, 0.1, reports=2), weights)
+    once = robust_weights(weights, 0.1, reports=1)
+    assert once[3] == 3.0 and np.allclose(once[3] - once[:3], np.log(1 / (0.9 * np.exp(-3) + 0.1)))
+    assert once[3] - once[0] < np.log(1 / 0.1)
+
+
+def test_counts_past_the_listed_ones_keep_getting_less_likely():
+    knowledge = load_knowledge()
+    kitchens = [knowledge.log_count_probability("Kitchen", n) for n in range(8)]
+    assert all(later < earlier for earlier, later in zip(kitchens[2:], kitchens[3:]))

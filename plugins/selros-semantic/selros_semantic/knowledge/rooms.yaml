@@ -24,8 +24,9 @@ minimum_room_area_m2: 2.5
 # rare (0.15; in ProcTHOR's tiny-train houses, not a benchmark set, 6 of 20
 # have no kitchen and 7 of 20 no bathroom): the prior must never turn a room
 # whose objects say otherwise (a toilet) into the missing kitchen. Most have one living room (some none, some
-# two); bedrooms and bathrooms vary. Rounded; counts past the end of a list take
-# its last value.
+# two); bedrooms and bathrooms vary. Rounded; past the end of a list each further
+# room is less likely by the ratio of the list's last two entries (a probability
+# must fall, or ten kitchens would cost no more than three).
 count_probabilities:
   Kitchen: [0.15, 0.75, 0.08, 0.02]
   LivingRoom: [0.15, 0.65, 0.15, 0.05]
