@@ -5,9 +5,13 @@
 # a point inside it in four directions, the offline reasoner labels the segments
 # (hierarchical query) and the adjacency merger joins segments of one room.
 # With noise: --set detector.params.miss_rate=0.2 --set detector.params.false_positive_rate=0.2
+# Segmenter parameters for ProcTHOR-like homes at 0.02 m/px, chosen on tiny-train (the dev set) and
+# checked on tiny-val: VRF's default doorway_threshold (0.1) cuts inside furnished rooms, more pieces
+# than the reasoner joins; 0.7 with pieces up to 20 m2 merged for sharing much border gives mean IoU
+# of S' 88.3 / 80.7 (train / val) against 80.9 / 73.6 with the defaults (docs/environments.md).
 name: procthor-offline
 description: ProcTHOR house -> VRF -> visibility observations -> offline reasoner (hierarchical) -> merge
-segmenter: {name: vrf}
+segmenter: {name: vrf, params: {doorway_threshold: 0.7, max_merge_area_m2: 20}}
 viewpoint: {method: inside}
 detector: {name: visibility, params: {fov_deg: 90, range_m: 8, min_angular_size_deg: 3, min_visible_share: 0.6}}
 interpreter: {name: room-info}
