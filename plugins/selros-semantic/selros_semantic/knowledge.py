@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import re
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from importlib import resources
 from pathlib import Path
 
@@ -72,6 +72,12 @@ class Knowledge:
         if name not in self._lookups:
             self._lookups[name] = _weights_of(self.objects, normalise_object_name(name))
         return self._lookups[name]
+
+    @cached_property
+    def mean_weights(self) -> np.ndarray:
+        """Mean evidence vector (ROOM_TYPES order) of the object entries: what a label drawn at random gives."""
+        entries = self.objects.objects.values()
+        return np.array([[entry.get(t, 0.0) for t in ROOM_TYPES] for entry in entries]).mean(axis=0)
 
     def log_count_probability(self, room_type: str, count: int) -> float:
         """``log P(count rooms of this type)``; past the end of the list the probability keeps falling.

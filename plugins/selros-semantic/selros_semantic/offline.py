@@ -46,6 +46,9 @@ class OfflineReasoner(LLMBackend):
                                          "once (in one view, by no neighbouring segment) is a false detection: such a "
                                          "label makes no type more than 1/share times likelier than another (0: every "
                                          "label is trusted)")
+        chance_evidence: float = Field(DEFAULTS.chance_evidence, ge=0, description="share of the mean evidence of the "
+                                       "knowledge's entries (what a label drawn at random gives each type) taken off "
+                                       "every label reported once")
         guess_weight: float = Field(DEFAULTS.guess_weight, ge=0, description="log-odds bonus, per segment, for keeping the "
                                     "room-level first guess at the environment level")
 
@@ -56,7 +59,7 @@ class OfflineReasoner(LLMBackend):
         self.settings = ReasonerSettings(evidence_scale=p.evidence_scale, discount_from_share=p.discount_from_share,
                                          fragment_penalty=p.fragment_penalty, guess_weight=p.guess_weight,
                                          shared_with_neighbour=p.shared_with_neighbour,
-                                         false_label_share=p.false_label_share)
+                                         false_label_share=p.false_label_share, chance_evidence=p.chance_evidence)
 
     def complete(self, request: CompletionRequest) -> Completion:
         query = request.query

@@ -45,6 +45,7 @@ class ReasonerSettings:
     guess_weight: float = 0.75
     shared_with_neighbour: float = 0.5
     false_label_share: float = 0.1
+    chance_evidence: float = 0.5
 
 
 @dataclass
@@ -131,7 +132,7 @@ def _evidence_pass(segments: list[SegmentFacts], object_sets: list[set[str]], kn
             reports = segment.sightings.get(name, 0)
             if reports:
                 reports += corroborated_by(segment.info.id, name)
-            score += robust_weights(weights, settings.false_label_share, reports) * factor
+            score += robust_weights(weights, reports, settings, knowledge.mean_weights) * factor
             best = int(np.argmax(weights))
             if weights[best] * factor > 0:
                 reasons.append((name, TYPES[best], float(weights[best] * factor)))
@@ -141,22 +142,32 @@ def _evidence_pass(segments: list[SegmentFacts], object_sets: list[set[str]], kn
     return Evidence(log_q, support)
 
 
-def robust_weights(weights: np.ndarray, false_share: float, reports: int) -> np.ndarray:
+def robust_weights(weights: np.ndarray, reports: int, settings: ReasonerSettings,
+                   chance_weights: np.ndarray) -> np.ndarray:
     """An object's evidence when its label may be a false detection.
 
     ``reports`` counts the independent reports of the label: the views of the segment's
     viewpoint it was detected in, plus one when a neighbouring segment saw it too. A label
-    reported once is false with probability ``false_share``, and then says nothing about the
-    room; the mixture ``(1 - share) exp(w_t) + share exp(max w)`` keeps the weight of the
-    object's own type and raises the others towards it, so that no single report makes one
-    type more than ``1 / false_share`` times likelier than another. A label reported at least
-    twice is trusted (a detector's false labels do not recur across views), and so is every
-    label of a list given without view counts (``reports == 0``: nothing is known about it).
+    reported at least twice is trusted (a detector's false labels do not recur across
+    views), and so is every label of a list given without view counts (``reports == 0``:
+    nothing is known about it). A label reported once
+
+    * is false with probability ``settings.false_label_share``, and then says nothing about
+      the room: the mixture ``(1 - share) exp(w_t) + share exp(max w)`` keeps the weight of
+      the object's own type and raises the others towards it, so that no single report makes
+      one type more than ``1 / share`` times likelier than another;
+    * is measured against what a label drawn at random would give: ``settings.chance_evidence``
+      times ``chance_weights`` (the mean weights of the knowledge's entries, highest for
+      the kitchen, which has the most kinds of objects) is taken off, so a few stray labels
+      do not make a kitchen just because most kinds of objects belong there.
     """
-    if false_share <= 0 or reports != 1:
+    if reports != 1:
         return weights
-    top = float(weights.max())
-    return top + np.log((1 - false_share) * np.exp(weights - top) + false_share)
+    share = settings.false_label_share
+    if share > 0:
+        top = float(weights.max())
+        weights = top + np.log((1 - share) * np.exp(weights - top) + share)
+    return weights - settings.chance_evidence * chance_weights
 
 
 def area_log_likelihood(area_m2: float, knowledge: Knowledge, fragment_penalty: float) -> np.ndarray:

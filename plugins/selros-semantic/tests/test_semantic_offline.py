@@ -164,8 +164,8 @@ def test_one_false_label_does_not_flip_a_clearly_typed_segment(segment):
 
 def test_a_label_seen_by_the_neighbour_too_is_trusted():
     weights = np.array([0.0, 0.0, 0.0, 3.0])
-    assert np.array_equal(robust_weights(weights, 0.1, reports=2), weights)
-    once = robust_weights(weights, 0.1, reports=1)
+    assert np.array_equal(robust_weights(weights, 2, ReasonerSettings(), np.zeros(4)), weights)
+    once = robust_weights(weights, 1, ReasonerSettings(chance_evidence=0), np.zeros(4))
     assert once[3] == 3.0 and np.allclose(once[3] - once[:3], np.log(1 / (0.9 * np.exp(-3) + 0.1)))
     assert once[3] - once[0] < np.log(1 / 0.1)
 
@@ -174,3 +174,15 @@ def test_counts_past_the_listed_ones_keep_getting_less_likely():
     knowledge = load_knowledge()
     kitchens = [knowledge.log_count_probability("Kitchen", n) for n in range(8)]
     assert all(later < earlier for earlier, later in zip(kitchens[2:], kitchens[3:]))
+
+
+def test_stray_kitchen_labels_do_not_outvote_a_bedroom(segment):
+    # A dresser and a pillow, each seen in two views, and three food labels seen once each:
+    # most kinds of objects belong to the kitchen, so stray labels point there more often
+    # than anywhere; measured against what random labels give, the bedroom stays.
+    bedroom = segment(1, ["dresser", "pillow", "apple", "egg", "tomato"], area_m2=2.0)
+    seen = _seen(bedroom, {"dresser": 2, "pillow": 2, "apple": 1, "egg": 1, "tomato": 1})
+    knowledge = load_knowledge()
+    assert room_level_type(seen, knowledge, ReasonerSettings())[0] == "Bedroom"
+    assert room_level_type(seen, knowledge, ReasonerSettings(chance_evidence=0))[0] == "Kitchen"
+    assert knowledge.mean_weights.argmax() == ROOM_TYPES.index("Kitchen")
