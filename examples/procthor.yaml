@@ -8,7 +8,7 @@
 # Segmenter parameters for ProcTHOR-like homes at 0.02 m/px, chosen on tiny-train (the dev set) and
 # checked on tiny-val: VRF's default doorway_threshold (0.1) cuts inside furnished rooms, more pieces
 # than the reasoner joins; 0.7 with pieces up to 20 m2 merged for sharing much border gives mean IoU
-# of S' 88.3 / 80.7 (train / val) against 80.9 / 73.6 with the defaults (docs/environments.md).
+# of S' 88.3 / 80.6 (train / val) against 82.7 / 73.8 with the defaults (plugins/selros-segmenters/README.md).
 name: procthor-offline
 description: ProcTHOR house -> VRF -> visibility observations -> offline reasoner (hierarchical) -> merge
 segmenter: {name: vrf, params: {doorway_threshold: 0.7, max_merge_area_m2: 20}}
