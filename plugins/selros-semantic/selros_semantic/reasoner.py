@@ -4,7 +4,9 @@ Plain functions on the structured facts of a home (no text, no model). The model
 behind them, in log-probability units:
 
 * each segment's objects give a type likelihood ``log q_s(t)`` — the sum of the
-  objects' evidence weights (``knowledge/objects.yaml``), each object discounted
+  objects' evidence weights (``knowledge/objects.yaml``), a label reported only once
+  (one view, no neighbouring segment) doubted as a possible false detection and
+  measured against what a random label gives (:func:`robust_weights`), each object discounted
   when it is seen from most segments of the home, and shared out when a
   neighbouring segment saw it too (the detector looks through openings): first
   halved, then attributed in proportion to how well it fits each segment that saw
