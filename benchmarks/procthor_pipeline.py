@@ -47,7 +47,9 @@ ORACLES = {"room contents as objects": False, "room contents + noise": True}
 
 
 def overrides(settings: dict[str, object], segmenter: str, extra: list[str]) -> list[str]:
-    return [f"segmenter.name={segmenter}"] + [f"{key}={value}" for key, value in settings.items()] + extra
+    # the recipe's parameters are VRF's; another segmenter starts from its own defaults
+    chosen = [f"segmenter.name={segmenter}"] + (["segmenter.params={}"] if segmenter != "vrf" else [])
+    return chosen + [f"{key}={value}" for key, value in settings.items()] + extra
 
 
 def read_houses(data: Path) -> tuple[list, dict[str, float]]:
