@@ -9,8 +9,9 @@ this script rewrites; the prose around them is kept):
   offline reasoner on the authors' VRF segments and Detic object lists, and our
   four segmenters on the release maps (``dataset.segmentation=none``).
 * ``procthor``: the 40 real ProcTHOR houses of ../shared/data/procthor: the four
-  segmenters alone, and VRF + visibility detector + offline reasoner in the three
-  query modes.
+  segmenters alone, VRF + visibility detector + offline reasoner in the three
+  query modes (default parameters), and the shipped ``examples/procthor.yaml``
+  (VRF parameters chosen on tiny-train) with its VRF alone.
 * ``bormann``: the five floor plans of Bormann et al. (empty and furnished maps):
   the four segmenters (no room types, so no semantic accuracy).
 
@@ -81,10 +82,14 @@ def selros30_dev(out: Path, workers: int | None) -> str:
 
 def procthor(out: Path, workers: int | None) -> str:
     dataset = f"procthor:{DATA / 'procthor'}"
+    shipped = yaml.safe_load((ROOT / "examples" / "procthor.yaml").read_text())
+    tuned_vrf = recipe("vrf-procthor-params") | {"segmenter": shipped["segmenter"]}
     methods = evaluate(out, "procthor", {
         **{title: recipe(name, segmenter=name) for title, name in SEGMENTERS},
         **{f"VRF + {title} (offline)": recipe(f"vrf-visibility-{mode}", detector="visibility", mode=mode)
            for title, mode in MODES},
+        "VRF, examples/procthor.yaml params": tuned_vrf,
+        "examples/procthor.yaml (SeLRoS, offline)": shipped,
     }, dataset, [], workers)
     return markdown_table(methods, "procthor:../shared/data/procthor")
 
