@@ -41,7 +41,9 @@ def _build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--dataset", required=True, help="KIND:PATH, e.g. selros-release:DIR, generated:100, "
                                                            "procthor:FILE.jsonl.gz, map-folder:DIR")
     evaluate.add_argument("--out", type=Path, default=Path("out/eval"), help="output directory")
-    evaluate.add_argument("--set", dest="overrides", action="append", default=[], metavar="DOTTED.KEY=VALUE")
+    evaluate.add_argument("--set", dest="overrides", action="append", default=[], metavar="DOTTED.KEY=VALUE",
+                          help="recipe override, or dataset.KEY=VALUE for the dataset reader (e.g. "
+                               "dataset.segmentation=none to run the recipe's segmenter on release maps)")
     evaluate.add_argument("--executor", choices=("process", "ray"), default="process")
     evaluate.add_argument("--workers", type=int, help="parallel homes (default: number of cores; 1 = in-process)")
     evaluate.add_argument("--address", help="Ray cluster address (with --executor ray)")

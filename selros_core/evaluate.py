@@ -101,13 +101,11 @@ def home_summary(result, labelled: bool) -> dict[str, Any]:
         "gt_rooms": after["gt_rooms"], "segments": before["segments"], "rooms": after["segments"],
         "over_segmented": after["over_segmented"], "under_segmented": after["under_segmented"],
     }
-    typed = labelled and bool(result.scene.ground_truth.types)
     for name, key in (("input", "accuracy"), ("improved", "accuracy_improved")):
-        per_segment = metrics["semantic"][name]["per_segment"].values() if typed else []
-        judged = [entry for entry in per_segment if entry["true"] != "Unknown"]
-        correct = sum(entry["correct"] for entry in judged)
-        summary[key] = correct / len(judged) if judged else None
-        summary[f"{key}_counts"] = [correct, len(judged)]
+        counted = metrics["semantic"][name]
+        correct, judged = (counted["correct"], counted["judged"]) if labelled else (0, 0)
+        summary[key] = correct / judged if judged else None
+        summary[f"{key}_counts"] = [correct, judged]
     summary["segmentation"] = "given" if result.scene.segmentation is not None else "segmenter"
     if result.scene.skipped:
         summary["skipped"] = list(result.scene.skipped)

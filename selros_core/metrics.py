@@ -30,16 +30,31 @@ def overlap_table(gt: np.ndarray, pred: np.ndarray, mask: np.ndarray | None = No
     if mask is not None:
         keep = mask.ravel()
         g, p = g[keep], p[keep]
-    gt_ids = np.unique(g[g > 0])
-    pred_ids = np.unique(p[p > 0])
-    gi = np.searchsorted(gt_ids, g)
-    pi = np.searchsorted(pred_ids, p)
-    both = (g > 0) & (p > 0)
-    inter = np.zeros((len(gt_ids), len(pred_ids)), dtype=np.int64)
-    np.add.at(inter, (gi[both], pi[both]), 1)
-    gt_area = np.bincount(gi[g > 0], minlength=len(gt_ids)).astype(np.int64)
-    pred_area = np.bincount(pi[p > 0], minlength=len(pred_ids)).astype(np.int64)
-    return gt_ids, pred_ids, inter, gt_area, pred_area
+    gt_values, g = np.unique(g, return_inverse=True) if g.max(initial=0) > 4096 else (None, g.astype(np.int64))
+    pred_values, p = np.unique(p, return_inverse=True) if p.max(initial=0) > 4096 else (None, p.astype(np.int64))
+    gt_count = np.bincount(g)
+    pred_count = np.bincount(p)
+    # one bincount over (gt, pred) pairs gives the whole contingency table
+    table = np.bincount(g * len(pred_count) + p, minlength=len(gt_count) * len(pred_count)).reshape(
+        len(gt_count), len(pred_count))
+    gt_ids = _present_ids(gt_count, gt_values)
+    pred_ids = _present_ids(pred_count, pred_values)
+    if gt_ids.size == 0:
+        raise SelrosError("no ground-truth room pixel lies inside the evaluation mask")
+    rows, cols = _present_rows(gt_count, gt_values), _present_rows(pred_count, pred_values)
+    return gt_ids, pred_ids, table[np.ix_(rows, cols)], gt_count[rows], pred_count[cols]
+
+
+def _present_rows(count: np.ndarray, values: np.ndarray | None) -> np.ndarray:
+    """Indices of the table rows that are present room / segment ids (not 0)."""
+    rows = np.nonzero(count)[0]
+    ids = rows if values is None else values[rows]
+    return rows[ids > 0]
+
+
+def _present_ids(count: np.ndarray, values: np.ndarray | None) -> np.ndarray:
+    rows = _present_rows(count, values)
+    return rows if values is None else values[rows]
 
 
 def _iou_matrix(inter, gt_area, pred_area) -> np.ndarray:

@@ -184,3 +184,17 @@ def test_observation_counts_views_per_label_and_keeps_best_score():
     assert observation.objects == ["Bed", "Lamp"]
     assert observation.sightings == {"Bed": 2, "Lamp": 1}
     assert observation.best_score == {"Bed": 0.9, "Lamp": 0.3}
+
+
+def test_metrics_do_not_depend_on_how_ids_are_numbered():
+    from selros_core.metrics import segmentation_metrics
+
+    gt = np.zeros((20, 20), np.int32)
+    gt[:, :10], gt[:, 10:] = 1, 2
+    pred = np.zeros((20, 20), np.int32)
+    pred[:, :15], pred[:, 15:] = 1, 2
+    small = segmentation_metrics(gt, pred)
+    big = segmentation_metrics(gt * 30000, np.where(pred == 2, 65000, pred))
+    assert small == big
+    with pytest.raises(Exception, match="no ground-truth room pixel lies inside the evaluation mask"):
+        segmentation_metrics(gt, pred, mask=np.zeros(gt.shape, bool))
