@@ -11,24 +11,16 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Literal
 
-import cv2
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 from scipy import ndimage
 
 from selros_core import DatasetReader, GroundTruth, OccupancyMap, Scene, SelrosError
 
+from .release import read_image
+
 GT_SUFFIX = "_gt_segmentation"
 FURNISHED_SUFFIX = "_furnitures"
-
-
-def _read_grey(path: Path, what: str) -> np.ndarray:
-    if not path.is_file():
-        raise SelrosError(f"{what} {path} does not exist")
-    grey = cv2.imread(str(path), cv2.IMREAD_GRAYSCALE)
-    if grey is None:
-        raise SelrosError(f"{what} {path} is not a readable image; expected a PNG")
-    return grey
 
 
 def rooms_from_ground_truth(grey: np.ndarray, free_grey: int = 250, min_room_pixels: int = 1) -> np.ndarray:
@@ -106,11 +98,11 @@ def read_map_folder_home(directory: str | Path, home_id: str, resolution: float 
     name = home_id if home_id in _map_names(directory) else home_id[: -len(FURNISHED_SUFFIX)]
     map_path = directory / f"{home_id}.png"
     gt_path = directory / f"{name}{GT_SUFFIX}.png"
-    grey = _read_grey(map_path, "map")
+    grey = read_image(map_path, "map", colour=False)
     free = grey > free_grey
     if not free.any():
         raise SelrosError(f"map {map_path} has no free space (no pixel brighter than grey {free_grey})")
-    gt_grey = _read_grey(gt_path, "ground truth")
+    gt_grey = read_image(gt_path, "ground truth", colour=False)
     if gt_grey.shape != grey.shape:
         raise SelrosError(f"ground truth {gt_path} is {gt_grey.shape[1]}x{gt_grey.shape[0]} pixels but the map "
                           f"{map_path} is {grey.shape[1]}x{grey.shape[0]}; they must have the same size")

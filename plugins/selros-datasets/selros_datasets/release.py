@@ -132,12 +132,13 @@ def _key(bgr: tuple[int, int, int]) -> int:
     return (bgr[0] << 16) | (bgr[1] << 8) | bgr[2]
 
 
-def _read_colour_image(path: Path, what: str) -> np.ndarray:
+def read_image(path: Path, what: str, colour: bool = True) -> np.ndarray:
+    """Read a dataset image (BGR, or grey when ``colour`` is false); a clear error names what is missing."""
     if not path.is_file():
         raise SelrosError(f"{what} {path} does not exist")
-    image = cv2.imread(str(path), cv2.IMREAD_COLOR)
+    image = cv2.imread(str(path), cv2.IMREAD_COLOR if colour else cv2.IMREAD_GRAYSCALE)
     if image is None:
-        raise SelrosError(f"{what} {path} is not a readable image; expected a colour PNG")
+        raise SelrosError(f"{what} {path} is not a readable image; expected a {'colour ' if colour else ''}PNG")
     return image
 
 
@@ -266,7 +267,7 @@ def read_release_home(directory: str | Path, home_id: str, resolution: float = 0
     if home_id not in known:
         raise SelrosError(f"home {home_id!r} is not in {directory}; its homes are {', '.join(known)}")
     vrf_path = directory / "vrf" / f"{home_id}_segmented.png"
-    bgr = _read_colour_image(vrf_path, "VRF segmentation")
+    bgr = read_image(vrf_path, "VRF segmentation")
     centres = parse_centres(directory / "vrf" / f"{home_id}_bgr_centers.txt")
     labels, centre_of = release_segmentation(bgr, centres, min_segment_pixels, fill_centre_dots)
     if not labels.any():
@@ -290,7 +291,7 @@ def read_release_home(directory: str | Path, home_id: str, resolution: float = 0
     ground_truth = None
     gt_path = directory / "ground_truth" / f"{home_id}_ground_truth.png"
     if gt_path.is_file():
-        gt_bgr = _read_colour_image(gt_path, "ground truth")
+        gt_bgr = read_image(gt_path, "ground truth")
         if gt_bgr.shape != bgr.shape:
             raise SelrosError(f"ground truth {gt_path} is {gt_bgr.shape[1]}x{gt_bgr.shape[0]} pixels but the VRF "
                               f"segmentation {vrf_path} is {bgr.shape[1]}x{bgr.shape[0]}; they must have the same size")
@@ -318,7 +319,7 @@ def read_release_home(directory: str | Path, home_id: str, resolution: float = 0
     if output_path.is_file():
         meta["selros_output"] = str(output_path)
     if segmentation == "selros-output":
-        output = _read_colour_image(output_path, "the authors' SeLRoS output")
+        output = read_image(output_path, "the authors' SeLRoS output")
         if output.shape != bgr.shape:
             raise SelrosError(f"{output_path} is {output.shape[1]}x{output.shape[0]} pixels but the VRF segmentation "
                               f"{vrf_path} is {bgr.shape[1]}x{bgr.shape[0]}; they must have the same size")
