@@ -33,7 +33,6 @@ from .types import (
     DetectedObject,
     GroundTruth,
     ImprovedSegmentation,
-    RoomInfo,
     Scene,
     SegmentFacts,
     Segmentation,

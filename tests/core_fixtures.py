@@ -20,7 +20,6 @@ from selros_core import (
     TranscriptEntry,
 )
 from selros_core.interfaces import Completion, CompletionRequest, Message
-from selros_core.registry import default_registry
 
 
 def two_rooms_with_sofa() -> np.ndarray:

@@ -4,7 +4,7 @@ import types
 
 import pytest
 
-from selros_core import SelrosError, Segmenter
+from selros_core import SelrosError
 from selros_core.hookspecs import hookimpl
 from selros_core.registry import PluginSpec, Registry
 

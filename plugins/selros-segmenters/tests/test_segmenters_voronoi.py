@@ -7,6 +7,7 @@ from selros_core.metrics import segmentation_metrics
 from selros_core.registry import default_registry
 from selros_core.types import FREE, OCCUPIED, UNKNOWN, OccupancyMap
 
+from segmenter_maps import corridor_with_rooms
 from selros_segmenters.skeleton import (
     basis_points,
     free_space_skeleton,
@@ -16,24 +17,6 @@ from selros_segmenters.skeleton import (
 )
 from selros_segmenters.voronoi import VoronoiSegmenter, critical_points, merge_pieces, segment_voronoi
 from selros_segmenters.vrf_train import generate_office
-
-
-def corridor_with_rooms(resolution: float) -> tuple[np.ndarray, np.ndarray]:
-    """A 2 m x 15 m corridor above three 5 m x 4 m rooms, each with a 0.9 m door; 0.2 m walls.
-
-    Returns the occupancy cells and the ground-truth rooms (1 = corridor, 2-4 = rooms).
-    """
-    def px(metres: float) -> int:
-        return int(round(metres / resolution))
-
-    rooms = np.zeros((px(6.6), px(15.6)), dtype=np.int32)
-    rooms[px(0.2):px(2.2), px(0.2):px(15.4)] = 1
-    for index in range(3):
-        x0 = 0.2 + index * 5.1
-        rooms[px(2.4):px(6.4), px(x0):px(x0 + 4.9)] = 2 + index
-        rooms[px(2.2):px(2.4), px(x0 + 2.0):px(x0 + 2.9)] = 2 + index  # the door
-    cells = np.where(rooms > 0, FREE, OCCUPIED).astype(np.uint8)
-    return cells, rooms
 
 
 def assert_rooms_found(labels: np.ndarray, rooms: np.ndarray, min_iou: float) -> None:

@@ -7,27 +7,14 @@ import pytest
 from selros_core.errors import SelrosError
 from selros_core.metrics import segmentation_metrics
 from selros_core.registry import default_registry
-from selros_core.types import FREE, OCCUPIED, UNKNOWN, OccupancyMap
+from selros_core.types import FREE, UNKNOWN, OccupancyMap
 
+from segmenter_maps import corridor_with_rooms
 from selros_segmenters.vrf import VRFSegmenter, build_vrf_graph, load_model, segment_vrf, shipped_weights_path
 from selros_segmenters.vrf_features import FEATURE_NAMES, bridge_nodes, VoronoiGraph
 from selros_segmenters.vrf_model import DOORWAY, LABELS, ROOM, VRFModel, loopy_belief_propagation
 from selros_segmenters.skeleton import working_factor
 from selros_segmenters.vrf_train import generate_office, main, map_examples, release_like, train
-
-
-def corridor_with_rooms(resolution: float) -> tuple[np.ndarray, np.ndarray]:
-    """A 2 m x 15 m corridor above three 5 m x 4 m rooms, each with a 0.9 m door; 0.2 m walls."""
-    def px(metres: float) -> int:
-        return int(round(metres / resolution))
-
-    rooms = np.zeros((px(6.6), px(15.6)), dtype=np.int32)
-    rooms[px(0.2):px(2.2), px(0.2):px(15.4)] = 1
-    for index in range(3):
-        x0 = 0.2 + index * 5.1
-        rooms[px(2.4):px(6.4), px(x0):px(x0 + 4.9)] = 2 + index
-        rooms[px(2.2):px(2.4), px(x0 + 2.0):px(x0 + 2.9)] = 2 + index
-    return np.where(rooms > 0, FREE, OCCUPIED).astype(np.uint8), rooms
 
 
 def iou(rooms: np.ndarray, labels: np.ndarray) -> float:
