@@ -21,7 +21,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from selros_core import View
+from selros_core import DetectedObject, View
 from selros_core.pipeline import Pipeline
 from selros_core.recipe import load_recipe
 from selros_core.viewpoints import choose_viewpoint
@@ -102,7 +102,8 @@ def room_objects(scene, labels: np.ndarray, noisy: bool) -> dict[int, list[str]]
         room_key = key_of.get(int(rooms[np.argmax(counts)]))
         truth = [o.type for o in scene.world_objects if o.room == room_key]
         if noisy:
-            truth = apply_noise(truth, rng, 0.2, 0.2, 0.0, VOCABULARY)
+            truth = [d.label for d in apply_noise([DetectedObject(label=t) for t in truth], rng, 0.2, 0.2, 0.0,
+                                                  VOCABULARY)]
         objects[int(segment)] = sorted(set(truth))
     return objects
 

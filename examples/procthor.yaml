@@ -16,5 +16,5 @@ viewpoint: {method: inside}
 detector: {name: visibility, params: {fov_deg: 90, range_m: 8, min_angular_size_deg: 3, min_visible_share: 0.6}}
 interpreter: {name: room-info}
 labeler: {name: hierarchical, params: {mode: selros}}
-backend: {name: offline}
+backend: {name: offline, params: {rooms_knowledge: procthor}}
 merger: {name: adjacency}

@@ -33,6 +33,7 @@ from .types import (
     DetectedObject,
     GroundTruth,
     ImprovedSegmentation,
+    OccupancyMap,
     Scene,
     SegmentFacts,
     Segmentation,
@@ -41,11 +42,14 @@ from .types import (
     Viewpoint,
     room_type_of,
 )
-from .viewpoints import choose_viewpoint
+from .viewpoints import choose_viewpoint, nearest_segment
 
 log = logging.getLogger("selros")
 
 STAGES = ("segment", "interpret", "observe", "label", "merge")
+# a located object farther than this from every segment (outside the mapped home) belongs to none; furniture
+# is an obstacle on the map, so the centre of a large bed or table can lie this far from the free floor
+LOCATED_OBJECT_REACH_M = 1.5
 
 
 class Observation(BaseModel):
@@ -54,9 +58,11 @@ class Observation(BaseModel):
     objects: list[str] = Field(default_factory=list)
     sightings: dict[str, int] = Field(default_factory=dict)
     best_score: dict[str, float] = Field(default_factory=dict)
+    seen_elsewhere: dict[str, int] = Field(default_factory=dict)
 
     @classmethod
-    def from_detections(cls, per_view: list[list[DetectedObject]]) -> "Observation":
+    def from_detections(cls, per_view: list[list[DetectedObject]],
+                        elsewhere_per_view: list[list[DetectedObject]] = ()) -> "Observation":
         sightings: dict[str, int] = {}
         best_score: dict[str, float] = {}
         for detections in per_view:
@@ -64,7 +70,12 @@ class Observation(BaseModel):
                 sightings[label] = sightings.get(label, 0) + 1
             for d in detections:
                 best_score[d.label] = max(best_score.get(d.label, 0.0), d.score)
-        return cls(objects=sorted(sightings), sightings=sightings, best_score=best_score)
+        seen_elsewhere: dict[str, int] = {}
+        for detections in elsewhere_per_view:
+            for label in {d.label for d in detections} - set(sightings):
+                seen_elsewhere[label] = seen_elsewhere.get(label, 0) + 1
+        return cls(objects=sorted(sightings), sightings=sightings, best_score=best_score,
+                   seen_elsewhere=seen_elsewhere)
 
 
 class RunResult(BaseModel):
@@ -100,7 +111,8 @@ class Pipeline:
     def __init__(self, segmenter: Segmenter | None, interpreter: RoomInterpreter, merger: Merger,
                  detector: ObjectDetector | None = None, labeler: SemanticLabeler | None = None,
                  backend: LLMBackend | None = None, viewpoint_method: str = "inside",
-                 headings: tuple[float, ...] = (0.0, 90.0, 180.0, 270.0), recipe: Recipe | None = None) -> None:
+                 headings: tuple[float, ...] = (0.0, 90.0, 180.0, 270.0), assign: str = "location",
+                 recipe: Recipe | None = None) -> None:
         if labeler is not None and backend is None:
             raise SelrosError("a labeler needs a backend; set backend: {name: offline} or another backend")
         self.segmenter = segmenter
@@ -111,6 +123,7 @@ class Pipeline:
         self.backend = backend
         self.viewpoint_method = viewpoint_method
         self.headings = tuple(headings)
+        self.assign = assign
         self.recipe = recipe
 
     @classmethod
@@ -133,6 +146,7 @@ class Pipeline:
             backend=build("backend", "backend") if recipe.labeler is not None else None,
             viewpoint_method=recipe.viewpoint.method,
             headings=tuple(recipe.viewpoint.headings),
+            assign=recipe.viewpoint.assign,
             recipe=recipe,
         )
 
@@ -151,18 +165,39 @@ class Pipeline:
         return labels.astype(np.int32)
 
     def observe(self, scene: Scene, labels: np.ndarray) -> tuple[dict[int, Viewpoint], dict[int, Observation]]:
-        """Stage 2: a viewpoint per segment and what is seen from it (O_s, with per-label sightings)."""
+        """Stage 2: a viewpoint per segment and the objects of each segment (O_s, with per-label sightings).
+
+        With ``assign="location"`` a detection that carries a map position counts for the
+        segment it stands in, whichever segment's viewpoint saw it; one that does not, and
+        every detection with ``assign="viewpoint"``, counts for the segment it was seen from.
+        """
         viewpoints = viewpoints_for(labels, scene, self.viewpoint_method)
         if scene.objects is not None:
             return viewpoints, {seg: Observation(objects=sorted(set(scene.objects.get(seg, []))))
                                 for seg in viewpoints}
         if self.detector is None:
             return viewpoints, {seg: Observation() for seg in viewpoints}
-        observations = {}
+        seen_per_view: dict[int, list[list[DetectedObject]]] = {seg: [] for seg in viewpoints}
+        elsewhere_per_view: dict[int, list[list[DetectedObject]]] = {seg: [] for seg in viewpoints}
+        owner: np.ndarray | None = None
         for seg, viewpoint in viewpoints.items():
             views = [View(x=viewpoint.x, y=viewpoint.y, heading=h) for h in self.headings]
-            observations[seg] = Observation.from_detections(self.detector.detect(scene, views))
-        return viewpoints, observations
+            for detections in self.detector.detect(scene, views):
+                by_segment: dict[int, list[DetectedObject]] = {}
+                for detection in detections:
+                    target = seg
+                    if self.assign == "location" and detection.position is not None:
+                        if owner is None:
+                            owner = nearest_segment(labels, LOCATED_OBJECT_REACH_M / scene.map.resolution)
+                        target = _segment_at(owner, scene.map, detection.position)
+                    if target:
+                        by_segment.setdefault(target, []).append(detection)
+                for target, located in by_segment.items():
+                    seen_per_view[target].append(located)
+                elsewhere_per_view[seg].append([d for target, located in by_segment.items() if target != seg
+                                                for d in located])
+        return viewpoints, {seg: Observation.from_detections(seen_per_view[seg], elsewhere_per_view[seg])
+                            for seg in viewpoints}
 
     def label(self, facts: list[SegmentFacts], transcript: Transcript) -> SemanticInfo:
         """Stage 4: semantic information I; every segment ends up with a label."""
@@ -199,6 +234,7 @@ class Pipeline:
         mark("observe")
         facts = [SegmentFacts(info=rooms[seg], objects=observations[seg].objects,
                               sightings=observations[seg].sightings, best_score=observations[seg].best_score,
+                              seen_elsewhere=observations[seg].seen_elsewhere,
                               viewpoint=viewpoints[seg]) for seg in rooms]
         transcript = Transcript()
         semantic = self.label(facts, transcript)
@@ -219,6 +255,14 @@ class Pipeline:
         return RunResult(scene=scene, segmentation=Segmentation(labels=labels, rooms=rooms), viewpoints=viewpoints,
                          observations=observations, semantic=semantic, improved=improved, room_viewpoints=room_viewpoints,
                          transcript=transcript, metrics=metrics, timings=timings, recipe=recipe)
+
+
+def _segment_at(owner: np.ndarray, occupancy: OccupancyMap, position: tuple[float, float]) -> int:
+    """The segment a located object counts for (0: none, or off the map)."""
+    row, col = occupancy.world_to_pixel(*position)
+    if 0 <= row < owner.shape[0] and 0 <= col < owner.shape[1]:
+        return int(owner[row, col])
+    return 0
 
 
 def viewpoints_for(labels: np.ndarray, scene: Scene, method: str) -> dict[int, Viewpoint]:

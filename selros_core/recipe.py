@@ -56,6 +56,11 @@ class ViewpointConfig(_Strict):
         "inside", description="inside: distance-transform maximum (always in the segment); mean: paper's pixel mean")
     headings: list[float] = Field(default_factory=lambda: [0.0, 90.0, 180.0, 270.0],
                                   description="view directions in degrees")
+    assign: Literal["location", "viewpoint"] = Field(
+        "location", description="location: a detection with a map position counts for the segment it stands in, "
+                                "whichever viewpoint saw it (an object map); viewpoint: everything seen from a "
+                                "segment's viewpoint counts for that segment (the paper's O_s). Detections without "
+                                "a position always count for the segment they were seen from")
 
 
 class Recipe(_Strict):

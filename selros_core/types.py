@@ -112,6 +112,9 @@ class DetectedObject(BaseModel):
     label: str
     score: float = 1.0
     box: tuple[float, float, float, float] | None = Field(default=None, description="x0, y0, x1, y1 in image pixels")
+    position: tuple[float, float] | None = Field(
+        default=None, description="where the object stands on the map, x, y in world metres (from depth, or the "
+                                  "simulator); the pipeline counts a located object for the segment it stands in")
 
 
 class Boundary(BaseModel):
@@ -145,6 +148,9 @@ class SegmentFacts(BaseModel):
     sightings: dict[str, int] = Field(
         default_factory=dict, description="label -> number of views it was detected in (empty for given lists)")
     best_score: dict[str, float] = Field(default_factory=dict, description="label -> highest detection score")
+    seen_elsewhere: dict[str, int] = Field(
+        default_factory=dict, description="labels seen from this segment's viewpoint that stand in other segments "
+                                          "(and not in this one) -> number of views")
     viewpoint: Viewpoint | None = None
 
 

@@ -1,9 +1,10 @@
-"""Where to observe a segment from."""
+"""Where to observe a segment from, and which segment a located object belongs to."""
 
 from __future__ import annotations
 
 import cv2
 import numpy as np
+from scipy import ndimage
 
 VIEWPOINT_METHODS = ("inside", "mean")
 
@@ -39,3 +40,28 @@ def choose_viewpoint(mask: np.ndarray, method: str = "inside") -> tuple[int, int
     best = np.argwhere(distance >= distance.max() - 1e-6)
     nearest = best[np.argmin((best[:, 0] + r0 - mean_row) ** 2 + (best[:, 1] + c0 - mean_col) ** 2)]
     return int(nearest[0] + r0), int(nearest[1] + c0)
+
+
+def nearest_segment(labels: np.ndarray, max_distance_px: float) -> np.ndarray:
+    """The segment each pixel belongs to or lies next to: where an object standing there is counted.
+
+    Parameters
+    ----------
+    labels : (H, W) int array
+        Segment labels, 0 where there is no segment (walls, furniture, outside).
+    max_distance_px : float
+        Pixels farther than this from every segment belong to none.
+
+    Returns
+    -------
+    (H, W) int array: the label of the nearest segment pixel (a pixel of a segment is its
+    own), 0 beyond ``max_distance_px``. Furniture is an obstacle on the map, so the centre
+    of a bed lies outside every segment; it is counted for the segment beside it.
+    """
+    outside = labels == 0
+    if not outside.any() or outside.all():
+        return labels.copy()
+    distance, (rows, cols) = ndimage.distance_transform_edt(outside, return_indices=True)
+    owner = labels[rows, cols]
+    owner[distance > max_distance_px] = 0
+    return owner

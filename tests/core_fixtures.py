@@ -68,11 +68,22 @@ class FixedEnvironment(Environment):
 
 
 class NearestObjectDetector(ObjectDetector):
-    """Reports the world objects within 3 m of the view, whatever the heading."""
+    """Reports the world objects within ``range_m`` of the view, whatever the heading.
+
+    ``located`` adds each object's position, and a "Ghost" standing far off the map.
+    """
+
+    class Params(BaseModel):
+        model_config = ConfigDict(extra="forbid")
+        range_m: float = 3.0
+        located: bool = False
 
     def detect(self, scene, views):
-        return [[DetectedObject(label=o.type) for o in scene.world_objects
-                 if (o.x - v.x) ** 2 + (o.y - v.y) ** 2 < 9.0] for v in views]
+        p = self.params
+        ghost = [DetectedObject(label="Ghost", position=(100.0, 100.0))] if p.located else []
+        return [[DetectedObject(label=o.type, position=(o.x, o.y) if p.located else None)
+                 for o in scene.world_objects if (o.x - v.x) ** 2 + (o.y - v.y) ** 2 < p.range_m ** 2] + ghost
+                for v in views]
 
 
 class EchoBackend(LLMBackend):

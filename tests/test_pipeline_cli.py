@@ -198,3 +198,35 @@ def test_metrics_do_not_depend_on_how_ids_are_numbered():
     assert small == big
     with pytest.raises(Exception, match="no ground-truth room pixel lies inside the evaluation mask"):
         segmentation_metrics(gt, pred, mask=np.zeros(gt.shape, bool))
+
+
+@pytest.mark.parametrize("assign", ["location", "viewpoint"])
+def test_located_detections_count_for_the_segment_they_stand_in(test_plugins, assign):
+    recipe = parse_recipe(yaml.safe_load(TEST_RECIPE))
+    overrides = {"detector": {"name": "test-nearest", "params": {"located": True}}, "viewpoint": {"assign": assign}}
+    recipe = parse_recipe(recipe.model_dump() | overrides)
+    result = Pipeline.from_recipe(recipe).run(load_scene(recipe.input))
+    labels = result.segmentation.labels
+    bed_segment = int(labels[result.scene.map.world_to_pixel(4.0, 2.5)])
+    behind_sofa = int(labels[result.scene.map.world_to_pixel(1.5, 2.5)])
+    assert bed_segment and behind_sofa and bed_segment != behind_sofa
+    seen_behind_sofa = result.observations[behind_sofa]
+    if assign == "location":
+        # the bed is seen from behind the sofa, but it stands in the other piece of the room
+        assert seen_behind_sofa.objects == []
+        assert seen_behind_sofa.seen_elsewhere == {"Bed": 4}
+        assert result.observations[bed_segment].sightings["Bed"] == 8  # four views from each piece
+        assert all("Ghost" not in o.objects for o in result.observations.values())  # off the map: nowhere
+    else:
+        assert seen_behind_sofa.objects == ["Bed", "Ghost"]
+        assert seen_behind_sofa.seen_elsewhere == {}
+
+
+def test_nearest_segment_reaches_over_furniture_but_not_beyond_the_limit():
+    from selros_core.viewpoints import nearest_segment
+
+    labels = np.zeros((5, 12), np.int32)
+    labels[:, :3], labels[:, 9:] = 1, 2
+    owner = nearest_segment(labels, max_distance_px=2)
+    assert owner[2].tolist() == [1, 1, 1, 1, 1, 0, 0, 2, 2, 2, 2, 2]
+    assert nearest_segment(np.zeros((3, 3), np.int32), 5).max() == 0

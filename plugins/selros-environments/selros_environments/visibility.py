@@ -13,11 +13,12 @@ look-alikes and adds false positives, reproducibly from a seed.
 from __future__ import annotations
 
 import zlib
+from collections.abc import Callable
 
 import cv2
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
-from selros_core import FREE, DetectedObject, ObjectDetector, Scene, View, WorldObject
+from selros_core import FREE, DetectedObject, ObjectDetector, OccupancyMap, Scene, View, WorldObject
 
 from .floorplan import SUBPIXEL_BITS, PixelFrame
 from .furniture import CATALOGUE, CHAIR
@@ -199,26 +200,56 @@ def _view_rng(seed: int, scene_id: str, view: View) -> np.random.Generator:
     return np.random.default_rng(zlib.crc32(key.encode()))
 
 
-def apply_noise(labels: list[str], rng: np.random.Generator, miss_rate: float, false_positive_rate: float,
-                confusion_rate: float, vocabulary: tuple[str, ...]) -> list[str]:
-    """Noisy detections of the labels truly seen in one view.
+def apply_noise(detections: list[DetectedObject], rng: np.random.Generator, miss_rate: float,
+                false_positive_rate: float, confusion_rate: float, vocabulary: tuple[str, ...],
+                place_false: Callable[[np.random.Generator], tuple[float, float]] | None = None,
+                position_noise_m: float = 0.0) -> list[DetectedObject]:
+    """Noisy detections of the objects truly seen in one view.
 
-    Each true label is dropped with probability ``miss_rate``; a kept one is
-    replaced with probability ``confusion_rate`` by its look-alike (or a random
-    vocabulary word); then ``Binomial(max(1, len(labels)), false_positive_rate)``
-    false positives drawn uniformly from ``vocabulary`` are added.
+    Each true detection is dropped with probability ``miss_rate``; a kept one gets,
+    with probability ``confusion_rate``, its look-alike's label (or a random vocabulary
+    word), and its position (when it has one) an error of ``position_noise_m`` standard
+    deviation in x and in y; then ``Binomial(max(1, len(detections)), false_positive_rate)``
+    false positives with labels drawn uniformly from ``vocabulary`` are added, placed by
+    ``place_false`` (no position without it).
     """
     noisy = []
-    for label in labels:
+    for detection in detections:
         if rng.random() < miss_rate:
             continue
+        update: dict[str, object] = {}
         if rng.random() < confusion_rate:
-            label = LOOK_ALIKES.get(label) or str(rng.choice(vocabulary))
-        noisy.append(label)
+            update["label"] = LOOK_ALIKES.get(detection.label) or str(rng.choice(vocabulary))
+        if detection.position is not None and position_noise_m > 0:
+            dx, dy = rng.normal(0.0, position_noise_m, 2)
+            update["position"] = (detection.position[0] + dx, detection.position[1] + dy)
+        noisy.append(detection.model_copy(update=update))
     if vocabulary and false_positive_rate > 0:
-        count = rng.binomial(max(1, len(labels)), false_positive_rate)
-        noisy.extend(str(word) for word in rng.choice(vocabulary, size=count))
+        count = rng.binomial(max(1, len(detections)), false_positive_rate)
+        noisy.extend(DetectedObject(label=str(word), position=place_false(rng) if place_false else None)
+                     for word in rng.choice(vocabulary, size=count))
     return noisy
+
+
+def random_surface_point(owners: np.ndarray, occupancy: OccupancyMap, view: View, fov_deg: float, range_m: float,
+                         rng: np.random.Generator) -> tuple[float, float]:
+    """Where a false detection appears to stand: a random point of the view's field, before the first occluder.
+
+    A false box covers some part of the image; its depth lies on the floor or on the first
+    surface along a random bearing, so the point is uniform along that bearing's free stretch.
+    """
+    bearing = np.radians(view.heading + rng.uniform(-fov_deg / 2.0, fov_deg / 2.0))
+    steps = np.arange(0.0, range_m, occupancy.resolution / 2.0)
+    xs, ys = view.x + steps * np.cos(bearing), view.y + steps * np.sin(bearing)
+    height, width = owners.shape
+    cols = np.floor((xs - occupancy.origin[0]) / occupancy.resolution).astype(int)
+    rows = np.floor(height - (ys - occupancy.origin[1]) / occupancy.resolution).astype(int)
+    inside = (rows >= 0) & (rows < height) & (cols >= 0) & (cols < width)
+    blocked = ~inside
+    blocked[inside] = owners[rows[inside], cols[inside]] != SEE_THROUGH
+    free = int(np.argmax(blocked)) if blocked.any() else len(steps)
+    distance = rng.uniform(0.0, steps[max(free - 1, 0)])
+    return float(view.x + distance * np.cos(bearing)), float(view.y + distance * np.sin(bearing))
 
 
 class VisibilityDetector(ObjectDetector):
@@ -245,6 +276,9 @@ class VisibilityDetector(ObjectDetector):
         vocabulary: list[str] = Field(
             default_factory=lambda: list(VOCABULARY),
             description="labels false positives and confusions are drawn from (default: the household object types)")
+        position_noise_m: float = Field(
+            default=0.0, ge=0, description="standard deviation (metres, in x and in y) of the error of a detected "
+                                           "object's position, as a depth camera's")
         seed: int = Field(default=0, description="seed of the noise model")
 
     def __init__(self, params: BaseModel | None = None) -> None:
@@ -258,14 +292,17 @@ class VisibilityDetector(ObjectDetector):
 
     def detect(self, scene: Scene, views: list[View]) -> list[list[DetectedObject]]:
         p = self.params
-        owners = self._owners(scene) if scene.world_objects else None
+        owners = self._owners(scene)
         vocabulary = tuple(p.vocabulary)
         results = []
         for view in views:
             seen = (visible_objects(scene, view, p.fov_deg, p.range_m, p.occluding_height, p.min_angular_size_deg,
-                                    p.min_visible_share, owners) if owners is not None else [])
-            labels = [scene.world_objects[i].type for i in seen]
-            labels = apply_noise(labels, _view_rng(p.seed, scene.id, view), p.miss_rate, p.false_positive_rate,
-                                 p.confusion_rate, vocabulary)
-            results.append([DetectedObject(label=label) for label in labels])
+                                    p.min_visible_share, owners) if scene.world_objects else [])
+            true = [DetectedObject(label=scene.world_objects[i].type,
+                                   position=(scene.world_objects[i].x, scene.world_objects[i].y)) for i in seen]
+            results.append(apply_noise(
+                true, _view_rng(p.seed, scene.id, view), p.miss_rate, p.false_positive_rate, p.confusion_rate,
+                vocabulary, lambda rng, view=view: random_surface_point(owners, scene.map, view, p.fov_deg, p.range_m,
+                                                                         rng),
+                p.position_noise_m))
         return results

@@ -1,8 +1,25 @@
 import numpy as np
 import pytest
-from selros_core import FREE, OCCUPIED, OccupancyMap, Scene, SelrosError, View, WorldObject, default_registry
+from selros_core import (
+    FREE,
+    OCCUPIED,
+    DetectedObject,
+    OccupancyMap,
+    Scene,
+    SelrosError,
+    View,
+    WorldObject,
+    default_registry,
+)
 from selros_environments.simulator import generate_home
-from selros_environments.visibility import VOCABULARY, VisibilityDetector, apply_noise, visible_objects
+from selros_environments.visibility import (
+    VOCABULARY,
+    VisibilityDetector,
+    apply_noise,
+    occluder_owners,
+    random_surface_point,
+    visible_objects,
+)
 
 RES = 0.05
 
@@ -106,17 +123,52 @@ def test_simulated_home_room_objects_are_mostly_seen_from_inside_the_room():
         assert len(furniture & labels) >= 0.6 * len(furniture)
 
 
+def _labels(detections):
+    return [d.label for d in detections]
+
+
 def test_noise_model_rates_and_determinism():
     rng = np.random.default_rng(0)
-    labels = ["Bed"] * 20000
-    noisy = apply_noise(labels, rng, miss_rate=0.2, false_positive_rate=0.0, confusion_rate=0.0, vocabulary=VOCABULARY)
-    assert len(noisy) / len(labels) == pytest.approx(0.8, abs=0.01)
-    noisy = apply_noise(labels, rng, miss_rate=0.0, false_positive_rate=0.2, confusion_rate=0.0, vocabulary=("Toilet",))
-    assert noisy.count("Toilet") / len(labels) == pytest.approx(0.2, abs=0.01)
-    noisy = apply_noise(["Sofa"] * 20000, rng, miss_rate=0.0, false_positive_rate=0.0, confusion_rate=0.3,
-                        vocabulary=VOCABULARY)
+    beds = [DetectedObject(label="Bed", position=(1.0, 2.0))] * 20000
+    noisy = apply_noise(beds, rng, miss_rate=0.2, false_positive_rate=0.0, confusion_rate=0.0, vocabulary=VOCABULARY)
+    assert len(noisy) / len(beds) == pytest.approx(0.8, abs=0.01)
+    assert {d.position for d in noisy} == {(1.0, 2.0)}
+    noisy = apply_noise(beds, rng, miss_rate=0.0, false_positive_rate=0.2, confusion_rate=0.0, vocabulary=("Toilet",),
+                        place_false=lambda rng: (9.0, 9.0))
+    false = [d for d in noisy if d.label == "Toilet"]
+    assert len(false) / len(beds) == pytest.approx(0.2, abs=0.01)
+    assert {d.position for d in false} == {(9.0, 9.0)}
+    sofas = [DetectedObject(label="Sofa")] * 20000
+    noisy = _labels(apply_noise(sofas, rng, miss_rate=0.0, false_positive_rate=0.0, confusion_rate=0.3,
+                                vocabulary=VOCABULARY))
     assert noisy.count("ArmChair") / 20000 == pytest.approx(0.3, abs=0.01)
     assert noisy.count("ArmChair") + noisy.count("Sofa") == 20000
+
+
+def test_position_noise_has_the_given_spread():
+    beds = [DetectedObject(label="Bed", position=(1.0, 2.0))] * 5000
+    noisy = apply_noise(beds, np.random.default_rng(3), 0.0, 0.0, 0.0, VOCABULARY, position_noise_m=0.1)
+    positions = np.array([d.position for d in noisy])
+    assert positions.mean(axis=0) == pytest.approx([1.0, 2.0], abs=0.01)
+    assert positions.std(axis=0) == pytest.approx([0.1, 0.1], abs=0.01)
+
+
+def test_detections_stand_where_the_objects_are_and_false_ones_inside_the_view():
+    scene = generate_home(4, rooms=4)
+    room = np.argwhere(scene.ground_truth.labels == 1)
+    x, y = scene.map.pixel_to_world(*room[len(room) // 2])
+    view = View(x=x, y=y, heading=0)
+    clean = VisibilityDetector().detect(scene, [view])[0]
+    where = {(o.type, (o.x, o.y)) for o in scene.world_objects}
+    assert clean and all((d.label, d.position) in where for d in clean)
+    owners = occluder_owners(scene, 1.2)
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        px, py = random_surface_point(owners, scene.map, view, 90.0, 8.0, rng)
+        distance, bearing = np.hypot(px - x, py - y), np.degrees(np.arctan2(py - y, px - x))
+        assert distance <= 8.0 and abs(bearing) <= 45.0 + 1e-6
+        row, col = scene.map.world_to_pixel(px, py)
+        assert owners[row, col] == 0  # on the free stretch before the first occluder
 
 
 def test_detector_is_seeded_and_deterministic():

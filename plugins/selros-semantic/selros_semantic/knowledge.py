@@ -111,11 +111,13 @@ def _weights_of(knowledge: ObjectKnowledge, key: str) -> np.ndarray | None:
     return None
 
 
-def _read_yaml(path: Path, model: type[BaseModel]) -> BaseModel:
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError) as error:
-        raise SelrosError(f"cannot read knowledge file {path}: {error}") from None
+def _read_yaml(paths: tuple[Path, ...], model: type[BaseModel]) -> BaseModel:
+    """The model of the first file with each further file's fields laid over it (mappings updated)."""
+    data = _yaml_mapping(paths[0])
+    for path in paths[1:]:
+        for key, value in _yaml_mapping(path).items():
+            data[key] = {**data[key], **value} if isinstance(data.get(key), dict) and isinstance(value, dict) else value
+    path = paths[-1]
     try:
         return model.model_validate(data)
     except ValidationError as error:
@@ -123,11 +125,39 @@ def _read_yaml(path: Path, model: type[BaseModel]) -> BaseModel:
                           f"{describe_validation_error(error, model=model)}") from None
 
 
+def _yaml_mapping(path: Path) -> dict:
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError) as error:
+        raise SelrosError(f"cannot read knowledge file {path}: {error}") from None
+    if not isinstance(data, dict):
+        raise SelrosError(f"knowledge file {path} must be a mapping of fields, not {type(data).__name__}")
+    return data
+
+
 @lru_cache(maxsize=8)
 def load_knowledge(objects_path: str = "", rooms_path: str = "") -> Knowledge:
-    """The packaged knowledge files, or replacements given by path."""
-    packaged = resources.files("selros_semantic") / "knowledge"
-    objects_file = Path(objects_path) if objects_path else Path(str(packaged / "objects.yaml"))
-    rooms_file = Path(rooms_path) if rooms_path else Path(str(packaged / "rooms.yaml"))
-    return Knowledge(objects=_read_yaml(objects_file, ObjectKnowledge),
-                     rooms=_read_yaml(rooms_file, RoomKnowledge))
+    """The packaged knowledge files, or replacements given by path or by the name of a packaged variant.
+
+    A path replaces the packaged file. A name without a path separator or suffix
+    (``procthor``) lays the packaged ``knowledge/objects-<name>.yaml`` or
+    ``knowledge/rooms-<name>.yaml``, which gives only what differs, over the packaged file.
+    """
+    return Knowledge(objects=_read_yaml(_knowledge_files("objects", objects_path), ObjectKnowledge),
+                     rooms=_read_yaml(_knowledge_files("rooms", rooms_path), RoomKnowledge))
+
+
+def _knowledge_files(kind: str, given: str) -> tuple[Path, ...]:
+    """(file,) for the packaged file or a path; (packaged file, variant) for a named variant."""
+    packaged = Path(str(resources.files("selros_semantic") / "knowledge"))
+    base = packaged / f"{kind}.yaml"
+    if not given:
+        return (base,)
+    if re.fullmatch(r"[A-Za-z0-9_-]+", given) and not Path(given).exists():
+        variant = packaged / f"{kind}-{given}.yaml"
+        if not variant.is_file():
+            names = sorted(p.stem.removeprefix(f"{kind}-") for p in packaged.glob(f"{kind}-*.yaml"))
+            raise SelrosError(f"no packaged {kind} knowledge named {given!r}; packaged variants: "
+                              f"{', '.join(names) or 'none'} (or give the path of a YAML file)")
+        return base, variant
+    return (Path(given),)

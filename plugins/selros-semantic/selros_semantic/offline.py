@@ -49,6 +49,10 @@ class OfflineReasoner(LLMBackend):
         chance_evidence: float = Field(DEFAULTS.chance_evidence, ge=0, description="share of the mean evidence of the "
                                        "knowledge's entries (what a label drawn at random gives each type) taken off "
                                        "every label reported once")
+        seen_elsewhere_weight: float = Field(
+            DEFAULTS.seen_elsewhere_weight, ge=0, le=1, description="weight factor of an object seen from a "
+            "segment's viewpoint but standing in another segment (located detections): a piece of a room sees the "
+            "rest of the room, and also, less usefully, the next room through a door")
         guess_weight: float = Field(DEFAULTS.guess_weight, ge=0, description="log-odds bonus, per segment, for keeping the "
                                     "room-level first guess at the environment level")
 
@@ -59,7 +63,8 @@ class OfflineReasoner(LLMBackend):
         self.settings = ReasonerSettings(evidence_scale=p.evidence_scale, discount_from_share=p.discount_from_share,
                                          fragment_penalty=p.fragment_penalty, guess_weight=p.guess_weight,
                                          shared_with_neighbour=p.shared_with_neighbour,
-                                         false_label_share=p.false_label_share, chance_evidence=p.chance_evidence)
+                                         false_label_share=p.false_label_share, chance_evidence=p.chance_evidence,
+                                         seen_elsewhere_weight=p.seen_elsewhere_weight)
 
     def complete(self, request: CompletionRequest) -> Completion:
         query = request.query

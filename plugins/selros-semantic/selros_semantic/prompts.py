@@ -60,6 +60,8 @@ class PromptSet:
                 show_guess: bool = False) -> str:
         info = segment.info
         objects = ", ".join(segment.objects) if segment.objects else "none"
+        if segment.seen_elsewhere:
+            objects += f"; seen from here but standing in other rooms: {', '.join(sorted(segment.seen_elsewhere))}"
         if not with_room_info:
             text = self.fill("segment_objects", room_name=room_name(info.id), objects=objects)
         else:

@@ -4,7 +4,9 @@ Plain functions on the structured facts of a home (no text, no model). The model
 behind them, in log-probability units:
 
 * each segment's objects give a type likelihood ``log q_s(t)`` — the sum of the
-  objects' evidence weights (``knowledge/objects.yaml``), a label reported only once
+  objects' evidence weights (``knowledge/objects.yaml``), plus a share of the weights
+  of what its viewpoint saw standing in other segments (when detections are located:
+  a piece of a room sees the rest of it), a label reported only once
   (one view, no neighbouring segment) doubted as a possible false detection and
   measured against what a random label gives (:func:`robust_weights`), each object discounted
   when it is seen from most segments of the home, and shared out when a
@@ -48,6 +50,7 @@ class ReasonerSettings:
     shared_with_neighbour: float = 0.5
     false_label_share: float = 0.1
     chance_evidence: float = 0.5
+    seen_elsewhere_weight: float = 0.5
 
 
 @dataclass
@@ -138,6 +141,11 @@ def _evidence_pass(segments: list[SegmentFacts], object_sets: list[set[str]], kn
             best = int(np.argmax(weights))
             if weights[best] * factor > 0:
                 reasons.append((name, TYPES[best], float(weights[best] * factor)))
+        for name, reports in sorted(segment.seen_elsewhere.items()):
+            weights = knowledge.weights(name)
+            if weights is not None and settings.seen_elsewhere_weight > 0:
+                score += settings.seen_elsewhere_weight * robust_weights(weights, reports, settings,
+                                                                         knowledge.mean_weights)
         logits = settings.evidence_scale * score + log_prior
         log_q[segment.info.id] = logits - _logsumexp(logits)
         support[segment.info.id] = sorted(reasons, key=lambda r: -r[2])

@@ -186,3 +186,30 @@ def test_stray_kitchen_labels_do_not_outvote_a_bedroom(segment):
     assert room_level_type(seen, knowledge, ReasonerSettings())[0] == "Bedroom"
     assert room_level_type(seen, knowledge, ReasonerSettings(chance_evidence=0))[0] == "Kitchen"
     assert knowledge.mean_weights.argmax() == ROOM_TYPES.index("Kitchen")
+
+
+def test_a_piece_with_nothing_in_it_takes_its_type_from_what_it_sees_in_the_next_piece(segment):
+    # located detections: the bed stands in segment 2; from segment 1 it is seen across the opening
+    pieces = [segment(1, ["chair"], area_m2=6.0, neighbours=[(2, "opening", 2.0), (3, "passage", 0.9)]),
+              segment(2, ["bed", "pillow"], area_m2=7.0, neighbours=[(1, "opening", 2.0)]),
+              segment(3, ["refrigerator", "stove_burner"], area_m2=9.0, neighbours=[(1, "passage", 0.9)])]
+    blind = OfflineReasoner(OfflineReasoner.Params(seen_elsewhere_weight=0.0))
+    pieces[0].seen_elsewhere = {"bed": 2, "pillow": 2}
+    with_sight = HierarchicalLabeler().label(pieces, OfflineReasoner(), Transcript()).labels
+    assert with_sight[1].startswith("Bedroom") and with_sight[3] == "Kitchen1"
+    from selros_semantic.reasoner import segment_evidence
+
+    seeing = OfflineReasoner()
+    bedroom = ROOM_TYPES.index("Bedroom")
+    sees = segment_evidence(pieces, seeing.knowledge, seeing.settings).log_q[1][bedroom]
+    blind_to = segment_evidence(pieces, blind.knowledge, blind.settings).log_q[1][bedroom]
+    assert sees > blind_to + 1.0
+
+
+def test_a_named_knowledge_variant_is_laid_over_the_packaged_file():
+    everyday, procthor = load_knowledge(), load_knowledge("", "procthor")
+    assert procthor.rooms.typical_area_m2["Kitchen"] > 1.5 * everyday.rooms.typical_area_m2["Kitchen"]
+    assert procthor.rooms.count_probabilities == everyday.rooms.count_probabilities
+    assert procthor.objects.objects == everyday.objects.objects
+    with pytest.raises(SelrosError, match="no packaged rooms knowledge named 'mansion'; packaged variants: procthor"):
+        load_knowledge("", "mansion")

@@ -52,3 +52,12 @@ def test_single_query_ablations_differ_in_what_they_show(home):
     assert "m²" not in objects_only[0].request.messages[1].content
     assert "m²" in with_facts[0].request.messages[1].content
     assert "first guess" not in with_facts[0].request.messages[1].content
+
+
+def test_objects_seen_in_other_rooms_are_named_apart(segment):
+    from selros_semantic.prompts import PromptSet
+
+    facts = segment(4, ["chair"], neighbours=[(5, "opening", 2.0)])
+    facts.seen_elsewhere = {"Bed": 2, "Pillow": 1}
+    text = PromptSet().segment(facts, with_room_info=True)
+    assert "chair; seen from here but standing in other rooms: Bed, Pillow" in text
