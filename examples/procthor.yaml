@@ -2,7 +2,7 @@
 #   selros eval examples/procthor.yaml --dataset procthor:../shared/data/procthor/tiny-val.jsonl.gz --out out/procthor
 # Each house becomes a 0.02 m/px map with its furniture, ground-truth rooms and
 # objects; VRF over-segments it, the visibility detector observes each segment from
-# a point inside it in four directions, the offline reasoner labels the segments
+# a point inside it in eight directions, the offline reasoner labels the segments
 # (hierarchical query) and the adjacency merger joins segments of one room.
 # With noise: --set detector.params.miss_rate=0.2 --set detector.params.false_positive_rate=0.2
 # Segmenter parameters for ProcTHOR-like homes at 0.02 m/px, chosen on tiny-train (the dev set) and
@@ -12,9 +12,13 @@
 name: procthor-offline
 description: ProcTHOR house -> VRF -> visibility observations -> offline reasoner (hierarchical) -> merge
 segmenter: {name: vrf, params: {doorway_threshold: 0.7, max_merge_area_m2: 20}}
-viewpoint: {method: inside}
+# Eight overlapping views (45 deg apart, 90 deg field of view) see every object twice from each viewpoint,
+# while a detector's false labels rarely recur, so a label reported once is doubted more (false_label_share
+# 0.5). The detections are located (viewpoint.assign: location, the default): each counts for the segment it
+# stands in. Room areas: the ProcTHOR variant of the room priors (medians of tiny-train's rooms).
+viewpoint: {method: inside, headings: [0, 45, 90, 135, 180, 225, 270, 315]}
 detector: {name: visibility, params: {fov_deg: 90, range_m: 8, min_angular_size_deg: 3, min_visible_share: 0.6}}
 interpreter: {name: room-info}
 labeler: {name: hierarchical, params: {mode: selros}}
-backend: {name: offline, params: {rooms_knowledge: procthor}}
+backend: {name: offline, params: {rooms_knowledge: procthor, false_label_share: 0.5}}
 merger: {name: adjacency}
