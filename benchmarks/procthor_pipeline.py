@@ -32,11 +32,25 @@ from selros_environments.visibility import VOCABULARY, VisibilityDetector, apply
 ROOT = Path(__file__).resolve().parents[1]
 RECIPE = ROOT / "examples" / "procthor.yaml"
 NOISE = {"detector.params.miss_rate": 0.2, "detector.params.false_positive_rate": 0.2}
+FOUR_VIEWS = {"viewpoint.headings": "[0,90,180,270]", "backend.params.false_label_share": 0.1}
 CONDITIONS = {
     "clean, inside": {"viewpoint.method": "inside"},
     "clean, mean": {"viewpoint.method": "mean"},
     "noisy, inside": {"viewpoint.method": "inside", **NOISE},
     "noisy, mean": {"viewpoint.method": "mean", **NOISE},
+}
+# What the recipe's choices give: each variant clean and noisy (viewpoint inside).
+VARIANTS = {
+    "four views": FOUR_VIEWS,
+    "four views, objects counted where seen from": {**FOUR_VIEWS, "viewpoint.assign": "viewpoint"},
+    "everyday room areas": {"backend.params.rooms_knowledge": '""'},
+}
+CONDITIONS |= {f"{condition}, {name}": {**settings, **extra}
+               for name, settings in VARIANTS.items()
+               for condition, extra in (("clean", {}), ("noisy", NOISE))}
+CONDITIONS |= {
+    "noisy, 0.15 m position error": {**NOISE, "detector.params.position_noise_m": 0.15},
+    "noisy, 10 % confusions": {**NOISE, "detector.params.confusion_rate": 0.1},
 }
 # Sensitivity of the clean chain to the detector's recognition limits (one parameter changed at a time).
 SENSITIVITY = {f"clean, inside, {key}={value}": {"viewpoint.method": "inside", f"detector.params.{key}": value}
@@ -118,15 +132,16 @@ def scores(metrics: dict) -> dict[str, float]:
 
 
 def label_noise(scenes: list) -> dict[str, float]:
-    """What 20 % misses and 20 % false positives do to the object lists O_s seen from each true room's viewpoint."""
+    """What 20 % misses and 20 % false positives do to the labels seen from each true room's viewpoint."""
     clean = VisibilityDetector()
     noisy = VisibilityDetector(VisibilityDetector.Params(miss_rate=0.2, false_positive_rate=0.2))
+    headings = load_recipe(RECIPE).viewpoint.headings
     false_share, lost_share = [], []
     for scene in scenes:
         for room_id in scene.ground_truth.types:
             row, col = choose_viewpoint(scene.ground_truth.labels == room_id, "inside")
             x, y = scene.map.pixel_to_world(row, col)
-            views = [View(x=x, y=y, heading=h) for h in (0, 90, 180, 270)]
+            views = [View(x=x, y=y, heading=h) for h in headings]
             truth = {d.label for per_view in clean.detect(scene, views) for d in per_view}
             seen = {d.label for per_view in noisy.detect(scene, views) for d in per_view}
             false_share.append(len(seen - truth) / max(1, len(seen)))
@@ -191,8 +206,10 @@ def report(results, houses: dict, simulator: dict, detector: dict, segmenter: st
         "",
         "## Full offline pipeline on the ProcTHOR houses",
         "",
-        "VRF segmentation S, visibility observations from each segment's viewpoint in four directions, "
-        "hierarchical query to the offline reasoner, adjacency merge S'. IoU / MSIoU of S' against the "
+        "VRF segmentation S, visibility observations from each segment's viewpoint in the recipe's eight "
+        "directions (45 deg apart, 90 deg field of view), each located detection counted for the segment it "
+        "stands in (an object map), hierarchical query to the offline reasoner with the ProcTHOR room areas, "
+        "adjacency merge S'. IoU / MSIoU of S' against the "
         "ground-truth rooms, mean over houses; semantic accuracy of the labels of S (the paper's Table II "
         f"measure) and of S', as the share of all segments of the {houses_run} houses. "
         "Noise: 20 % of the visible objects missed and 0.2 false positives per visible object (labels drawn "
@@ -212,10 +229,27 @@ def report(results, houses: dict, simulator: dict, detector: dict, segmenter: st
     clean, noisy = results["clean, inside"], results["noisy, inside"]
     lines += [
         "",
-        f"Noise costs {100 * (mean(clean, 'iou') - mean(noisy, 'iou')):.1f} points of IoU and "
-        f"{100 * (mean(clean, 'accuracy') - mean(noisy, 'accuracy')):.1f} points of accuracy (viewpoint inside).",
+        f"Noise costs {100 * (mean(clean, 'iou') - mean(noisy, 'iou')):+.1f} points of IoU and "
+        f"{100 * (mean(clean, 'accuracy') - mean(noisy, 'accuracy')):+.1f} points of accuracy of the labels of S "
+        "(viewpoint inside; a negative cost is a gain).",
         "",
-        "The two last rows are diagnostics, not observations: each segment is given the objects of the "
+        "### What the recipe's choices give",
+        "",
+        "Accuracy of the labels of S (viewpoint inside), clean -> noisy, and what the noise costs; each row "
+        "changes one thing back from the recipe. Four views are the paper's (0/90/180/270 deg, no overlap: most "
+        "objects are seen in one view, so a label reported once is doubted only as much as the default "
+        "`false_label_share: 0.1`); 'objects counted where seen from' is the paper's O_s, everything seen from "
+        "a segment's viewpoint, with no object map; 'everyday room areas' uses the packaged `rooms.yaml`.",
+        "",
+        "| chain | accuracy (S), clean | accuracy (S), noisy | noise cost | IoU, clean | IoU, noisy |",
+        "|---|---:|---:|---:|---:|---:|",
+        *[f"| {name} | {100 * mean(results[c], 'accuracy'):.1f} | {100 * mean(results[n], 'accuracy'):.1f} | "
+          f"{100 * (mean(results[c], 'accuracy') - mean(results[n], 'accuracy')):.1f} | "
+          f"{100 * mean(results[c], 'iou'):.1f} | {100 * mean(results[n], 'iou'):.1f} |"
+          for name, c, n in [("recipe (eight views, object map, ProcTHOR areas)", "clean, inside", "noisy, inside")]
+          + [(name, f"clean, {name}", f"noisy, {name}") for name in VARIANTS]],
+        "",
+        "The two last rows of the first table are diagnostics, not observations: each segment is given the objects of the "
         "ground-truth room it overlaps most (with the same noise model in the last row). The gap between "
         "'clean, inside' and 'room contents as objects' is what the observations cost (objects seen through "
         "doorways, objects hidden from the viewpoint); the gap between the two diagnostic rows is what the "
@@ -261,6 +295,21 @@ def report(results, houses: dict, simulator: dict, detector: dict, segmenter: st
     return "\n".join(lines) + "\n"
 
 
+def print_room_areas(data: Path) -> None:
+    assets = load_asset_database()
+    for path in sorted(data.glob("*.jsonl.gz")):
+        areas: dict[str, list[float]] = {}
+        for house_id, house in iter_houses(path):
+            scene = house_to_scene(house, house_id=house_id, assets=assets)
+            for room_id, room_type in scene.ground_truth.types.items():
+                pixels = int((scene.ground_truth.labels == room_id).sum())
+                areas.setdefault(room_type, []).append(pixels * scene.map.resolution ** 2)
+        for room_type, values in sorted(areas.items()):
+            logs = np.log(values)
+            print(f"{path.name}: {room_type:10s} {len(values):3d} rooms, median {np.median(values):5.1f} m2, "
+                  f"spread of log area about the median {np.sqrt(np.mean((logs - np.log(np.median(values))) ** 2)):.2f}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--data", type=Path, default=ROOT.parent / "shared" / "data" / "procthor")
@@ -269,7 +318,13 @@ def main() -> None:
     parser.add_argument("--set", action="append", default=[], metavar="DOTTED.KEY=VALUE",
                         help="recipe override for every condition, e.g. segmenter.params.weights=FILE")
     parser.add_argument("--write-docs", action="store_true", help="write the figures to docs/environments.md")
+    parser.add_argument("--room-areas", action="store_true",
+                        help="only print the median area and log-area spread of the ground-truth rooms by type and "
+                             "house file (the figures of knowledge/rooms-procthor.yaml)")
     args = parser.parse_args()
+    if args.room_areas:
+        print_room_areas(args.data)
+        return
     start = time.perf_counter()
     scenes, houses = read_houses(args.data)
     if args.limit:

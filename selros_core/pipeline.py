@@ -53,29 +53,34 @@ LOCATED_OBJECT_REACH_M = 1.5
 
 
 class Observation(BaseModel):
-    """What was seen from one viewpoint: the union of labels, and in how many views each was seen."""
+    """The objects of one segment: labels, in how many views each was reported, best scores, and what its
+    viewpoint saw standing in other segments (located detections)."""
 
     objects: list[str] = Field(default_factory=list)
     sightings: dict[str, int] = Field(default_factory=dict)
     best_score: dict[str, float] = Field(default_factory=dict)
-    seen_elsewhere: dict[str, int] = Field(default_factory=dict)
+    seen_elsewhere: dict[int, dict[str, int]] = Field(default_factory=dict)
 
     @classmethod
     def from_detections(cls, per_view: list[list[DetectedObject]],
-                        elsewhere_per_view: list[list[DetectedObject]] = ()) -> "Observation":
-        sightings: dict[str, int] = {}
+                        elsewhere: dict[int, list[list[DetectedObject]]] | None = None) -> "Observation":
+        """Sightings of each label over the views; ``elsewhere``: per other segment, the views' detections there."""
+        sightings = _views_per_label(per_view)
         best_score: dict[str, float] = {}
         for detections in per_view:
-            for label in {d.label for d in detections}:
-                sightings[label] = sightings.get(label, 0) + 1
             for d in detections:
                 best_score[d.label] = max(best_score.get(d.label, 0.0), d.score)
-        seen_elsewhere: dict[str, int] = {}
-        for detections in elsewhere_per_view:
-            for label in {d.label for d in detections} - set(sightings):
-                seen_elsewhere[label] = seen_elsewhere.get(label, 0) + 1
+        seen_elsewhere = {segment: _views_per_label(views) for segment, views in sorted((elsewhere or {}).items())}
         return cls(objects=sorted(sightings), sightings=sightings, best_score=best_score,
-                   seen_elsewhere=seen_elsewhere)
+                   seen_elsewhere={segment: labels for segment, labels in seen_elsewhere.items() if labels})
+
+
+def _views_per_label(per_view: list[list[DetectedObject]]) -> dict[str, int]:
+    views: dict[str, int] = {}
+    for detections in per_view:
+        for label in {d.label for d in detections}:
+            views[label] = views.get(label, 0) + 1
+    return views
 
 
 class RunResult(BaseModel):
@@ -178,7 +183,7 @@ class Pipeline:
         if self.detector is None:
             return viewpoints, {seg: Observation() for seg in viewpoints}
         seen_per_view: dict[int, list[list[DetectedObject]]] = {seg: [] for seg in viewpoints}
-        elsewhere_per_view: dict[int, list[list[DetectedObject]]] = {seg: [] for seg in viewpoints}
+        elsewhere: dict[int, dict[int, list[list[DetectedObject]]]] = {seg: {} for seg in viewpoints}
         owner: np.ndarray | None = None
         for seg, viewpoint in viewpoints.items():
             views = [View(x=viewpoint.x, y=viewpoint.y, heading=h) for h in self.headings]
@@ -194,9 +199,9 @@ class Pipeline:
                         by_segment.setdefault(target, []).append(detection)
                 for target, located in by_segment.items():
                     seen_per_view[target].append(located)
-                elsewhere_per_view[seg].append([d for target, located in by_segment.items() if target != seg
-                                                for d in located])
-        return viewpoints, {seg: Observation.from_detections(seen_per_view[seg], elsewhere_per_view[seg])
+                    if target != seg:
+                        elsewhere[seg].setdefault(target, []).append(located)
+        return viewpoints, {seg: Observation.from_detections(seen_per_view[seg], elsewhere[seg])
                             for seg in viewpoints}
 
     def label(self, facts: list[SegmentFacts], transcript: Transcript) -> SemanticInfo:

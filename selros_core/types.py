@@ -148,9 +148,9 @@ class SegmentFacts(BaseModel):
     sightings: dict[str, int] = Field(
         default_factory=dict, description="label -> number of views it was detected in (empty for given lists)")
     best_score: dict[str, float] = Field(default_factory=dict, description="label -> highest detection score")
-    seen_elsewhere: dict[str, int] = Field(
-        default_factory=dict, description="labels seen from this segment's viewpoint that stand in other segments "
-                                          "(and not in this one) -> number of views")
+    seen_elsewhere: dict[int, dict[str, int]] = Field(
+        default_factory=dict, description="other segment -> labels seen from this segment's viewpoint standing "
+                                          "there -> number of views (located detections only)")
     viewpoint: Viewpoint | None = None
 
 

@@ -214,7 +214,7 @@ def test_located_detections_count_for_the_segment_they_stand_in(test_plugins, as
     if assign == "location":
         # the bed is seen from behind the sofa, but it stands in the other piece of the room
         assert seen_behind_sofa.objects == []
-        assert seen_behind_sofa.seen_elsewhere == {"Bed": 4}
+        assert seen_behind_sofa.seen_elsewhere == {bed_segment: {"Bed": 4}}
         assert result.observations[bed_segment].sightings["Bed"] == 8  # four views from each piece
         assert all("Ghost" not in o.objects for o in result.observations.values())  # off the map: nowhere
     else:

@@ -35,21 +35,27 @@ KITCHEN = [(0.0, 0.0), (4.0, 0.0), (4.0, 3.0), (0.0, 3.0)]
 LIVING = [(4.0, 0.0), (8.0, 0.0), (8.0, 3.0), (4.0, 3.0)]
 
 
-def small_house():
-    """A kitchen and a living room sharing the wall x = 4 m, a door from z = 1 to 2 m in it."""
-    walls = room_walls(1, KITCHEN) + room_walls(2, LIVING)
-    shared = next(w for w in walls if w["roomId"] == "room|1" and w["polygon"][0]["x"] == 4.0
-                  and w["polygon"][1]["x"] == 4.0)
+def small_house(width=4.0, depth=3.0, second_room="LivingRoom"):
+    """A kitchen and a second room, each ``width`` x ``depth`` m, sharing the wall x = ``width``, a 1 m door in it.
+
+    The defaults give KITCHEN and LIVING; the door runs from z = 1 to 2 m.
+    """
+    kitchen = [(0.0, 0.0), (width, 0.0), (width, depth), (0.0, depth)]
+    second = [(width, 0.0), (2 * width, 0.0), (2 * width, depth), (width, depth)]
+    walls = room_walls(1, kitchen) + room_walls(2, second)
+    shared = next(w for w in walls if w["roomId"] == "room|1" and w["polygon"][0]["x"] == width
+                  and w["polygon"][1]["x"] == width)
+    door_start = depth / 2 - 0.5
     return {
         "rooms": [
-            {"id": "room|1", "roomType": "Kitchen", "floorPolygon": [point(x, z) for x, z in KITCHEN]},
-            {"id": "room|2", "roomType": "LivingRoom", "floorPolygon": [point(x, z) for x, z in LIVING]},
+            {"id": "room|1", "roomType": "Kitchen", "floorPolygon": [point(x, z) for x, z in kitchen]},
+            {"id": "room|2", "roomType": second_room, "floorPolygon": [point(x, z) for x, z in second]},
         ],
         "walls": walls,
-        # the shared wall of room 1 runs from (4, 0) to (4, 3): a hole 1.0 .. 2.0 m from its first point
+        # the shared wall of room 1 runs from (width, 0) to (width, depth): a 1 m hole in its middle
         "doors": [{"id": "door|1|2", "room0": "room|1", "room1": "room|2", "wall0": shared["id"],
                    "wall1": shared["id"].replace("|1|", "|2|"),
-                   "holePolygon": [point(1.0, 0.0), point(2.0, 0.0, 2.1)]}],
+                   "holePolygon": [point(door_start, 0.0), point(door_start + 1.0, 0.0, 2.1)]}],
         "windows": [],
         "objects": [
             obj("fridge", "Fridge_1", 0.6, 2.5, y=0.98),
@@ -225,3 +231,28 @@ def test_real_procthor_houses_read_cleanly():
         assert all(o.room is not None for o in scene.world_objects)
         count, _ = cv2.connectedComponents((scene.map.cells == FREE).astype(np.uint8), connectivity=8)
         assert count - 1 >= 1
+
+
+def test_procthor_example_recipe_names_the_rooms_of_a_small_house():
+    from selros_core.pipeline import Pipeline
+    from selros_core.recipe import load_recipe
+
+    # rooms of ProcTHOR's usual size (20 m2); see docs/semantic.md for two 12 m2 rooms behind a door
+    house = small_house(width=5.0, depth=4.0, second_room="Bedroom")
+    house["objects"] = [obj("fridge", "Fridge_1", 0.6, 3.5, y=0.98),
+                        obj("bed", "Bed_1", 8.6, 2.0, y=0.45, yaw=90.0,
+                            children=[obj("pillow", "RoboTHOR_pillow_dvala_v", 9.4, 2.0, y=0.95)]),
+                        obj("dresser", "Dresser_205_1", 7.0, 3.8, y=0.35, yaw=180.0)]
+    scene = house_to_scene(house, house_id="two-rooms")
+    recipe = load_recipe(Path(__file__).resolve().parents[3] / "examples" / "procthor.yaml")
+    result = Pipeline.from_recipe(recipe).run(scene)
+    labels = result.segmentation.labels
+    kitchen = int(labels[scene.map.world_to_pixel(2.5, 2.0)])
+    bedroom = int(labels[scene.map.world_to_pixel(6.0, 1.0)])
+    assert result.semantic.labels[kitchen] == "Kitchen1"
+    assert result.semantic.labels[bedroom] == "Bedroom1"
+    # the bed is seen through the door from the kitchen, but counted where it stands
+    assert "Bed" in result.observations[bedroom].objects
+    assert result.observations[kitchen].seen_elsewhere[bedroom]["Bed"] >= 1
+    assert all("Bed" not in result.observations[s].objects for s in result.observations if s != bedroom)
+    assert result.metrics["accuracy"] == 1.0 and result.metrics["iou"] > 0.9

@@ -61,7 +61,9 @@ class PromptSet:
         info = segment.info
         objects = ", ".join(segment.objects) if segment.objects else "none"
         if segment.seen_elsewhere:
-            objects += f"; seen from here but standing in other rooms: {', '.join(sorted(segment.seen_elsewhere))}"
+            elsewhere = "; ".join(f"{room_name(holder)}: {', '.join(sorted(labels))}"
+                                  for holder, labels in sorted(segment.seen_elsewhere.items()))
+            objects += f"; seen from here but standing in other rooms: {elsewhere}"
         if not with_room_info:
             text = self.fill("segment_objects", room_name=room_name(info.id), objects=objects)
         else:

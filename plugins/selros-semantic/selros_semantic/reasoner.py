@@ -141,7 +141,7 @@ def _evidence_pass(segments: list[SegmentFacts], object_sets: list[set[str]], kn
             best = int(np.argmax(weights))
             if weights[best] * factor > 0:
                 reasons.append((name, TYPES[best], float(weights[best] * factor)))
-        for name, reports in sorted(segment.seen_elsewhere.items()):
+        for name, reports in sorted(_seen_elsewhere(segment, objects).items()):
             weights = knowledge.weights(name)
             if weights is not None and settings.seen_elsewhere_weight > 0:
                 score += settings.seen_elsewhere_weight * robust_weights(weights, reports, settings,
@@ -150,6 +150,21 @@ def _evidence_pass(segments: list[SegmentFacts], object_sets: list[set[str]], kn
         log_q[segment.info.id] = logits - _logsumexp(logits)
         support[segment.info.id] = sorted(reasons, key=lambda r: -r[2])
     return Evidence(log_q, support)
+
+
+def _seen_elsewhere(segment: SegmentFacts, own: set[str]) -> dict[str, int]:
+    """Label -> views of what the segment's viewpoint saw standing in other segments.
+
+    Every other segment counts alike, whatever the border: furniture cuts a room into
+    pieces that touch only through narrow gaps, or not at all. A label counts once, with
+    the most views it got in any one segment; a label the segment holds itself not at all.
+    """
+    views: dict[str, int] = {}
+    for labels in segment.seen_elsewhere.values():
+        for name, reports in labels.items():
+            if name not in own:
+                views[name] = max(views.get(name, 0), reports)
+    return views
 
 
 def robust_weights(weights: np.ndarray, reports: int, settings: ReasonerSettings,

@@ -194,7 +194,7 @@ def test_a_piece_with_nothing_in_it_takes_its_type_from_what_it_sees_in_the_next
               segment(2, ["bed", "pillow"], area_m2=7.0, neighbours=[(1, "opening", 2.0)]),
               segment(3, ["refrigerator", "stove_burner"], area_m2=9.0, neighbours=[(1, "passage", 0.9)])]
     blind = OfflineReasoner(OfflineReasoner.Params(seen_elsewhere_weight=0.0))
-    pieces[0].seen_elsewhere = {"bed": 2, "pillow": 2}
+    pieces[0].seen_elsewhere = {2: {"bed": 2, "pillow": 2}}
     with_sight = HierarchicalLabeler().label(pieces, OfflineReasoner(), Transcript()).labels
     assert with_sight[1].startswith("Bedroom") and with_sight[3] == "Kitchen1"
     from selros_semantic.reasoner import segment_evidence

@@ -58,6 +58,6 @@ def test_objects_seen_in_other_rooms_are_named_apart(segment):
     from selros_semantic.prompts import PromptSet
 
     facts = segment(4, ["chair"], neighbours=[(5, "opening", 2.0)])
-    facts.seen_elsewhere = {"Bed": 2, "Pillow": 1}
+    facts.seen_elsewhere = {5: {"Pillow": 1, "Bed": 2}, 7: {"Lamp": 1}}
     text = PromptSet().segment(facts, with_room_info=True)
-    assert "chair; seen from here but standing in other rooms: Bed, Pillow" in text
+    assert "chair; seen from here but standing in other rooms: Room 005: Bed, Pillow; Room 007: Lamp" in text
