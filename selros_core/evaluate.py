@@ -204,8 +204,9 @@ def _init_worker() -> None:
     cv2.setNumThreads(1)
 
 
-def _run_process_pool(jobs: list[dict[str, Any]], workers: int, address: str | None) -> Iterator[dict[str, Any]]:
-    """Jobs on a pool of spawned processes, at most two in flight per worker.
+def _run_process_pool(jobs: list[dict[str, Any]], workers: int, address: str | None,
+                      task: Callable[[dict[str, Any]], dict[str, Any]] = evaluate_home) -> Iterator[dict[str, Any]]:
+    """Jobs on a pool of spawned processes, at most two in flight per worker; ``task`` runs one job.
 
     If a worker process dies, the homes in flight are retried once on a new pool;
     a home in flight during two deaths is reported as failed.
@@ -224,7 +225,7 @@ def _run_process_pool(jobs: list[dict[str, Any]], workers: int, address: str | N
             while queue or in_flight:
                 while queue and len(in_flight) < 2 * workers and not broken:
                     job = queue.pop()
-                    in_flight[pool.submit(evaluate_home, job)] = job
+                    in_flight[pool.submit(task, job)] = job
                 done, _ = wait(in_flight, return_when=FIRST_COMPLETED)
                 for future in done:
                     job = in_flight.pop(future)

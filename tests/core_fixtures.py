@@ -129,3 +129,16 @@ detector: {name: test-nearest}
 labeler: {name: test-oneshot}
 backend: {name: test-echo}
 """
+
+
+def job_that_may_kill_its_worker(job: dict) -> dict:
+    """A process-pool task: kills its worker for a home named "dies", and for "dies-once" on its first run."""
+    import os
+    from pathlib import Path
+
+    marker = Path(job.get("marker", "")) if job.get("marker") else None
+    if job["home"] == "dies" or (job["home"] == "dies-once" and marker is not None and not marker.exists()):
+        if marker is not None:
+            marker.touch()
+        os._exit(3)
+    return {"key": job["key"], "home": job["home"], "summary": {"ok": True}}
