@@ -36,8 +36,8 @@ def detections_from_metadata(objects: Iterable[Mapping], boxes: Mapping[str, Box
     Returns
     -------
     list of DetectedObject
-        One per object, label = AI2-THOR objectType, score 1.0, box when known; in
-        metadata order.
+        One per object, label = AI2-THOR objectType, score 1.0, box when known,
+        position (AI2-THOR x, z = map x, y) when the metadata gives one; in metadata order.
     """
     if source == "in_frame" and boxes is None:
         raise SelrosError("detections from source 'in_frame' need the frame's instance segmentation; "
@@ -57,8 +57,10 @@ def detections_from_metadata(objects: Iterable[Mapping], boxes: Mapping[str, Box
             continue
         if min_pixels > 0 and pixels.get(object_id, 0) < min_pixels:
             continue
+        position = obj.get("position")
         detections.append(DetectedObject(label=object_type, score=1.0,
-                                         box=tuple(float(v) for v in box) if box is not None else None))
+                                         box=tuple(float(v) for v in box) if box is not None else None,
+                                         position=(float(position["x"]), float(position["z"])) if position else None))
     return detections
 
 

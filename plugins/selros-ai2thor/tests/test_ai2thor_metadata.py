@@ -17,7 +17,7 @@ def thor_object(object_id, object_type, visible, x=0.0, z=0.0, size=(0.4, 0.8, 0
 
 
 OBJECTS = [
-    thor_object("Sofa|1|2", "Sofa", visible=True),
+    thor_object("Sofa|1|2", "Sofa", visible=True, x=2.5, z=-1.0),
     thor_object("Mug|3|4", "Mug", visible=False, pickupable=True),
     thor_object("Floor|0|0", "Floor", visible=True),
     thor_object("Television|5|6", "Television", visible=True),
@@ -31,6 +31,7 @@ def test_visible_source_reports_the_visible_flag_with_boxes_where_known():
     detections = detections_from_metadata(OBJECTS, BOXES, PIXELS, source="visible", ignore_types=["Floor"])
     assert [(d.label, d.box) for d in detections] == [("Sofa", (10.0, 20.0, 110.0, 90.0)), ("Television", None)]
     assert all(d.score == 1.0 for d in detections)
+    assert detections[0].position == (2.5, -1.0)  # AI2-THOR x, z are the map's x, y
 
 
 def test_in_frame_source_reports_what_the_instance_segmentation_shows():
