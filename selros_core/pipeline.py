@@ -325,6 +325,7 @@ def semantic_document(result: RunResult) -> dict[str, Any]:
         "id": seg, "label": result.semantic.labels.get(seg), "first_guess": result.semantic.first_guess.get(seg),
         "room": result.improved.mapping.get(seg), "objects": result.observations[seg].objects,
         "sightings": result.observations[seg].sightings,
+        "seen_elsewhere": {str(holder): labels for holder, labels in result.observations[seg].seen_elsewhere.items()},
         "viewpoint": result.viewpoints[seg].model_dump(), **info.model_dump(exclude={"id"}),
     } for seg, info in sorted(result.segmentation.rooms.items())]
     return {

@@ -201,7 +201,7 @@ def test_metrics_do_not_depend_on_how_ids_are_numbered():
 
 
 @pytest.mark.parametrize("assign", ["location", "viewpoint"])
-def test_located_detections_count_for_the_segment_they_stand_in(test_plugins, assign):
+def test_located_detections_count_for_the_segment_they_stand_in(tmp_path, test_plugins, assign):
     recipe = parse_recipe(yaml.safe_load(TEST_RECIPE))
     overrides = {"detector": {"name": "test-nearest", "params": {"located": True}}, "viewpoint": {"assign": assign}}
     recipe = parse_recipe(recipe.model_dump() | overrides)
@@ -217,6 +217,9 @@ def test_located_detections_count_for_the_segment_they_stand_in(test_plugins, as
         assert seen_behind_sofa.seen_elsewhere == {bed_segment: {"Bed": 4}}
         assert result.observations[bed_segment].sightings["Bed"] == 8  # four views from each piece
         assert all("Ghost" not in o.objects for o in result.observations.values())  # off the map: nowhere
+        written = json.loads((write_outputs(result, tmp_path / "out") / "semantic.json").read_text())
+        entry = next(e for e in written["segments"] if e["id"] == behind_sofa)
+        assert entry["objects"] == [] and entry["seen_elsewhere"] == {str(bed_segment): {"Bed": 4}}
     else:
         assert seen_behind_sofa.objects == ["Bed", "Ghost"]
         assert seen_behind_sofa.seen_elsewhere == {}
