@@ -229,8 +229,9 @@ def report(results, houses: dict, simulator: dict, detector: dict, segmenter: st
     clean, noisy = results["clean, inside"], results["noisy, inside"]
     lines += [
         "",
-        f"Noise costs {100 * (mean(clean, 'iou') - mean(noisy, 'iou')):+.1f} points of IoU and "
-        f"{100 * (mean(clean, 'accuracy') - mean(noisy, 'accuracy')):+.1f} points of accuracy of the labels of S "
+        f"Noise costs {round(100 * (mean(clean, 'iou') - mean(noisy, 'iou')), 1) + 0.0:+.1f} points of IoU and "
+        f"{round(100 * (mean(clean, 'accuracy') - mean(noisy, 'accuracy')), 1) + 0.0:+.1f} points of accuracy of the "
+        "labels of S "
         "(viewpoint inside; a negative cost is a gain).",
         "",
         "### What the recipe's choices give",
