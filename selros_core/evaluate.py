@@ -36,7 +36,7 @@ import time
 import traceback
 from collections import Counter
 from pathlib import Path
-from typing import Any, Callable, Iterable, Iterator
+from typing import Any, Callable, Generator, Iterable, Iterator
 
 from .errors import SelrosError
 from .progress import Progress
@@ -208,40 +208,48 @@ def _run_process_pool(jobs: list[dict[str, Any]], workers: int, address: str | N
                       task: Callable[[dict[str, Any]], dict[str, Any]] = evaluate_home) -> Iterator[dict[str, Any]]:
     """Jobs on a pool of spawned processes, at most two in flight per worker; ``task`` runs one job.
 
-    If a worker process dies, the homes in flight are retried once on a new pool;
-    a home in flight during two deaths is reported as failed.
+    When a worker process dies, every home in flight then is a suspect: the other homes go
+    on on a new pool, then each suspect runs again alone, so that only a home that kills
+    its worker on its own is reported failed.
+    """
+    queue = list(reversed(jobs))
+    suspects: list[dict[str, Any]] = []
+    while queue:
+        suspects += yield from _pool_pass(queue, workers, task)
+    for job in suspects:
+        if (yield from _pool_pass([job], 1, task)):
+            yield {"key": job["key"], "home": job["home"], "error": WORKER_DIED}
+
+
+def _pool_pass(queue: list[dict[str, Any]], workers: int,
+               task: Callable[[dict[str, Any]], dict[str, Any]]) -> Generator[dict[str, Any], None, list]:
+    """Run jobs popped from ``queue`` on a new pool until it is empty or a worker dies.
+
+    Yields the results; returns the jobs that were in flight when a worker died (none if none did).
     """
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
     from concurrent.futures.process import BrokenProcessPool
 
-    queue = list(reversed(jobs))
-    deaths: dict[str, int] = {}
-    context = _worker_context()
-    while queue:
-        pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_init_worker)
-        in_flight: dict[Any, dict[str, Any]] = {}
-        broken = False
-        try:
-            while queue or in_flight:
-                while queue and len(in_flight) < 2 * workers and not broken:
-                    job = queue.pop()
-                    in_flight[pool.submit(task, job)] = job
-                done, _ = wait(in_flight, return_when=FIRST_COMPLETED)
-                for future in done:
-                    job = in_flight.pop(future)
-                    try:
-                        yield future.result()
-                    except BrokenProcessPool:
-                        broken = True
-                        deaths[job["key"]] = deaths.get(job["key"], 0) + 1
-                        if deaths[job["key"]] >= 2:
-                            yield {"key": job["key"], "home": job["home"], "error": WORKER_DIED}
-                        else:
-                            queue.append(job)
-                if broken and not in_flight:
-                    break
-        finally:
-            pool.shutdown(wait=not broken, cancel_futures=True)
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=_worker_context(), initializer=_init_worker)
+    in_flight: dict[Any, dict[str, Any]] = {}
+    died: list[dict[str, Any]] = []
+    try:
+        while queue or in_flight:
+            while queue and len(in_flight) < 2 * workers and not died:
+                job = queue.pop()
+                in_flight[pool.submit(task, job)] = job
+            if not in_flight:
+                break
+            done, _ = wait(in_flight, return_when=FIRST_COMPLETED)
+            for future in done:
+                job = in_flight.pop(future)
+                try:
+                    yield future.result()
+                except BrokenProcessPool:
+                    died.append(job)
+    finally:
+        pool.shutdown(wait=not died, cancel_futures=True)
+    return died
 
 
 def _check_reachable(address: str, timeout_s: float = 5.0) -> None:

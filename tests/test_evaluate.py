@@ -318,6 +318,6 @@ def test_a_dying_worker_costs_only_the_homes_it_held(tmp_path):
             for home in ("a", "b", "dies-once", "c", "dies", "d")]
     results = {r["home"]: r for r in _run_process_pool(jobs, 2, None, task=job_that_may_kill_its_worker)}
     assert sorted(results) == ["a", "b", "c", "d", "dies", "dies-once"]
-    assert results["dies"]["error"] == WORKER_DIED  # died twice: reported, not retried again
-    assert results["dies-once"]["summary"] == {"ok": True} and marker.exists()  # retried once on a new pool
-    assert all(results[home]["summary"] == {"ok": True} for home in "abcd")
+    assert results["dies"]["error"] == WORKER_DIED  # killed its worker when run alone
+    assert results["dies-once"]["summary"] == {"ok": True} and marker.exists()  # run again, alone
+    assert all(results[home]["summary"] == {"ok": True} for home in "abcd")  # in flight at a death, yet kept
