@@ -273,6 +273,26 @@ def segment_on_grid(free: np.ndarray, factor: int, find_seeds: Callable[[np.ndar
     return labels
 
 
+def segment_by_seeds(occupancy: np.ndarray, resolution: float, min_free_area_m2: float, min_room_area_m2: float,
+                     max_room_area_m2: float, step_m: float, clutter_area_m2: float,
+                     find_seeds: Callable[[np.ndarray, float, float], np.ndarray]) -> np.ndarray:
+    """The frame of the segmenters that grow seeds found on a coarser grid (morphological, distance).
+
+    Checks the map and the area limits, falls back to one segment per free component
+    when the whole free space is below the minimum room area, and otherwise runs
+    :func:`segment_on_grid` with a grid cell of ``step_m`` (at least one pixel), seeds
+    searched without clutter blobs under ``clutter_area_m2``. ``find_seeds(coarse,
+    min_cells, max_cells)`` gets the room-area limits in coarse cells.
+    """
+    free = free_space(occupancy, resolution, min_free_area_m2)
+    min_px, max_px = area_limits_px(min_room_area_m2, max_room_area_m2, resolution)
+    if free.sum() < min_px:
+        return components(free)
+    factor = max(int(round(step_m / resolution)), 1)
+    return segment_on_grid(free, factor, lambda coarse: find_seeds(coarse, min_px / factor**2, max_px / factor**2),
+                           seed_space=without_clutter(free, clutter_area_m2 / resolution**2))
+
+
 @dataclass
 class ComponentLevel:
     """The components of ``distance > threshold`` inside a window of the map (see :func:`threshold_levels`).

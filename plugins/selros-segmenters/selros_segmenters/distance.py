@@ -27,13 +27,9 @@ from selros_core.types import OccupancyMap
 from .common import (
     ComponentLevel,
     RoomAreaParams,
-    area_limits_px,
-    components,
-    free_space,
     paint_levels,
-    segment_on_grid,
+    segment_by_seeds,
     threshold_levels,
-    without_clutter,
 )
 
 THRESHOLD_CHOICES = ("per-region", "global")
@@ -87,14 +83,10 @@ def segment_distance(occupancy: np.ndarray, resolution: float, min_room_area_m2:
     """
     if threshold_choice not in THRESHOLD_CHOICES:
         raise SelrosError(f"threshold_choice must be one of {', '.join(THRESHOLD_CHOICES)}, got {threshold_choice!r}")
-    free = free_space(occupancy, resolution, min_free_area_m2)
-    min_px, max_px = area_limits_px(min_room_area_m2, max_room_area_m2, resolution)
-    if free.sum() < min_px:
-        return components(free)
-    factor = max(int(round(threshold_step_m / resolution)), 1)
-    return segment_on_grid(free, factor, lambda coarse: distance_centres(
-        coarse, min_px / factor**2, max_px / factor**2, per_region=threshold_choice == "per-region"),
-        seed_space=without_clutter(free, clutter_area_m2 / resolution**2))
+    return segment_by_seeds(occupancy, resolution, min_free_area_m2, min_room_area_m2, max_room_area_m2,
+                            threshold_step_m, clutter_area_m2,
+                            lambda coarse, min_cells, max_cells: distance_centres(
+                                coarse, min_cells, max_cells, per_region=threshold_choice == "per-region"))
 
 
 def distance_centres(free: np.ndarray, min_px: float, max_px: float, per_region: bool = True) -> np.ndarray:

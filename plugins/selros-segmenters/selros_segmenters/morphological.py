@@ -21,13 +21,9 @@ from selros_core.types import OccupancyMap
 
 from .common import (
     RoomAreaParams,
-    area_limits_px,
-    components,
-    free_space,
     paint_levels,
-    segment_on_grid,
+    segment_by_seeds,
     threshold_levels,
-    without_clutter,
 )
 
 
@@ -72,13 +68,8 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, min_room_are
         For an empty, all-occupied or over-large map, a non-positive resolution,
         or area limits that are unordered or smaller than one pixel.
     """
-    free = free_space(occupancy, resolution, min_free_area_m2)
-    min_px, max_px = area_limits_px(min_room_area_m2, max_room_area_m2, resolution)
-    if free.sum() < min_px:
-        return components(free)
-    factor = max(int(round(erosion_step_m / resolution)), 1)
-    return segment_on_grid(free, factor, lambda coarse: erosion_seeds(coarse, min_px / factor**2, max_px / factor**2),
-                           seed_space=without_clutter(free, clutter_area_m2 / resolution**2))
+    return segment_by_seeds(occupancy, resolution, min_free_area_m2, min_room_area_m2, max_room_area_m2,
+                            erosion_step_m, clutter_area_m2, erosion_seeds)
 
 
 def erosion_seeds(free: np.ndarray, min_px: float, max_px: float) -> np.ndarray:
