@@ -28,7 +28,8 @@ from pathlib import Path
 
 import yaml
 
-from selros_core.evaluate import markdown_table, run_eval
+from selros_core.evaluate import run_eval
+from selros_core.report import markdown_table
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT.parent / "shared" / "data"

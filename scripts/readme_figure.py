@@ -9,7 +9,9 @@ import cv2
 import numpy as np
 
 from selros_core.mapio import colorize
-from selros_core.pipeline import Pipeline, draw_overview, load_scene
+from selros_core.inputs import load_scene
+from selros_core.overview import draw_overview
+from selros_core.pipeline import Pipeline
 from selros_core.recipe import load_recipe
 
 ROOT = Path(__file__).resolve().parents[1]

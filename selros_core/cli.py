@@ -95,14 +95,16 @@ def _segment(args: argparse.Namespace) -> None:
 def _check_output_file(path: Path) -> None:
     if path.suffix.lower() != ".png":
         raise SelrosError(f"--out {path} must be a .png file")
-    from .pipeline import check_writable
+    from .outputs import check_writable
 
     check_writable(path.parent)
     path.parent.mkdir(parents=True, exist_ok=True)
 
 
 def _run(args: argparse.Namespace) -> None:
-    from .pipeline import STAGES, Pipeline, check_writable, load_scene, write_outputs
+    from .inputs import load_scene
+    from .outputs import check_writable, write_outputs
+    from .pipeline import STAGES, Pipeline
     from .progress import Progress
     from .recipe import load_recipe
 

@@ -5,7 +5,8 @@ dataset reader and the home id; the worker loads the home itself, runs the
 pipeline, writes the run's files into the home's folder and returns a small
 summary, so memory stays flat however many homes there are. Jobs run in-process
 (``workers=1``), on a local process pool (default) or on a Ray cluster
-(``executor="ray"``).
+(``executor="ray"``, see :mod:`selros_core.executors`); the tables and plots are
+:mod:`selros_core.report`.
 
 Layout of the output directory (one recipe)::
 
@@ -36,23 +37,22 @@ import time
 import traceback
 from collections import Counter
 from pathlib import Path
-from typing import Any, Callable, Generator, Iterable, Iterator
+from typing import Any, Iterable
 
 from .errors import SelrosError
+from .executors import EXECUTORS, plugin_modules, run_in_process, start_fork_server
+from .outputs import check_writable, write_json
 from .progress import Progress
 from .recipe import Recipe, apply_overrides, load_recipe
 from .registry import default_registry
+from .report import import_plotting, markdown_table, mean_scores, write_plots
 
 log = logging.getLogger("selros.eval")
 
 SCORE_FILE = "score.json"
 RUN_FILES = ("segmentation.png", "improved.png", "semantic.json")
 DATASET_PREFIX = "dataset."
-SUMMARY_METRICS = ("iou", "msiou", "precision", "recall", "input_iou", "input_msiou")
-WORKER_DIED = "the worker process died while running this home (out of memory or a crash in native code)"
 
-
-# ----------------------------------------------------------------------------- jobs and workers
 
 def _fingerprint(recipe: dict[str, Any], dataset: dict[str, Any]) -> str:
     text = json.dumps({"recipe": recipe, "dataset": dataset}, sort_keys=True)
@@ -120,7 +120,7 @@ def evaluate_home(job: dict[str, Any]) -> dict[str, Any]:
     Returns ``{"key", "home", "summary"}`` on success, ``{"key", "home", "error"}``
     when the home could not be evaluated.
     """
-    from .pipeline import write_outputs
+    from .outputs import write_outputs
 
     started = time.perf_counter()
     home = job["home"]
@@ -136,7 +136,7 @@ def evaluate_home(job: dict[str, Any]) -> dict[str, Any]:
         summary["seconds"] = round(time.perf_counter() - started, 4)
         out = Path(job["out"])
         write_outputs(result, out)
-        _write_json_atomic(out / SCORE_FILE, {"fingerprint": job["fingerprint"], "summary": summary})
+        write_json(out / SCORE_FILE, {"fingerprint": job["fingerprint"], "summary": summary})
         return {"key": job["key"], "home": home, "summary": summary}
     except SelrosError as error:
         return {"key": job["key"], "home": home, "error": str(error)}
@@ -159,294 +159,6 @@ def finished_summary(out: Path, fingerprint: str) -> dict[str, Any] | None:
         return None
     return stored.get("summary")
 
-
-# ----------------------------------------------------------------------------- executors
-
-def _run_in_process(jobs: list[dict[str, Any]], workers: int, address: str | None) -> Iterator[dict[str, Any]]:
-    for job in jobs:
-        yield evaluate_home(job)
-
-
-def _plugin_modules(recipes: list[dict[str, Any]], dataset_kind: str) -> list[str]:
-    """Modules of the pipeline, of every plugin the recipes use and of the dataset reader."""
-    registry = default_registry()
-    modules = {"selros_core.pipeline", registry.spec("dataset", dataset_kind).target.partition(":")[0]}
-    for recipe in recipes:
-        for kind in ("segmenter", "detector", "interpreter", "labeler", "backend", "merger"):
-            config = recipe.get(kind)
-            if config is not None and (kind != "backend" or recipe.get("labeler") is not None):
-                modules.add(registry.spec(kind, config["name"]).target.partition(":")[0])
-    return sorted(modules)
-
-
-def _start_fork_server(modules: list[str]) -> None:
-    """Start the fork server now, importing these modules once for all workers, while this process goes on."""
-    import multiprocessing
-    from multiprocessing import forkserver
-
-    if "forkserver" in multiprocessing.get_all_start_methods():
-        multiprocessing.get_context("forkserver").set_forkserver_preload(modules)
-        forkserver.ensure_running()
-
-
-def _worker_context():
-    """Workers fork from the fork server (spawned where there is no fork)."""
-    import multiprocessing
-
-    method = "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
-    return multiprocessing.get_context(method)
-
-
-def _init_worker() -> None:
-    """Homes run in parallel processes: keep OpenCV to one thread per worker."""
-    import cv2
-
-    cv2.setNumThreads(1)
-
-
-def _run_process_pool(jobs: list[dict[str, Any]], workers: int, address: str | None,
-                      task: Callable[[dict[str, Any]], dict[str, Any]] = evaluate_home) -> Iterator[dict[str, Any]]:
-    """Jobs on a pool of spawned processes, at most two in flight per worker; ``task`` runs one job.
-
-    When a worker process dies, every home in flight then is a suspect: the other homes go
-    on on a new pool, then each suspect runs again alone, so that only a home that kills
-    its worker on its own is reported failed.
-    """
-    queue = list(reversed(jobs))
-    suspects: list[dict[str, Any]] = []
-    while queue:
-        suspects += yield from _pool_pass(queue, workers, task)
-    for job in suspects:
-        if (yield from _pool_pass([job], 1, task)):
-            yield {"key": job["key"], "home": job["home"], "error": WORKER_DIED}
-
-
-def _pool_pass(queue: list[dict[str, Any]], workers: int,
-               task: Callable[[dict[str, Any]], dict[str, Any]]) -> Generator[dict[str, Any], None, list]:
-    """Run jobs popped from ``queue`` on a new pool until it is empty or a worker dies.
-
-    Yields the results; returns the jobs that were in flight when a worker died (none if none did).
-    """
-    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-    from concurrent.futures.process import BrokenProcessPool
-
-    pool = ProcessPoolExecutor(max_workers=workers, mp_context=_worker_context(), initializer=_init_worker)
-    in_flight: dict[Any, dict[str, Any]] = {}
-    died: list[dict[str, Any]] = []
-    try:
-        while queue or in_flight:
-            while queue and len(in_flight) < 2 * workers and not died:
-                job = queue.pop()
-                in_flight[pool.submit(task, job)] = job
-            if not in_flight:
-                break
-            done, _ = wait(in_flight, return_when=FIRST_COMPLETED)
-            for future in done:
-                job = in_flight.pop(future)
-                try:
-                    yield future.result()
-                except BrokenProcessPool:
-                    died.append(job)
-    finally:
-        pool.shutdown(wait=not died, cancel_futures=True)
-    return died
-
-
-def _check_reachable(address: str, timeout_s: float = 5.0) -> None:
-    """Fail fast when nothing listens at a ``host:port`` or ``ray://host:port`` address (Ray would retry for minutes)."""
-    import socket
-
-    host, sep, port = address.removeprefix("ray://").rpartition(":")
-    if not sep or not port.isdigit():
-        return  # "auto", "local" and other forms Ray resolves itself
-    try:
-        socket.create_connection((host, int(port)), timeout=timeout_s).close()
-    except OSError as error:
-        raise SelrosError(f"no Ray cluster answers at {address} ({error.strerror or error}); start one with "
-                          "`ray start --head` and pass the address it prints, or leave out --address for a "
-                          "local Ray instance") from None
-
-
-def _run_ray(jobs: list[dict[str, Any]], workers: int | None, address: str | None) -> Iterator[dict[str, Any]]:
-    """Jobs as Ray tasks (one CPU each) on the cluster at ``address``, or on a local Ray instance."""
-    try:
-        import ray
-    except ImportError:
-        raise SelrosError("--executor ray needs the ray package; install it with "
-                          "pip install 'selros-core[ray]'") from None
-    started_here = not ray.is_initialized()
-    if started_here:
-        if address:
-            _check_reachable(address)
-        try:
-            if address:
-                ray.init(address=address, log_to_driver=False)
-            else:
-                ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
-        except Exception as error:
-            where = f"the Ray cluster at {address}" if address else "a local Ray instance"
-            raise SelrosError(f"could not connect to {where}: {type(error).__name__}: {error}") from None
-    try:
-        remote = ray.remote(num_cpus=1, max_retries=1)(evaluate_home)
-        capacity = workers or max(1, int(ray.cluster_resources().get("CPU", 1)))
-        queue = list(reversed(jobs))
-        in_flight: dict[Any, dict[str, Any]] = {}
-        while queue or in_flight:
-            while queue and len(in_flight) < 2 * capacity:
-                job = queue.pop()
-                in_flight[remote.remote(job)] = job
-            ready, _ = ray.wait(list(in_flight), num_returns=1)
-            for ref in ready:
-                job = in_flight.pop(ref)
-                try:
-                    yield ray.get(ref)
-                except Exception as error:  # a worker crash surfaces here as a Ray error
-                    yield {"key": job["key"], "home": job["home"], "error": f"Ray task failed: {type(error).__name__}"}
-    finally:
-        if started_here:
-            ray.shutdown()
-
-
-EXECUTORS: dict[str, Callable[..., Iterator[dict[str, Any]]]] = {"process": _run_process_pool, "ray": _run_ray}
-
-
-# ----------------------------------------------------------------------------- aggregation and reports
-
-def mean_scores(homes: dict[str, dict[str, Any]]) -> dict[str, Any]:
-    """Means over scored homes; semantic accuracy over all judged segments of the dataset.
-
-    ``accuracy`` is total correct / total judged segments (None when no segment
-    could be judged), not a mean of per-home shares.
-    """
-    mean: dict[str, Any] = {}
-    for name in SUMMARY_METRICS:
-        values = [home[name] for home in homes.values()]
-        mean[name] = sum(values) / len(values) if values else None
-    for key in ("accuracy", "accuracy_improved"):
-        correct = sum(home[f"{key}_counts"][0] for home in homes.values())
-        judged = sum(home[f"{key}_counts"][1] for home in homes.values())
-        mean[key] = correct / judged if judged else None
-        mean[f"{key}_counts"] = [correct, judged]
-    for name in ("segments", "rooms", "gt_rooms"):
-        values = [home[name] for home in homes.values()]
-        mean[name] = sum(values) / len(values) if values else None
-    mean["homes"] = len(homes)
-    return mean
-
-
-def _percent(value: float | None) -> str:
-    return "–" if value is None else f"{100 * value:.2f}"
-
-
-TABLE_ROWS = (
-    ("IoU", "iou", _percent), ("MSIoU", "msiou", _percent),
-    ("semantic accuracy (S)", "accuracy", _percent), ("semantic accuracy (S')", "accuracy_improved", _percent),
-    ("precision (Bormann)", "precision", _percent), ("recall (Bormann)", "recall", _percent),
-    ("IoU of S (before merge)", "input_iou", _percent), ("MSIoU of S (before merge)", "input_msiou", _percent),
-    ("segments per home (S)", "segments", lambda v: "–" if v is None else f"{v:.1f}"),
-    ("rooms per home (S')", "rooms", lambda v: "–" if v is None else f"{v:.1f}"),
-    ("ground-truth rooms per home", "gt_rooms", lambda v: "–" if v is None else f"{v:.1f}"),
-)
-
-
-SAME_WITHOUT_MERGE = {"input_iou": "iou", "input_msiou": "msiou", "rooms": "segments"}
-
-
-def markdown_table(methods: dict[str, dict[str, Any]], dataset: str) -> str:
-    """The comparison table (methods as columns, like the paper's Tables I and II) and per-home scores.
-
-    Rows no method has a value for, and the before-merge rows when no method merged
-    anything, are left out.
-    """
-    names = list(methods)
-    header = "| | " + " | ".join(names) + " |\n|---|" + "---:|" * len(names) + "\n"
-    lines = [f"Dataset `{dataset}`; scores in %.\n", header.rstrip("\n")]
-    for title, key, show in TABLE_ROWS:
-        values = [methods[n]["mean"].get(key) for n in names]
-        if all(value is None for value in values):
-            continue  # e.g. accuracy when no method labels segments
-        if key in SAME_WITHOUT_MERGE and all(methods[n]["mean"][key] == methods[n]["mean"][SAME_WITHOUT_MERGE[key]]
-                                             for n in names):
-            continue  # no method merged anything: S = S'
-        lines.append(f"| {title} | " + " | ".join(show(value) for value in values) + " |")
-    lines.append("| homes scored / failed | " + " | ".join(
-        f"{len(methods[n]['homes'])} / {len(methods[n]['failed'])}" for n in names) + " |")
-    homes = sorted({home for n in names for home in (*methods[n]["homes"], *methods[n]["failed"])})
-    lines += ["", "Per home, IoU / MSIoU of S' (%):", "", header.rstrip("\n")]
-    for home in homes:
-        cells = []
-        for n in names:
-            entry = methods[n]["homes"].get(home)
-            cells.append(f"{_percent(entry['iou'])} / {_percent(entry['msiou'])}" if entry else "failed")
-        lines.append(f"| {home} | " + " | ".join(cells) + " |")
-    failures = [(n, home, error) for n in names for home, error in methods[n]["failed"].items()]
-    if failures:
-        lines += ["", "Failed homes:", ""]
-        lines += [f"- {n} / {home}: {error}" for n, home, error in failures]
-    return "\n".join(lines) + "\n"
-
-
-def _import_plotting() -> None:
-    import matplotlib.backends.backend_agg  # noqa: F401  (what Figure.savefig uses for PNG)
-    import matplotlib.figure  # noqa: F401
-
-
-def write_plots(methods: dict[str, dict[str, Any]], out_dir: Path) -> list[Path]:
-    """``per_home.png`` (IoU and MSIoU bars per home and method) and ``iou_vs_segments.png``."""
-    from matplotlib.figure import Figure
-
-    names = list(methods)
-    homes = sorted({home for n in names for home in methods[n]["homes"]})
-    if not homes:
-        return []
-    width = 0.8 / len(names)
-    figure = Figure(figsize=(min(16, 3 + 0.35 * len(homes) * len(names)), 6))
-    axes = figure.subplots(2, 1, sharex=True)
-    for axis, key, title in zip(axes, ("iou", "msiou"), ("IoU", "MSIoU")):
-        for index, name in enumerate(names):
-            values = [methods[name]["homes"].get(home, {}).get(key, 0.0) for home in homes]
-            axis.bar([h + index * width for h in range(len(homes))], values, width, label=name)
-        axis.set_ylabel(title)
-        axis.set_ylim(0, 1)
-    axes[0].legend(fontsize="small", ncol=min(4, len(names)))
-    if len(homes) <= 60:
-        axes[1].set_xticks([h + 0.4 - width / 2 for h in range(len(homes))], homes, rotation=90, fontsize="small")
-    else:
-        axes[1].set_xlabel(f"{len(homes)} homes")
-        axes[1].set_xticks([])
-    figure.tight_layout()
-    per_home = out_dir / "per_home.png"
-    figure.savefig(per_home, dpi=100)
-
-    figure = Figure(figsize=(6, 4.5))
-    axis = figure.subplots()
-    for name in names:
-        entries = list(methods[name]["homes"].values())
-        axis.scatter([e["rooms"] for e in entries], [e["iou"] for e in entries], label=name, alpha=0.7, s=18)
-    axis.set_xlabel("segments of the scored segmentation S'")
-    axis.set_ylabel("IoU")
-    axis.set_ylim(0, 1)
-    axis.legend(fontsize="small")
-    figure.tight_layout()
-    scatter = out_dir / "iou_vs_segments.png"
-    figure.savefig(scatter, dpi=100)
-    return [per_home, scatter]
-
-
-def _write_json_atomic(path: Path, data: Any) -> None:
-    """Write JSON through a temporary file, so a reader never sees half a file."""
-    partial = path.with_name(f".{path.name}.partial")
-    partial.write_text(json.dumps(data, indent=2, default=_plain) + "\n")
-    partial.replace(path)
-
-
-def _plain(value: Any) -> Any:
-    if hasattr(value, "item"):  # numpy scalars
-        return value.item()
-    raise TypeError(f"cannot write {type(value).__name__} as JSON")
-
-
-# ----------------------------------------------------------------------------- entry point
 
 def parse_dataset(dataset: str) -> tuple[str, str]:
     """Split ``KIND:PATH`` (``generated:100``, ``selros-release:DIR``, ...) into kind and location."""
@@ -509,7 +221,7 @@ def run_eval(recipes: list[Path], dataset: str, out_dir: Path, overrides: list[s
         Before any work for a bad recipe, dataset or output directory; after
         writing metrics.json when every home failed.
     """
-    from .pipeline import Pipeline, check_writable
+    from .pipeline import Pipeline
 
     if not recipes:
         raise SelrosError("give at least one recipe to evaluate")
@@ -532,7 +244,7 @@ def run_eval(recipes: list[Path], dataset: str, out_dir: Path, overrides: list[s
                           "name: (or file name) so their results do not overwrite each other")
     recipe_data = [recipe.model_dump(mode="json") for recipe in loaded]
     if executor == "process" and workers != 1:
-        _start_fork_server(_plugin_modules(recipe_data, kind))
+        start_fork_server(plugin_modules(recipe_data, kind))
     _pipelines.clear()
     _readers.clear()
     for recipe, data in zip(loaded, recipe_data):  # every plugin and parameter checked before any home runs
@@ -562,15 +274,15 @@ def run_eval(recipes: list[Path], dataset: str, out_dir: Path, overrides: list[s
                 jobs.append(job)
 
     count = 1 if not jobs else _worker_count(workers, len(jobs))
-    run = _run_in_process if count == 1 and executor == "process" else EXECUTORS[executor]
+    run = run_in_process if count == 1 and executor == "process" else EXECUTORS[executor]
     if executor == "ray":
         count = workers  # None: as many as the cluster has CPUs
-    plotting = threading.Thread(target=_import_plotting, daemon=True)  # while the homes run
+    plotting = threading.Thread(target=import_plotting, daemon=True)  # while the homes run
     plotting.start()
     started = time.perf_counter()
     bar = Progress(len(jobs), label=f"eval {len(loaded)}x{len(home_ids)}", enabled=None if progress else False)
     outcomes: dict[str, dict[str, Any]] = {outcome["key"]: outcome for outcome in reused}
-    for outcome in run(jobs, count, address) if jobs else ():
+    for outcome in run(jobs, count, address, evaluate_home) if jobs else ():
         outcomes[outcome["key"]] = outcome
         bar.advance(outcome["home"], failed="error" in outcome)
         if "error" in outcome:
@@ -593,12 +305,12 @@ def run_eval(recipes: list[Path], dataset: str, out_dir: Path, overrides: list[s
         document = next(iter(methods.values()))
     else:
         for name, method in methods.items():
-            _write_json_atomic(out_dir / name / "metrics.json", method)
+            write_json(out_dir / name / "metrics.json", method)
         document = {"dataset": dataset, "methods": methods}
     document["elapsed_s"] = round(elapsed, 3)
     document["reused_homes"] = len(reused)
     out_dir.mkdir(parents=True, exist_ok=True)
-    _write_json_atomic(out_dir / "metrics.json", document)
+    write_json(out_dir / "metrics.json", document)
     table = markdown_table(methods, dataset)
     (out_dir / "results.md").write_text(table)
     plotting.join()

@@ -1,21 +1,18 @@
-"""The SeLRoS pipeline (paper, Algorithm 1) as composable stages, and its outputs."""
+"""The SeLRoS pipeline (paper, Algorithm 1) as composable stages.
+
+Reading a recipe's input is :mod:`selros_core.inputs`; writing a run's files is
+:mod:`selros_core.outputs`.
+"""
 
 from __future__ import annotations
 
-import json
 import logging
-import shutil
-import tempfile
 import time
-from pathlib import Path
 from typing import Any, Callable
 
-import cv2
 import numpy as np
-import yaml
 from pydantic import BaseModel, ConfigDict, Field
 
-from . import mapio
 from .errors import SelrosError
 from .interfaces import (
     LLMBackend,
@@ -27,7 +24,7 @@ from .interfaces import (
     Transcript,
 )
 from .metrics import segmentation_metrics, semantic_accuracy
-from .recipe import InputConfig, Recipe
+from .recipe import Recipe
 from .registry import Registry, default_registry
 from .types import (
     DetectedObject,
@@ -40,7 +37,6 @@ from .types import (
     SemanticInfo,
     View,
     Viewpoint,
-    room_type_of,
 )
 from .viewpoints import choose_viewpoint, nearest_segment
 
@@ -302,149 +298,3 @@ def score(ground_truth: GroundTruth, labels: np.ndarray, segment_labels: dict[in
             "per_segment": {str(k): v for k, v in acc["per_segment"].items()}}
             for name, acc in (("input", accuracy_before), ("improved", accuracy_after))},
     }
-
-
-def semantic_document(result: RunResult) -> dict[str, Any]:
-    """The content of semantic.json: one entry per final room, and per input segment."""
-    members: dict[int, list[int]] = {}
-    for seg, room in sorted(result.improved.mapping.items()):
-        members.setdefault(room, []).append(seg)
-    rooms = []
-    for room, info in sorted(result.improved.rooms.items()):
-        label = result.improved.room_labels.get(room, f"Room{room}")
-        segs = members.get(room, [])
-        rooms.append({
-            "id": room, "label": label, "type": room_type_of(label),
-            "area_m2": info.area_m2, "area_pct": info.area_pct, "length_m": info.length_m, "width_m": info.width_m,
-            "adjacent": info.adjacent,
-            "objects": sorted({o for s in segs for o in result.observations[s].objects}),
-            "merged_from": segs,
-            "viewpoint": result.room_viewpoints[room].model_dump() if room in result.room_viewpoints else None,
-        })
-    segments = [{
-        "id": seg, "label": result.semantic.labels.get(seg), "first_guess": result.semantic.first_guess.get(seg),
-        "room": result.improved.mapping.get(seg), "objects": result.observations[seg].objects,
-        "sightings": result.observations[seg].sightings,
-        "seen_elsewhere": {str(holder): labels for holder, labels in result.observations[seg].seen_elsewhere.items()},
-        "viewpoint": result.viewpoints[seg].model_dump(), **info.model_dump(exclude={"id"}),
-    } for seg, info in sorted(result.segmentation.rooms.items())]
-    return {
-        "home": result.scene.id, "resolution": result.scene.map.resolution, "origin": list(result.scene.map.origin),
-        "rooms": rooms, "segments": segments, "warnings": result.semantic.warnings,
-        "skipped": result.scene.skipped, "timings_s": result.timings, "llm_usage": result.transcript.totals(),
-    }
-
-
-def draw_overview(result: RunResult) -> np.ndarray:
-    """Colour map of S' with each room's label written at its viewpoint."""
-    image = mapio.colorize(result.improved.labels, result.scene.map)
-    height, width = image.shape[:2]
-    scale = max(1.0, 900.0 / max(height, width))
-    if scale > 1.0:
-        image = cv2.resize(image, (int(width * scale), int(height * scale)), interpolation=cv2.INTER_NEAREST)
-    font_scale = max(0.45, min(image.shape[:2]) / 1000)
-    for room, viewpoint in result.room_viewpoints.items():
-        text = result.improved.room_labels.get(room, str(room))
-        (tw, th), baseline = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, font_scale, 1)
-        x, y = int(viewpoint.col * scale - tw / 2), int(viewpoint.row * scale + th / 2)
-        cv2.rectangle(image, (x - 3, y - th - 3), (x + tw + 3, y + baseline + 1), (40, 40, 40), cv2.FILLED)
-        cv2.putText(image, text, (x, y), cv2.FONT_HERSHEY_SIMPLEX, font_scale, (255, 255, 255), 1, cv2.LINE_AA)
-    return image
-
-
-def check_writable(out_dir: Path) -> None:
-    """Fail before any work if the output directory cannot be created or written."""
-    target = out_dir
-    while not target.exists():
-        target = target.parent
-    if not target.is_dir():
-        raise SelrosError(f"output directory {out_dir} cannot be created: {target} is a file")
-    try:
-        with tempfile.TemporaryDirectory(dir=target, prefix=".selros-check-"):
-            pass
-    except OSError as error:
-        raise SelrosError(f"output directory {out_dir} is not writable: {error.strerror}") from None
-
-
-def write_outputs(result: RunResult, out_dir: str | Path) -> Path:
-    """Write every output file of a run into ``out_dir``, all or nothing.
-
-    Files are written to a temporary folder beside ``out_dir`` and moved in only once
-    all of them are complete.
-    """
-    out_dir = Path(out_dir)
-    check_writable(out_dir)
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}-", dir=out_dir.parent))
-    try:
-        mapio.save_labels(result.segmentation.labels, staging / "segmentation.png")
-        mapio.save_labels(result.improved.labels, staging / "improved.png")
-        cv2.imwrite(str(staging / "overview.png"), draw_overview(result))
-        _write_json(staging / "semantic.json", semantic_document(result))
-        with open(staging / "transcript.jsonl", "w") as handle:
-            for entry in result.transcript.entries:
-                handle.write(entry.model_dump_json() + "\n")
-        top_view = result.scene.meta.get("top_view")
-        if isinstance(top_view, dict) and isinstance(top_view.get("image"), np.ndarray):
-            cv2.imwrite(str(staging / "top_view.png"), cv2.cvtColor(top_view["image"], cv2.COLOR_RGB2BGR))
-        if result.recipe:
-            (staging / "recipe.yaml").write_text(yaml.safe_dump(result.recipe, sort_keys=False))
-        if result.metrics is not None:
-            _write_json(staging / "metrics.json", result.metrics)
-        out_dir.mkdir(parents=True, exist_ok=True)
-        (out_dir / "metrics.json").unlink(missing_ok=True)
-        for produced in staging.iterdir():
-            produced.replace(out_dir / produced.name)
-    finally:
-        shutil.rmtree(staging, ignore_errors=True)
-    return out_dir
-
-
-def _write_json(path: Path, data: Any) -> None:
-    path.write_text(json.dumps(data, indent=2, default=_json_default) + "\n")
-
-
-def _json_default(value: Any) -> Any:
-    if isinstance(value, np.generic):
-        return value.item()
-    if isinstance(value, Path):
-        return str(value)
-    raise TypeError(f"cannot serialise {type(value).__name__}")
-
-
-def load_scene(source: InputConfig, registry: Registry | None = None) -> Scene:
-    """The scene a recipe's ``input:`` describes: a map file or an environment, plus given stages."""
-    registry = registry or default_registry()
-    if source.environment is not None:
-        environment = registry.create("environment", source.environment.name, source.environment.params,
-                                      where="input.environment.params")
-        scene = environment.load()
-    else:
-        scene = Scene(id=Path(source.map.path).stem, map=mapio.load_map(source.map.path, source.map.resolution))
-    if source.segmentation is not None:
-        labels = mapio.read_label_image(source.segmentation)
-        if labels.shape != scene.map.shape:
-            raise SelrosError(f"input.segmentation {source.segmentation} is {labels.shape[1]}x{labels.shape[0]} "
-                              f"pixels but the map is {scene.map.shape[1]}x{scene.map.shape[0]}")
-        scene.segmentation = labels
-    if source.objects is not None:
-        scene.objects = read_objects(Path(source.objects))
-    if source.ground_truth is not None:
-        gt = mapio.read_label_image(source.ground_truth.labels, min_pixels=source.ground_truth.min_pixels)
-        if gt.shape != scene.map.shape:
-            raise SelrosError(f"input.ground_truth {source.ground_truth.labels} is {gt.shape[1]}x{gt.shape[0]} "
-                              f"pixels but the map is {scene.map.shape[1]}x{scene.map.shape[0]}")
-        scene.ground_truth = GroundTruth(labels=gt, types=source.ground_truth.types)
-    return scene
-
-
-def read_objects(path: Path) -> dict[int, list[str]]:
-    """Read given object lists: JSON ``{"<segment id>": ["label", ...]}``."""
-    try:
-        data = json.loads(path.read_text())
-        return {int(seg): [str(label) for label in labels] for seg, labels in data.items()}
-    except FileNotFoundError:
-        raise SelrosError(f"object list file {path} does not exist") from None
-    except (ValueError, TypeError, AttributeError):
-        raise SelrosError(f"{path} must be JSON of the form {{\"1\": [\"bed\", \"lamp\"], ...}} "
-                          "(segment id -> list of object labels)") from None

@@ -309,14 +309,14 @@ def test_unreachable_ray_address_is_a_clear_error(tmp_path, test_plugins, capsys
 
 
 def test_a_dying_worker_costs_only_the_homes_it_held(tmp_path):
-    from selros_core.evaluate import WORKER_DIED, _run_process_pool
+    from selros_core.executors import WORKER_DIED, run_process_pool
 
     from core_fixtures import job_that_may_kill_its_worker
 
     marker = tmp_path / "died-once"
     jobs = [{"key": f"k{home}", "home": home, "marker": str(marker)}
             for home in ("a", "b", "dies-once", "c", "dies", "d")]
-    results = {r["home"]: r for r in _run_process_pool(jobs, 2, None, task=job_that_may_kill_its_worker)}
+    results = {r["home"]: r for r in run_process_pool(jobs, 2, None, task=job_that_may_kill_its_worker)}
     assert sorted(results) == ["a", "b", "c", "d", "dies", "dies-once"]
     assert results["dies"]["error"] == WORKER_DIED  # killed its worker when run alone
     assert results["dies-once"]["summary"] == {"ok": True} and marker.exists()  # run again, alone

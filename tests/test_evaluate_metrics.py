@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from selros_core import SelrosError
-from selros_core.evaluate import mean_scores
 from selros_core.metrics import msiou_weights, segmentation_metrics, semantic_accuracy
+from selros_core.report import mean_scores
 
 
 def halves() -> np.ndarray:

@@ -5,7 +5,9 @@ import numpy as np
 import pytest
 
 from selros_core.cli import main
-from selros_core.pipeline import Pipeline, load_scene, write_outputs
+from selros_core.inputs import load_scene
+from selros_core.outputs import write_outputs
+from selros_core.pipeline import Pipeline
 from selros_core.recipe import parse_recipe
 
 from core_fixtures import TEST_RECIPE, two_rooms_with_sofa

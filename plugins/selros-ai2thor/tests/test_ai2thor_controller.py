@@ -216,7 +216,8 @@ def test_metadata_detector_refuses_scenes_of_other_environments():
 
 
 def test_top_view_is_georeferenced_and_written_with_the_outputs(tmp_path):
-    from selros_core.pipeline import Pipeline, write_outputs
+    from selros_core.outputs import write_outputs
+    from selros_core.pipeline import Pipeline
     from selros_core.interpret import RoomInfoInterpreter
     from selros_core.merge import AdjacencyMerger
 
