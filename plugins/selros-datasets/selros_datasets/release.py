@@ -37,9 +37,12 @@ _ROOM_LINE = re.compile(
     r"^Room\s+(?P<number>\d+)\s*-\s*Area:\s*(?P<area>[\d.]+)\s*%.*?"
     r"length and width:\s*\((?P<length>[\d.]+),\s*(?P<width>[\d.]+)\)\s*,\s*"
     r"Adjacent to:\s*(?P<adjacent>.*?)\s*,\s*Observed Object\s*=\s*\{(?P<objects>[^}]*)\}?\s*$")
+# homes 01-20 write ``color [B: 134, G: 137, R: 28]``, homes 21-30 ``color [[B: 43, G: 149, R: 214]]``
 _CENTRE_LINE = re.compile(
     r"^Room\s*#\s*(?P<number>\d+)\s*,\s*center\s*\[\s*(?P<x>-?[\d.]+)\s*,\s*(?P<y>-?[\d.]+)\s*\]\s*,\s*"
-    r"color\s*\[\s*B:\s*(?P<b>\d+)\s*,\s*G:\s*(?P<g>\d+)\s*,\s*R:\s*(?P<r>\d+)\s*\]\s*$")
+    r"color\s*(?P<open>\[\s*\[?)\s*B:\s*(?P<b>\d+)\s*,\s*G:\s*(?P<g>\d+)\s*,\s*R:\s*(?P<r>\d+)\s*"
+    r"(?P<close>\]\s*\]?)\s*$")
+_MAP_SIZE_LINE = re.compile(r"^Entire Map's size is\s*\(\s*(?P<a>[\d.]+)\s*,\s*(?P<b>[\d.]+)\s*\)\s*$")
 
 
 @dataclass
@@ -55,6 +58,18 @@ class ListedRoom:
 
 
 @dataclass
+class ObjectList:
+    """An object-list file: its rooms and the map size of its first line.
+
+    ``map_size_m`` is the two figures as written; the release gives width, height
+    in some homes and height, width in others (see :func:`map_size_matches`).
+    """
+
+    rooms: dict[int, ListedRoom]
+    map_size_m: tuple[float, float] | None = None
+
+
+@dataclass
 class Centre:
     """One line of a ``NN_bgr_centers.txt`` file."""
 
@@ -64,11 +79,11 @@ class Centre:
     bgr: tuple[int, int, int]
 
 
-def parse_object_list(path: str | Path) -> dict[int, ListedRoom]:
+def parse_object_list(path: str | Path) -> ObjectList:
     """Parse an object-list file of the release.
 
-    Copes with the release's quirks: a line whose closing brace is missing and
-    ``Adjacent to: No adjacent rooms``. The ``Entire Map's size`` line is skipped.
+    Copes with the release's quirks: a line whose closing brace is missing,
+    ``Adjacent to: No adjacent rooms`` and a map size written in either order.
 
     Parameters
     ----------
@@ -76,19 +91,27 @@ def parse_object_list(path: str | Path) -> dict[int, ListedRoom]:
 
     Returns
     -------
-    dict of room number (the ``k`` of ``Room 00k``) -> :class:`ListedRoom`.
+    :class:`ObjectList`: room number (the ``k`` of ``Room 00k``) -> :class:`ListedRoom`,
+    and the map size of the ``Entire Map's size is (a, b)`` line when there is one.
 
     Raises
     ------
     SelrosError
-        If the file is missing or a ``Room`` line cannot be read.
+        If the file is missing or a ``Room`` or map-size line cannot be read (naming the line).
     """
     path = Path(path)
     if not path.is_file():
         raise SelrosError(f"object list {path} does not exist")
-    rooms: dict[int, ListedRoom] = {}
+    listed = ObjectList(rooms={})
     for line_number, line in enumerate(path.read_text(errors="replace").splitlines(), start=1):
         line = line.strip()
+        if line.startswith("Entire"):
+            size = _MAP_SIZE_LINE.match(line)
+            if size is None:
+                raise SelrosError(f"{path} line {line_number} is not a map-size line of the form "
+                                  "\"Entire Map's size is (14.1, 10.1)\"")
+            listed.map_size_m = (float(size["a"]), float(size["b"]))
+            continue
         if not line.startswith("Room"):
             continue
         match = _ROOM_LINE.match(line)
@@ -96,17 +119,27 @@ def parse_object_list(path: str | Path) -> dict[int, ListedRoom]:
             raise SelrosError(f"{path} line {line_number} is not a room line of the form 'Room 001 - Area: "
                               "9.5 % in entire map, Approximate length and width: (5.4, 1.8), Adjacent to: "
                               "Room 007, Observed Object = {bed, ...}'")
-        adjacent_text = match["adjacent"]
-        adjacent = [int(n) for n in re.findall(r"Room\s+(\d+)", adjacent_text)]
+        adjacent = [int(n) for n in re.findall(r"Room\s+(\d+)", match["adjacent"])]
         objects = [name.strip() for name in match["objects"].split(",") if name.strip()]
         number = int(match["number"])
-        rooms[number] = ListedRoom(number, float(match["area"]), float(match["length"]), float(match["width"]),
-                                   adjacent, objects)
-    return rooms
+        listed.rooms[number] = ListedRoom(number, float(match["area"]), float(match["length"]),
+                                          float(match["width"]), adjacent, objects)
+    return listed
+
+
+def map_size_matches(map_size_m: tuple[float, float], shape: tuple[int, int], resolution: float,
+                     tolerance_m: float = 0.1) -> bool:
+    """Whether a written map size is the image's, as width, height or as height, width."""
+    height, width = shape[0] * resolution, shape[1] * resolution
+    a, b = map_size_m
+    return any(abs(a - x) <= tolerance_m and abs(b - y) <= tolerance_m for x, y in ((width, height), (height, width)))
 
 
 def parse_centres(path: str | Path) -> list[Centre]:
-    """Parse a ``NN_bgr_centers.txt`` file: one ``Room #k, center [x, y], color [B: b, G: g, R: r]`` per line."""
+    """Parse a ``NN_bgr_centers.txt`` file: one ``Room #k, center [x, y], color [B: b, G: g, R: r]`` per line.
+
+    The colour may also be written in double brackets, ``color [[B: b, G: g, R: r]]`` (homes 21-30).
+    """
     path = Path(path)
     if not path.is_file():
         raise SelrosError(f"centres file {path} does not exist")
@@ -115,9 +148,10 @@ def parse_centres(path: str | Path) -> list[Centre]:
         if not line.strip():
             continue
         match = _CENTRE_LINE.match(line.strip())
-        if match is None:
+        if match is None or match["open"].count("[") != match["close"].count("]"):
             raise SelrosError(f"{path} line {line_number} is not of the form "
-                              "'Room #1, center [11.68, 5.06], color [B: 134, G: 137, R: 28]'")
+                              "'Room #1, center [11.68, 5.06], color [B: 134, G: 137, R: 28]' "
+                              "(or with the colour in double brackets, color [[B: 134, G: 137, R: 28]])")
         centres.append(Centre(int(match["number"]), float(match["x"]), float(match["y"]),
                               (int(match["b"]), int(match["g"]), int(match["r"]))))
     return centres
@@ -278,8 +312,11 @@ def read_release_home(directory: str | Path, home_id: str, resolution: float = 0
     listed_path = directory / "object_information" / f"{home_id}_segmented_with_object_list.txt"
     if listed_path.is_file():
         listed = parse_object_list(listed_path)
+        if listed.map_size_m and not map_size_matches(listed.map_size_m, bgr.shape[:2], resolution):
+            skipped.append(f"{listed_path.name}: the map size {listed.map_size_m} m is not the size of "
+                           f"{vrf_path.name} at {resolution} m per pixel in either order")
         objects = {segment: [] for segment in centre_of}
-        for number, room in listed.items():
+        for number, room in listed.rooms.items():
             if number in centre_of:
                 objects[number] = room.objects
             else:

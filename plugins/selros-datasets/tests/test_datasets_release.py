@@ -10,8 +10,10 @@ import numpy as np
 import pytest
 
 from selros_core import SelrosError, default_registry
+from selros_core.interpret import interpret_rooms
 from selros_core.metrics import segmentation_metrics
-from selros_datasets.release import parse_centres, parse_object_list, read_release_home, release_home_ids
+from selros_datasets.release import (map_size_matches, parse_centres, parse_object_list, read_release_home,
+                                     release_home_ids)
 
 RED = (0, 0, 200)          # BGR
 GREEN = (0, 180, 0)
@@ -121,7 +123,9 @@ def test_object_list_quirks(tmp_path):
                     "Adjacent to: No adjacent rooms, Observed Object = {coffee_table, speaker_(stero_equipment), table\n"
                     "Room 002 - Area: 3.1 % in entire map, Approximate length and width: (1.5, 0.5), "
                     "Adjacent to: Room 001, Room 004, Observed Object = {}\n")
-    rooms = parse_object_list(path)
+    listed = parse_object_list(path)
+    rooms = listed.rooms
+    assert listed.map_size_m == (9.1, 9.1)
     assert rooms[1].adjacent == [] and rooms[1].objects == ["coffee_table", "speaker_(stero_equipment)", "table"]
     assert rooms[1].length_m == 9.08 and rooms[1].area_pct == 100.0
     assert rooms[2].adjacent == [1, 4] and rooms[2].objects == []
@@ -142,6 +146,80 @@ def test_centres_parse_and_reject_garbage(tmp_path):
     path.write_text("Room #1 somewhere\n")
     with pytest.raises(SelrosError, match="line 1"):
         parse_centres(path)
+
+
+def test_centres_in_double_brackets_parse_and_unbalanced_brackets_do_not(tmp_path):
+    path = tmp_path / "c.txt"
+    path.write_text("Room #1, center [-0.27, 3.29], color [[B: 43, G: 149, R: 214]]\n"
+                    "Room #2, center [-1.87, 2.61], color [[ B: 49, G: 191, R: 25 ]]\n")
+    first, second = parse_centres(path)
+    assert (first.number, first.x, first.y, first.bgr) == (1, -0.27, 3.29, (43, 149, 214))
+    assert second.bgr == (49, 191, 25)
+    path.write_text("Room #1, center [-0.27, 3.29], color [[B: 43, G: 149, R: 214]]\n"
+                    "Room #2, center [-1.87, 2.61], color [[B: 49, G: 191, R: 25]\n")
+    with pytest.raises(SelrosError, match=r"c\.txt line 2 .*double brackets"):
+        parse_centres(path)
+
+
+def test_map_size_is_read_in_either_order_and_a_bad_size_line_is_an_error(tmp_path):
+    path = tmp_path / "list.txt"
+    path.write_text("Entire Map's size is (7.5, 6.5)\n")
+    assert parse_object_list(path).map_size_m == (7.5, 6.5)
+    assert map_size_matches((7.5, 6.5), (375, 325), 0.02)      # height, width
+    assert map_size_matches((6.5, 7.5), (375, 325), 0.02)      # width, height
+    assert not map_size_matches((7.5, 7.5), (375, 325), 0.02)
+    path.write_text("Room 001 - Area: 100.0 % in entire map, Approximate length and width: (1.0, 1.0), "
+                    "Adjacent to: No adjacent rooms, Observed Object = {bed}\nEntire Map's size is big\n")
+    with pytest.raises(SelrosError, match=r"list\.txt line 2 is not a map-size line"):
+        parse_object_list(path)
+
+
+def write_reachable_home(root: Path, home: str = "21", size_line: str = "Entire Map's size is (1.5, 2.0)") -> Path:
+    """A home of the release's second kind: a 0.25 m reachable-position grid drawn at 50 px/m.
+
+    Free space is whole 12.5 px blocks (no walls drawn: segments touch directly),
+    the centres file writes colours in double brackets and the map size is height, width.
+    """
+    (root / "vrf").mkdir(parents=True, exist_ok=True)
+    for sub in ("object_information", "ground_truth"):
+        (root / sub).mkdir(exist_ok=True)
+    cells = np.zeros((6, 8), bool)          # 0.25 m cells: 1.5 m x 2.0 m
+    cells[1:5, 1:7] = True
+    cells[4, 1:3] = False                    # a blocky notch
+    pixels = cv2.resize(cells.astype(np.uint8), (100, 75), interpolation=cv2.INTER_NEAREST).astype(bool)
+    vrf = np.zeros((75, 100, 3), np.uint8)
+    vrf[pixels & (np.arange(100) < 50)[None, :]] = (43, 149, 214)
+    vrf[pixels & (np.arange(100) >= 50)[None, :]] = (49, 191, 25)
+    cv2.imwrite(str(root / "vrf" / f"{home}_segmented.png"), vrf)
+    (root / "vrf" / f"{home}_bgr_centers.txt").write_text(
+        "Room #1, center [-0.27, 3.29], color [[B: 49, G: 191, R: 25]]\n"
+        "Room #2, center [-1.87, 2.61], color [[B: 43, G: 149, R: 214]]\n")
+    (root / "object_information" / f"{home}_segmented_with_object_list.txt").write_text(
+        f"{size_line}\n"
+        "Room 001 - Area: 52.0 % in entire map, Approximate length and width: (1.0, 1.0), Adjacent to: Room 002, "
+        "Observed Object = {bed, pillow, refrigerator, sofa, toilet}\n"
+        "Room 002 - Area: 48.0 % in entire map, Approximate length and width: (1.0, 1.0), Adjacent to: Room 001, "
+        "Observed Object = {sofa, television_set, bed, toilet, cistern\n")
+    gt = np.zeros((75, 100, 3), np.uint8)
+    gt[pixels] = (211, 24, 147)
+    cv2.imwrite(str(root / "ground_truth" / f"{home}_ground_truth.png"), gt)
+    return root
+
+
+def test_a_reachable_position_home_loads(tmp_path):
+    scene = read_release_home(write_reachable_home(tmp_path), "21")
+    assert scene.skipped == ["no room_types.json in " + str(tmp_path) + ": ground-truth rooms have no types"]
+    assert scene.segmentation[30, 75] == 1 and scene.segmentation[30, 25] == 2
+    assert scene.objects[2][-1] == "cistern" and len(scene.objects[1]) == 5
+    assert scene.map.free.sum() == (scene.segmentation > 0).sum() == scene.ground_truth.labels.astype(bool).sum()
+    rooms = interpret_rooms(scene.segmentation, scene.map.resolution)
+    assert rooms[1].adjacent == [2] and rooms[1].boundaries[0].length_m == pytest.approx(1.0, abs=0.05)
+
+
+def test_a_map_size_of_neither_order_is_reported_not_fatal(tmp_path):
+    scene = read_release_home(write_reachable_home(tmp_path, size_line="Entire Map's size is (3.0, 3.0)"), "21")
+    assert any("map size (3.0, 3.0)" in reason for reason in scene.skipped)
+    assert scene.segmentation.max() == 2
 
 
 def test_bad_locations_give_clear_errors(tmp_path):
@@ -186,5 +264,18 @@ def test_release_homes_score_as_published_in_the_data_readme():
         result = segmentation_metrics(scene.ground_truth.labels, scene.segmentation)
         ious.append(result["iou"])
         msious.append(result["msiou"])
-    assert np.mean(ious) == pytest.approx(0.602, abs=0.001)
-    assert np.mean(msious) == pytest.approx(0.484, abs=0.001)
+    assert len(ious) == 15  # homes 01-10 and 21-25, both colour variants of the centres files
+    assert np.mean(ious) == pytest.approx(0.584, abs=0.001)
+    assert np.mean(msious) == pytest.approx(0.471, abs=0.001)
+
+
+def test_a_home_that_cannot_load_fails_alone_in_eval(tmp_path, capsys):
+    from selros_core.evaluate import run_eval
+
+    data = write_reachable_home(write_release(tmp_path / "release", "01"), "21")
+    (data / "vrf" / "21_bgr_centers.txt").write_text("Room #1, center [-0.27, 3.29], color [[B: 49, G: 191, R: 25]]\n"
+                                                    "Room #2, center [-1.87, 2.61], colour (43, 149, 214)\n")
+    recipe = Path(__file__).resolve().parents[3] / "examples" / "selros_release.yaml"
+    document = run_eval([recipe], f"selros-release:{data}", tmp_path / "out", [], workers=1, progress=False)
+    assert list(document["homes"]) == ["01"] and list(document["failed"]) == ["21"]
+    assert "21_bgr_centers.txt line 2 is not of the form" in document["failed"]["21"]
