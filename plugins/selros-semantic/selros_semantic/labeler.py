@@ -22,7 +22,7 @@ from selros_core import (
 
 from .answers import EnvironmentAnswer, RoomGuess, parse_environment_answer, parse_room_answer, response_schema, split_label
 from .knowledge import load_knowledge
-from .prompts import PromptSet, room_name
+from .prompts import PromptSet, common_labels, room_name
 from .reasoner import ReasonerSettings, room_level_type
 
 Mode = Literal["selros", "obj_info", "obj_room_info"]
@@ -94,9 +94,10 @@ class HierarchicalLabeler(SemanticLabeler):
         return SemanticInfo(labels=labels, first_guess=guesses, warnings=warnings)
 
     # --- room level -----------------------------------------------------------------
-    def _room_request(self, segment: SegmentFacts, prompts: PromptSet, structured: bool) -> CompletionRequest:
+    def _room_request(self, segment: SegmentFacts, prompts: PromptSet, structured: bool,
+                      common: frozenset[str] = frozenset()) -> CompletionRequest:
         schema = response_schema(RoomGuess)
-        text = prompts.fill("room_query", facts=prompts.segment(segment, with_room_info=True),
+        text = prompts.fill("room_query", facts=prompts.segment(segment, with_room_info=True, common=common),
                             room_name=room_name(segment.info.id), room_types=", ".join(ROOM_TYPES),
                             answer_format=prompts.answer_format("room", structured, schema, [segment.info.id]))
         return CompletionRequest(
@@ -106,7 +107,8 @@ class HierarchicalLabeler(SemanticLabeler):
 
     def _room_level(self, segments: list[SegmentFacts], backend: LLMBackend, transcript: Transcript,
                     prompts: PromptSet, structured: bool, warnings: list[str]) -> dict[int, str]:
-        pending = {s.info.id: self._room_request(s, prompts, structured) for s in segments}
+        common = common_labels(segments)
+        pending = {s.info.id: self._room_request(s, prompts, structured, common) for s in segments}
         guesses: dict[int, str] = {}
         failures: dict[int, str] = {}
         for attempt in range(1, self.params.max_retries + 2):
@@ -120,7 +122,7 @@ class HierarchicalLabeler(SemanticLabeler):
                                                    error=failures[seg]))
                     continue
                 transcript.add(TranscriptEntry(stage=STAGE_ROOM, attempt=attempt, request=request, completion=result))
-                room_type = parse_room_answer(result.text, seg)
+                room_type = parse_room_answer(prompts.answer_section(result.text), seg)
                 if room_type in ROOM_TYPES:
                     guesses[seg] = room_type
                     del pending[seg]
@@ -144,9 +146,12 @@ class HierarchicalLabeler(SemanticLabeler):
         mode = self.params.mode
         ids = [s.info.id for s in segments]
         schema = response_schema(EnvironmentAnswer)
+        common = common_labels(segments)
         facts = "\n".join(prompts.segment(s, with_room_info=mode != "obj_info", guess=guesses.get(s.info.id),
-                                          show_guess=mode == "selros") for s in segments)
+                                          show_guess=mode == "selros", common=common) for s in segments)
+        total_area = sum(s.info.area_m2 for s in segments)
         text = prompts.fill("environment_query" if mode == "selros" else "single_query", count=len(segments),
+                            total_area_m2=f"{total_area:.1f}",
                             facts=facts, room_types=", ".join(ROOM_TYPES), **prompts.examples(ids),
                             answer_format=prompts.answer_format("environment", structured, schema, ids))
         return CompletionRequest(
@@ -167,7 +172,7 @@ class HierarchicalLabeler(SemanticLabeler):
                 best.problems = [f"the backend failed: {_describe(error)}"] if not best.labels else best.problems
                 continue
             transcript.add(TranscriptEntry(stage=stage, attempt=attempt, request=request, completion=completion))
-            check = check_labels(parse_environment_answer(completion.text), ids)
+            check = check_labels(parse_environment_answer(prompts.answer_section(completion.text)), ids)
             if len(check.labels) >= len(best.labels) or not best.labels:
                 best = check
             if not check.problems:

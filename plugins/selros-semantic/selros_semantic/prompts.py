@@ -18,6 +18,7 @@ TEMPLATE_NAMES = (
     "single_query", "answer_room_json", "answer_room_lines", "answer_environment_json",
     "answer_environment_lines", "reask", "reask_room",
 )
+OPTIONAL_TEMPLATE_NAMES = ("answer_marker",)
 
 
 def prompt_versions() -> list[str]:
@@ -40,11 +41,12 @@ class PromptSet:
         folder = resources.files("selros_semantic") / "prompts" / version
         self.version = version
         self.templates: dict[str, Template] = {}
-        for name in TEMPLATE_NAMES:
+        for name in TEMPLATE_NAMES + OPTIONAL_TEMPLATE_NAMES:
             path = folder / f"{name}.txt"
-            if not path.is_file():
+            if path.is_file():
+                self.templates[name] = Template(path.read_text(encoding="utf-8").strip())
+            elif name in TEMPLATE_NAMES:
                 raise SelrosError(f"prompt version {version!r} lacks the template {name}.txt")
-            self.templates[name] = Template(path.read_text(encoding="utf-8").strip())
 
     def fill(self, name: str, **values: object) -> str:
         try:
@@ -56,21 +58,34 @@ class PromptSet:
     def role(self) -> str:
         return self.fill("role", room_types=", ".join(ROOM_TYPES))
 
+    def answer_section(self, text: str) -> str:
+        """The part of an answer after its last marker line (``Answer:`` in v2); all of it without one."""
+        if "answer_marker" not in self.templates:
+            return text
+        marker = self.templates["answer_marker"].template.strip().lower()
+        lines = text.splitlines()
+        starts = [i for i, line in enumerate(lines) if line.strip().strip("*#").strip().lower() == marker]
+        return "\n".join(lines[starts[-1] + 1:]) if starts else text
+
     def segment(self, segment: SegmentFacts, with_room_info: bool, guess: str | None = None,
-                show_guess: bool = False) -> str:
+                show_guess: bool = False, common: frozenset[str] = frozenset()) -> str:
+        """One segment's facts; ``common`` are the labels reported from most segments of the home."""
         info = segment.info
-        objects = ", ".join(segment.objects) if segment.objects else "none"
+        elsewhere = ""
         if segment.seen_elsewhere:
-            elsewhere = "; ".join(f"{room_name(holder)}: {', '.join(sorted(labels))}"
-                                  for holder, labels in sorted(segment.seen_elsewhere.items()))
-            objects += f"; seen from here but standing in other rooms: {elsewhere}"
+            elsewhere = "; seen from here but standing in other rooms: " + "; ".join(
+                f"{room_name(holder)}: {', '.join(sorted(labels))}"
+                for holder, labels in sorted(segment.seen_elsewhere.items()))
+        objects = (", ".join(segment.objects) if segment.objects else "none") + elsewhere
+        distinctive = ", ".join(o for o in segment.objects if o not in common) or "none"
+        values = dict(room_name=room_name(info.id), objects=objects, distinctive_objects=distinctive + elsewhere,
+                      common_objects=", ".join(o for o in segment.objects if o in common) or "none")
         if not with_room_info:
-            text = self.fill("segment_objects", room_name=room_name(info.id), objects=objects)
+            text = self.fill("segment_objects", **values)
         else:
-            text = self.fill("segment_facts", room_name=room_name(info.id), area_m2=f"{info.area_m2:.2f}",
-                             area_pct=f"{info.area_pct:.2f}", length_m=f"{info.length_m:.2f}",
-                             width_m=f"{info.width_m:.2f}", neighbours=describe_neighbours(segment),
-                             objects=objects)
+            text = self.fill("segment_facts", area_m2=f"{info.area_m2:.2f}", area_pct=f"{info.area_pct:.2f}",
+                             length_m=f"{info.length_m:.2f}", width_m=f"{info.width_m:.2f}",
+                             neighbours=describe_neighbours(segment), borders=describe_borders(segment), **values)
         if show_guess:
             text = self.fill("segment_with_guess", facts=text, guess=guess or "none")
         return text
@@ -89,6 +104,23 @@ class PromptSet:
         a, b = (segment_ids + segment_ids)[:2] if len(segment_ids) < 2 else segment_ids[:2]
         return {"same_example": f"{room_name(a)}: Bedroom1, {room_name(b)}: Bedroom1",
                 "different_example": f"{room_name(a)}: Bedroom1, {room_name(b)}: Bedroom2"}
+
+
+def common_labels(segments: list[SegmentFacts]) -> frozenset[str]:
+    """Labels reported from more than half of a home's segments, and from at least three of them."""
+    counts: dict[str, int] = {}
+    for segment in segments:
+        for label in set(segment.objects):
+            counts[label] = counts.get(label, 0) + 1
+    return frozenset(label for label, n in counts.items() if n >= 3 and 2 * n > len(segments))
+
+
+def describe_borders(segment: SegmentFacts) -> str:
+    """``Room 003 (2.1 m), Room 005 (0.8 m)`` or ``none``: each neighbour and the length of the shared border."""
+    by_neighbour = {b.neighbour: b for b in segment.info.boundaries}
+    parts = [f"{room_name(n)} ({by_neighbour[n].length_m:.1f} m)" if n in by_neighbour else room_name(n)
+             for n in segment.info.adjacent]
+    return ", ".join(parts) if parts else "none"
 
 
 def describe_neighbours(segment: SegmentFacts) -> str:

@@ -61,3 +61,34 @@ def test_objects_seen_in_other_rooms_are_named_apart(segment):
     facts.seen_elsewhere = {5: {"Pillow": 1, "Bed": 2}, 7: {"Lamp": 1}}
     text = PromptSet().segment(facts, with_room_info=True)
     assert "chair; seen from here but standing in other rooms: Room 005: Bed, Pillow; Room 007: Lamp" in text
+
+
+def test_v2_sets_apart_objects_reported_from_most_segments(home):
+    from selros_semantic.prompts import common_labels
+
+    common = common_labels(home)
+    assert common == {"chair"}  # in all four segments; "bed" is in two of four, not more than half
+    text = PromptSet("v2").segment(home[1], with_room_info=True, common=common)
+    assert "objects {bed, pillow, lamp}; also reported from most segments of the home {chair}" in text
+    assert "borders Room 001 (0.9 m), Room 003 (2.4 m), Room 004 (1.0 m)" in text
+    assert "passage" not in text and "opening" not in text
+    assert common_labels(home[:2]) == frozenset()  # fewer than three segments: nothing counts as common
+
+
+def test_v2_environment_query_shows_the_floor_area_and_asks_for_rooms_before_the_answer(home):
+    transcript = Transcript()
+    labeler = HierarchicalLabeler(HierarchicalLabeler.Params(mode="selros", prompt_version="v2"))
+
+    class LineBackend(OfflineReasoner):
+        supports_schema = False
+
+    labeler.label(home, LineBackend(), transcript)
+    text = transcript.entries[-1].request.messages[1].content
+    assert "26.0 m² of floor in all" in text and 'write a line "Answer:"' in text
+
+
+def test_answer_section_reads_after_the_last_marker_only_in_versions_that_have_one():
+    answer = "Bedroom1 = Room 001 + Room 002: bed\nRoom 002: Kitchen1 (a draft)\n**Answer:**\nRoom 001: Bedroom1\nRoom 002: Bedroom1"
+    assert PromptSet("v2").answer_section(answer) == "Room 001: Bedroom1\nRoom 002: Bedroom1"
+    assert PromptSet("v2").answer_section("Room 001: Bedroom1") == "Room 001: Bedroom1"
+    assert PromptSet("v1").answer_section(answer) == answer
