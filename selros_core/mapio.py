@@ -10,25 +10,80 @@ import numpy as np
 import yaml
 
 from .errors import SelrosError
+from .limits import limit, over_limit, parse_yaml, read_input_bytes, read_input_text
 from .types import FREE, OCCUPIED, UNKNOWN, OccupancyMap
 
 ROS_UNKNOWN_GREY = 205
-MAX_PIXELS = 10_000 * 10_000
+MIN_RESOLUTION, MAX_RESOLUTION = 1e-4, 10.0  # metres per pixel: 0.1 mm to 10 m
+IMAGE_FORMATS = "PNG, PGM/PPM, BMP or JPEG"
 
 
-def _read_image(path: Path, flags: int = cv2.IMREAD_UNCHANGED) -> np.ndarray:
-    if not path.exists():
-        raise SelrosError(f"map file {path} does not exist")
-    if path.is_dir():
-        raise SelrosError(f"{path} is a directory; expected an image file (PNG or PGM)")
-    if path.stat().st_size == 0:
-        raise SelrosError(f"{path} is empty; expected an image file (PNG or PGM)")
-    image = cv2.imread(str(path), flags)
-    if image is None:
-        raise SelrosError(f"{path} is not a readable image; expected a PNG or PGM file")
-    if image.shape[0] * image.shape[1] > MAX_PIXELS:
-        raise SelrosError(f"{path} has {image.shape[1]}x{image.shape[0]} pixels; at most 10000x10000 are supported")
+def image_size(header: bytes) -> tuple[int, int] | None:
+    """(width, height) from the header of a PNG, PNM, BMP or JPEG file; None for any other format."""
+    if header.startswith(b"\x89PNG\r\n\x1a\n") and header[12:16] == b"IHDR":
+        return int.from_bytes(header[16:20], "big"), int.from_bytes(header[20:24], "big")
+    if header[:1] == b"P" and header[1:2] in b"123456" and len(header) > 2:
+        tokens = []
+        for line in header[2:4096].split(b"\n"):
+            tokens += line.split(b"#")[0].split()
+            if len(tokens) >= 2:
+                return (int(tokens[0]), int(tokens[1])) if tokens[0].isdigit() and tokens[1].isdigit() else None
+        return None
+    if header.startswith(b"BM") and len(header) >= 26:
+        return (abs(int.from_bytes(header[18:22], "little", signed=True)),
+                abs(int.from_bytes(header[22:26], "little", signed=True)))
+    if header.startswith(b"\xff\xd8"):
+        return _jpeg_size(header)
+    return None
+
+
+def _jpeg_size(data: bytes) -> tuple[int, int] | None:
+    index = 2
+    while index + 9 < len(data):
+        if data[index] != 0xFF:
+            return None
+        marker = data[index + 1]
+        if marker in (0xD8, 0x01) or 0xD0 <= marker <= 0xD7:
+            index += 2
+            continue
+        if marker in (0xC0, 0xC1, 0xC2, 0xC3, 0xC5, 0xC6, 0xC7, 0xC9, 0xCA, 0xCB, 0xCD, 0xCE, 0xCF):
+            return int.from_bytes(data[index + 7:index + 9], "big"), int.from_bytes(data[index + 5:index + 7], "big")
+        index += 2 + int.from_bytes(data[index + 2:index + 4], "big")
+    return None
+
+
+def _read_image(path: Path, flags: int = cv2.IMREAD_UNCHANGED, what: str = "map file") -> np.ndarray:
+    data = read_input_bytes(path, what)
+    if not data:
+        raise SelrosError(f"{path} is empty; expected an image file ({IMAGE_FORMATS})")
+    size = image_size(data[:65536])
+    if size is None:
+        raise SelrosError(f"{path} is not a readable image; expected a {IMAGE_FORMATS} file")
+    width, height = size
+    if width * height > limit("map_pixels"):
+        raise over_limit("map_pixels", f"{path} has {width}x{height} = {width * height:,} pixels")
+    image = cv2.imdecode(np.frombuffer(data, dtype=np.uint8), flags)
+    if image is None or image.size == 0:
+        raise SelrosError(f"{path} is not a readable image; expected a {IMAGE_FORMATS} file")
+    if image.shape[0] * image.shape[1] > limit("map_pixels"):
+        raise over_limit("map_pixels", f"{path} has {image.shape[1]}x{image.shape[0]} pixels")
     return image
+
+
+def check_resolution(resolution: object, where: str) -> float:
+    """A resolution as a float, or one clear error: a number of metres per pixel in the supported range."""
+    if isinstance(resolution, bool) or not isinstance(resolution, (int, float)):
+        raise SelrosError(f"{where}: resolution must be a positive number of metres per pixel, got "
+                          f"{_short(resolution)}")
+    if not MIN_RESOLUTION <= resolution <= MAX_RESOLUTION:
+        raise SelrosError(f"{where}: resolution must be a positive number of metres per pixel from "
+                          f"{MIN_RESOLUTION} to {MAX_RESOLUTION}, got {resolution}")
+    return float(resolution)
+
+
+def _short(value: object) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _to_grey(image: np.ndarray) -> np.ndarray:
@@ -75,41 +130,51 @@ def load_map(path: str | os.PathLike, resolution: float | None = None) -> Occupa
     if resolution is None:
         raise SelrosError(f"{path} is an image without a resolution; pass --resolution METRES_PER_PIXEL "
                           "or give a ROS map_server YAML")
-    if not resolution > 0:
-        raise SelrosError(f"resolution must be a positive number of metres per pixel, got {resolution}")
+    resolution = check_resolution(resolution, str(path))
     grey = _to_grey(_read_image(path))
     return _checked(OccupancyMap(cells=cells_from_grey(grey), resolution=resolution), path)
 
 
+MAP_YAML_KEYS = "image, resolution (and optionally origin, negate, occupied_thresh, free_thresh)"
+
+
 def _load_map_yaml(path: Path, resolution_override: float | None) -> OccupancyMap:
-    if not path.exists():
-        raise SelrosError(f"map file {path} does not exist")
-    try:
-        meta = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as error:
-        raise SelrosError(f"{path} is not valid YAML: {error}") from None
+    meta = parse_yaml(read_input_text(path, "map file"), str(path))
     if not isinstance(meta, dict) or "image" not in meta:
-        raise SelrosError(f"{path} is not a map_server YAML; it needs keys image, resolution "
-                          "(and optionally origin, negate, occupied_thresh, free_thresh)")
-    resolution = resolution_override if resolution_override is not None else meta.get("resolution")
-    try:
-        resolution = float(resolution)
-    except (TypeError, ValueError):
-        raise SelrosError(f"{path}: resolution must be a positive number of metres per pixel, got {resolution!r}") from None
-    if not resolution > 0:
-        raise SelrosError(f"{path}: resolution must be a positive number of metres per pixel, got {resolution}")
+        raise SelrosError(f"{path} is not a map_server YAML; it needs keys {MAP_YAML_KEYS}")
+    if not isinstance(meta["image"], str) or not meta["image"].strip():
+        raise SelrosError(f"{path}: image must be the file name of the map image, got {_short(meta['image'])}")
+    resolution = check_resolution(resolution_override if resolution_override is not None else meta.get("resolution"),
+                                  str(path))
     origin = meta.get("origin", [0.0, 0.0, 0.0])
-    if not (isinstance(origin, (list, tuple)) and len(origin) == 3):
-        raise SelrosError(f"{path}: origin must be a list [x, y, yaw], got {origin!r}")
+    if not (isinstance(origin, list) and len(origin) == 3 and all(_is_finite_number(v) for v in origin)):
+        raise SelrosError(f"{path}: origin must be a list of three finite numbers [x, y, yaw], got {_short(origin)}")
+    negate = meta.get("negate", 0)
+    if negate not in (0, 1) or not isinstance(negate, (bool, int)):
+        raise SelrosError(f"{path}: negate must be 0 or 1 (or false / true), got {_short(negate)}")
+    occupied = _threshold(meta, "occupied_thresh", 0.65, path)
+    free = _threshold(meta, "free_thresh", 0.196, path)
+    if not free < occupied:
+        raise SelrosError(f"{path}: free_thresh ({free}) must be below occupied_thresh ({occupied}); "
+                          "the defaults are 0.196 and 0.65")
     image_path = Path(meta["image"])
     if not image_path.is_absolute():
         image_path = path.parent / image_path
-    grey = _to_grey(_read_image(image_path))
-    cells = cells_from_grey(grey, negate=bool(meta.get("negate", 0)),
-                            occupied_thresh=float(meta.get("occupied_thresh", 0.65)),
-                            free_thresh=float(meta.get("free_thresh", 0.196)))
+    grey = _to_grey(_read_image(image_path, what=f"map image of {path}"))
+    cells = cells_from_grey(grey, negate=bool(negate), occupied_thresh=occupied, free_thresh=free)
     occupancy = OccupancyMap(cells=cells, resolution=resolution, origin=tuple(float(v) for v in origin))
     return _checked(occupancy, image_path)
+
+
+def _is_finite_number(value: object) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and np.isfinite(value)
+
+
+def _threshold(meta: dict, key: str, default: float, path: Path) -> float:
+    value = meta.get(key, default)
+    if not _is_finite_number(value) or not 0 <= value <= 1:
+        raise SelrosError(f"{path}: {key} must be an occupancy probability between 0 and 1, got {_short(value)}")
+    return float(value)
 
 
 def _checked(occupancy: OccupancyMap, path: Path) -> OccupancyMap:
@@ -137,13 +202,27 @@ def save_labels(labels: np.ndarray, path: str | os.PathLike) -> None:
     path = Path(path)
     if labels.max(initial=0) > 65535:
         raise SelrosError(f"{labels.max()} segments do not fit a 16-bit label image (at most 65535)")
-    if not cv2.imwrite(str(path), labels.astype(np.uint16)):
-        raise SelrosError(f"could not write {path}")
-    cv2.imwrite(str(path.with_name(path.stem + "_preview.png")), colorize(labels))
+    write_image(path, labels.astype(np.uint16))
+    write_image(path.with_name(path.stem + "_preview.png"), colorize(labels))
+
+
+def write_image(path: str | os.PathLike, image: np.ndarray) -> None:
+    """Encode an image by its file suffix and write it; a failed write (a full disk) is one clear error."""
+    path = Path(path)
+    encoded, data = cv2.imencode(path.suffix or ".png", image)
+    if not encoded:
+        raise SelrosError(f"could not encode {path} as {path.suffix or '.png'}")
+    try:
+        path.write_bytes(data.tobytes())
+    except OSError as error:
+        path.unlink(missing_ok=True)
+        raise SelrosError(f"could not write {path}: {error.strerror or error}") from None
 
 
 def label_colors(count: int) -> np.ndarray:
     """``count + 1`` distinct BGR colours; index 0 (no room) is black."""
+    if count < 1:
+        return np.zeros((1, 3), dtype=np.uint8)
     rng = np.random.default_rng(12345)
     hues = (np.arange(count) * 0.618033988749895) % 1.0
     hsv = np.stack([hues * 179, rng.uniform(140, 230, count), rng.uniform(170, 250, count)], axis=1)
@@ -160,20 +239,62 @@ def colorize(labels: np.ndarray, occupancy: OccupancyMap | None = None) -> np.nd
 
 
 def read_label_image(path: str | os.PathLike, min_pixels: int = 50) -> np.ndarray:
-    """Read a label image: a 16-bit / 8-bit single-channel label PNG or a colour PNG.
+    """Read a label image: a 16-bit / 8-bit single-channel label PNG, a colour PNG, or a drawn ground truth.
 
     In a colour image every colour is one segment; black (no room), white (free space
     left unsegmented) and pure blue BGR (255, 0, 0) centre dots are 0, and colours with
     fewer than ``min_pixels`` pixels are noise (anti-aliased edges) and become 0.
     Colour segments are numbered in order of first appearance in row-major order.
+    An 8-bit grey image whose non-black pixels are mostly white (above 250) is a drawn
+    ground truth (Bormann et al.'s layout): its rooms are the 4-connected white regions
+    separated by dark lines, those under ``min_pixels`` pixels dropped.
     """
-    image = _read_image(Path(path))
-    if image.ndim == 2:
-        return image.astype(np.int32)
-    bgr = image[..., :3].astype(np.int32)
-    if (bgr[..., 0] == bgr[..., 1]).all() and (bgr[..., 1] == bgr[..., 2]).all():
-        return bgr[..., 0]
-    return labels_from_colors(bgr, min_pixels)
+    if isinstance(min_pixels, bool) or not isinstance(min_pixels, int) or min_pixels < 0:
+        raise SelrosError(f"the minimum pixel count of a segment must be a whole number of at least 0, "
+                          f"got {min_pixels!r}")
+    image = _read_image(Path(path), what="label image")
+    if image.ndim == 3:
+        bgr = image[..., :3].astype(np.int32)
+        if not ((bgr[..., 0] == bgr[..., 1]).all() and (bgr[..., 1] == bgr[..., 2]).all()):
+            return labels_from_colors(bgr, min_pixels)
+        image = image[..., 0]
+    if image.dtype == np.uint8 and _is_drawn_rooms(image):
+        return rooms_from_white(image, min_pixels=min_pixels)
+    return image.astype(np.int32)
+
+
+def _is_drawn_rooms(grey: np.ndarray) -> bool:
+    lit = grey > 0
+    return bool(lit.any()) and np.count_nonzero(grey > DRAWN_ROOM_GREY) * 2 > np.count_nonzero(lit)
+
+
+DRAWN_ROOM_GREY = 250
+
+
+def rooms_from_white(grey: np.ndarray, free_grey: int = DRAWN_ROOM_GREY, min_pixels: int = 1) -> np.ndarray:
+    """Label the rooms of a drawn ground truth: white regions separated by dark lines.
+
+    Parameters
+    ----------
+    grey : (H, W) uint8 image
+    free_grey : int
+        Pixels brighter than this are room pixels.
+    min_pixels : int
+        4-connected white components with fewer pixels are drawing noise (label 0).
+
+    Returns
+    -------
+    (H, W) int32 labels, rooms numbered 1..N in row-major order of first appearance.
+    """
+    from scipy import ndimage
+
+    components, count = ndimage.label(grey > free_grey)
+    sizes = np.bincount(components.ravel(), minlength=count + 1)
+    keep = sizes >= min_pixels
+    keep[0] = False
+    new_ids = np.zeros(count + 1, dtype=np.int32)
+    new_ids[keep] = np.arange(1, int(keep.sum()) + 1)
+    return new_ids[components]
 
 
 def labels_from_colors(bgr: np.ndarray, min_pixels: int = 50) -> np.ndarray:

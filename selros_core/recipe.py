@@ -2,15 +2,19 @@
 
 from __future__ import annotations
 
+import math
 import os
+import re
 from pathlib import Path
 from typing import Any, Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from .errors import SelrosError
+from .limits import check_document, parse_yaml, read_input_text
 from .registry import describe_validation_error
+from .types import ROOM_TYPES, room_type_of
 
 
 class _Strict(BaseModel):
@@ -32,7 +36,16 @@ class MapInput(_Strict):
 class GroundTruthInput(_Strict):
     labels: Path = Field(description="label or colour PNG of the true rooms")
     min_pixels: int = Field(300, ge=0, description="colours with fewer pixels are anti-aliasing noise")
-    types: dict[int, str] = Field(default_factory=dict, description="room id -> type")
+    types: dict[int, str] = Field(default_factory=dict, description=f"room id -> type ({', '.join(ROOM_TYPES)})")
+
+    @field_validator("types")
+    @classmethod
+    def _known_types(cls, types: dict[int, str]) -> dict[int, str]:
+        unknown = {room: name for room, name in types.items() if room_type_of(name) not in ROOM_TYPES}
+        if unknown:
+            room, name = next(iter(unknown.items()))
+            raise ValueError(f"room {room} has the type {name!r}; room types are {', '.join(ROOM_TYPES)}")
+        return {room: room_type_of(name) for room, name in types.items()}
 
 
 class InputConfig(_Strict):
@@ -54,8 +67,15 @@ class InputConfig(_Strict):
 class ViewpointConfig(_Strict):
     method: Literal["inside", "mean"] = Field(
         "inside", description="inside: distance-transform maximum (always in the segment); mean: paper's pixel mean")
-    headings: list[float] = Field(default_factory=lambda: [0.0, 90.0, 180.0, 270.0],
-                                  description="view directions in degrees")
+    headings: list[float] = Field(default_factory=lambda: [0.0, 90.0, 180.0, 270.0], min_length=1, max_length=360,
+                                  description="view directions in degrees (at least one)")
+
+    @field_validator("headings")
+    @classmethod
+    def _finite_headings(cls, headings: list[float]) -> list[float]:
+        if not all(math.isfinite(h) for h in headings):
+            raise ValueError("headings must be finite numbers of degrees")
+        return headings
     assign: Literal["location", "viewpoint"] = Field(
         "location", description="location: a detection with a map position counts for the segment it stands in, "
                                 "whichever viewpoint saw it (an object map); viewpoint: everything seen from a "
@@ -67,7 +87,8 @@ class Recipe(_Strict):
     """A whole pipeline. Stages set to null are skipped (no labeler: S' = S; no segmenter: the
     input must give the segmentation)."""
 
-    name: str = "selros"
+    name: str = Field("selros", description="names the output folder out/<name> (one folder name: letters, "
+                                             "digits, '-', '_', '.', spaces)")
     description: str = ""
     input: InputConfig | None = None
     segmenter: StageConfig | None = Field(default_factory=lambda: StageConfig(name="vrf"))
@@ -77,6 +98,19 @@ class Recipe(_Strict):
     labeler: StageConfig | None = Field(default_factory=lambda: StageConfig(name="hierarchical"))
     backend: StageConfig = Field(default_factory=lambda: StageConfig(name="offline"))
     merger: StageConfig = Field(default_factory=lambda: StageConfig(name="adjacency"))
+    fallback_labels: bool = Field(False, description="when the backend fails every request, keep the labeler's "
+                                                     "fallback labels with a warning instead of failing the run")
+
+    @field_validator("name")
+    @classmethod
+    def _folder_name(cls, name: str) -> str:
+        if not FOLDER_NAME.fullmatch(name) or name.strip(".") == "":
+            raise ValueError(f"{name!r} cannot name an output folder; use one folder name of letters, digits, "
+                             "'-', '_', '.' or spaces, not starting with '.' or '-' (no '/', no '..')")
+        return name
+
+
+FOLDER_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\- ]{0,99}")
 
 
 def apply_overrides(data: dict[str, Any], overrides: list[str]) -> dict[str, Any]:
@@ -89,6 +123,9 @@ def apply_overrides(data: dict[str, Any], overrides: list[str]) -> dict[str, Any
             value = yaml.safe_load(raw) if raw.strip() else ""
         except yaml.YAMLError:
             value = raw
+        except RecursionError:
+            raise SelrosError(f"--set {override!r}: the value is nested too deeply") from None
+        check_document(value, f"--set {key.strip()}")
         node = data
         parts = key.strip().split(".")
         for depth, part in enumerate(parts[:-1]):
@@ -119,12 +156,9 @@ def parse_recipe(data: Any, source: str = "recipe", overrides: list[str] | None 
 def load_recipe(path: str | os.PathLike, overrides: list[str] | None = None) -> Recipe:
     """Read and validate a recipe file; its name defaults to the file's stem."""
     path = Path(path)
-    if not path.is_file():
+    if not os.path.lexists(path):
         raise SelrosError(f"recipe {path} does not exist; give a YAML recipe file (see examples/)")
-    try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as error:
-        raise SelrosError(f"recipe {path} is not valid YAML: {error}") from None
+    data = parse_yaml(read_input_text(path, "recipe"), f"recipe {path}")
     if isinstance(data, dict):
         data.setdefault("name", path.stem)
     return parse_recipe(data, source=f"recipe {path}", overrides=overrides)

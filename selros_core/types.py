@@ -27,8 +27,15 @@ class OccupancyMap(_ArrayModel):
     """
 
     cells: np.ndarray
-    resolution: float = Field(gt=0, description="metres per pixel")
+    resolution: float = Field(gt=0, allow_inf_nan=False, description="metres per pixel")
     origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    @field_validator("origin")
+    @classmethod
+    def _check_origin(cls, origin: tuple[float, float, float]) -> tuple[float, float, float]:
+        if not all(np.isfinite(origin)):
+            raise ValueError(f"origin must be three finite numbers (x, y, yaw), got {origin}")
+        return origin
 
     @field_validator("cells")
     @classmethod
