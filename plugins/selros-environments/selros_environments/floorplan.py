@@ -14,10 +14,13 @@ import cv2
 import numpy as np
 from selros_core import FREE, OCCUPIED, ROOM_TYPES, UNKNOWN, GroundTruth, OccupancyMap, Scene, SelrosError, WorldObject
 
+from .reachable import ReachableGrid, lattice_cells, reachable_lattice
+
 SUBPIXEL_BITS = 4
 SUBPIXEL_SCALE = 1 << SUBPIXEL_BITS
 MAX_MAP_PIXELS = 10_000 * 10_000
 POINT_LIMIT = 2.0 ** 24  # sub-pixel units
+CLEARANCE_RESOLUTION_M = 0.05  # grid on which the agent's clearance is measured for reachable-position maps
 
 
 @dataclass
@@ -150,8 +153,27 @@ def room_of_point(x: float, y: float, rooms: list[PlanRoom]) -> PlanRoom | None:
     return None
 
 
+def _plan_masks(plan: FloorPlan, frame: PixelFrame, shape: tuple[int, int], wall_thickness: float,
+                furniture: bool) -> tuple[np.ndarray, np.ndarray]:
+    """Floor and impassable masks of a plan on a frame (walls with their doorways cut open, and furniture)."""
+    floor = np.zeros(shape, np.uint8)
+    frame.fill(floor, [room.polygon for room in plan.rooms], 1)
+    wall = np.zeros(shape, np.uint8)
+    half = wall_thickness / 2.0
+    frame.fill(wall, [segment_rectangle(s[0], s[1], half, extend=half) for s in plan.walls], 1, convex=True)
+    frame.fill(wall, [segment_rectangle(s[0], s[1], half + 1.5 * frame.resolution) for s in plan.openings], 0,
+               convex=True)
+    if furniture:
+        obstacles = np.zeros(shape, np.uint8)
+        frame.fill(obstacles, [np.asarray(o.footprint) for o in plan.objects if o.obstacle and len(o.footprint) >= 3],
+                   1, convex=True)
+        wall |= obstacles & floor
+    return floor > 0, wall > 0
+
+
 def plan_to_scene(plan: FloorPlan, scene_id: str, resolution: float = 0.02, wall_thickness: float = 0.1,
-                  margin: float = 0.3, meta: dict | None = None) -> Scene:
+                  margin: float = 0.3, meta: dict | None = None, reachable: ReachableGrid | None = None,
+                  furniture_in_map: bool = True) -> Scene:
     """Rasterise a floor plan into a Scene.
 
     Parameters
@@ -168,12 +190,19 @@ def plan_to_scene(plan: FloorPlan, scene_id: str, resolution: float = 0.02, wall
         Unknown border (metres) kept around the home.
     meta : dict, optional
         Extra facts stored in ``Scene.meta``.
+    reachable : ReachableGrid, optional
+        Draw the map the way AI2-THOR's reachable positions give it instead: FREE on
+        the cells of the lattice points an agent reaches (:mod:`.reachable`), OCCUPIED
+        everywhere else, no walls drawn.
+    furniture_in_map : bool
+        Whether obstacle footprints block the map (false: the map of the empty home;
+        the objects stay in ``world_objects``).
 
     Returns
     -------
     Scene
         ``map``: FREE on the floor, OCCUPIED on walls and on obstacle footprints,
-        UNKNOWN outside the home. ``ground_truth``: one id per room of the four
+        UNKNOWN outside the home (with ``reachable``: FREE on reachable cells only). ``ground_truth``: one id per room of the four
         types (``GroundTruth.types``), restricted to free cells. ``world_objects``:
         the plan's objects, each with its room key (objects outside every room keep
         ``room=None`` and are reported in ``skipped``). ``meta["rooms"]`` maps each
@@ -199,20 +228,20 @@ def plan_to_scene(plan: FloorPlan, scene_id: str, resolution: float = 0.02, wall
         raise SelrosError(f"home {scene_id!r} spans {high[0] - low[0]:.1f} x {high[1] - low[1]:.1f} m, "
                           f"{width}x{height} pixels at {resolution} m/px; use a coarser resolution")
     frame = PixelFrame(float(low[0]), float(low[1]), height, resolution)
-
-    floor = np.zeros((height, width), np.uint8)
-    frame.fill(floor, [room.polygon for room in plan.rooms], 1)
-    wall = np.zeros((height, width), np.uint8)
-    half = wall_thickness / 2.0
-    frame.fill(wall, [segment_rectangle(s[0], s[1], half, extend=half) for s in plan.walls], 1, convex=True)
-    frame.fill(wall, [segment_rectangle(s[0], s[1], half + 1.5 * resolution) for s in plan.openings], 0, convex=True)
-    obstacles = np.zeros((height, width), np.uint8)
-    frame.fill(obstacles, [np.asarray(o.footprint) for o in plan.objects if o.obstacle and len(o.footprint) >= 3], 1,
-               convex=True)
-
-    cells = np.full((height, width), UNKNOWN, np.uint8)
-    cells[floor > 0] = FREE
-    cells[(wall > 0) | ((obstacles > 0) & (floor > 0))] = OCCUPIED
+    origin = (float(low[0]), float(low[1]))
+    if reachable is None:
+        floor, blocked = _plan_masks(plan, frame, (height, width), wall_thickness, furniture_in_map)
+        cells = np.full((height, width), UNKNOWN, np.uint8)
+        cells[floor] = FREE
+        cells[blocked] = OCCUPIED
+    else:
+        step = CLEARANCE_RESOLUTION_M
+        fine_shape = (int(np.ceil(height * resolution / step)), int(np.ceil(width * resolution / step)))
+        fine_frame = PixelFrame(origin[0], origin[1], fine_shape[0], step)
+        floor, blocked = _plan_masks(plan, fine_frame, fine_shape, wall_thickness, furniture_in_map)
+        lattice = reachable_lattice(floor & ~blocked, step, origin, reachable.grid_size, reachable.agent_radius)
+        free = lattice_cells(lattice, (height, width), resolution, origin)
+        cells = np.where(free, FREE, OCCUPIED).astype(np.uint8)
 
     labels = np.zeros((height, width), np.int32)
     types: dict[int, str] = {}
@@ -226,6 +255,12 @@ def plan_to_scene(plan: FloorPlan, scene_id: str, resolution: float = 0.02, wall
         room_ids[room.key] = room_id
         frame.fill(labels, [room.polygon], room_id)
     labels[cells != FREE] = 0
+    if reachable is not None:
+        present = np.bincount(labels.ravel(), minlength=len(types) + 1) > 0
+        for key, room_id in room_ids.items():
+            if room_id and not present[room_id]:
+                skipped.append(f"room {key} ({types.pop(room_id)}) has no reachable cell; left out of the ground truth")
+                room_ids[key] = 0
 
     objects = []
     for obj in plan.objects:
@@ -238,9 +273,12 @@ def plan_to_scene(plan: FloorPlan, scene_id: str, resolution: float = 0.02, wall
                 obj = obj.model_copy(update={"room": room.key})
         objects.append(obj)
 
-    occupancy = OccupancyMap(cells=cells, resolution=resolution, origin=(float(low[0]), float(low[1]), 0.0))
+    occupancy = OccupancyMap(cells=cells, resolution=resolution, origin=(*origin, 0.0))
     scene_meta = {"rooms": room_ids, "room_polygons": {r.key: r.polygon.round(4).tolist() for r in plan.rooms},
                   "wall_thickness_m": wall_thickness}
+    if reachable is not None:
+        scene_meta["raster"] = {"kind": "reachable", "grid_size_m": reachable.grid_size,
+                                "agent_radius_m": reachable.agent_radius}
     scene_meta.update(meta or {})
     return Scene(id=scene_id, map=occupancy, ground_truth=GroundTruth(labels=labels, types=types),
                  world_objects=objects, skipped=skipped, meta=scene_meta)

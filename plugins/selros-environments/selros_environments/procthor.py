@@ -21,10 +21,11 @@ from pathlib import Path
 from typing import Any, Iterator
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 from selros_core import ROOM_TYPES, Environment, Scene, SelrosError, WorldObject
 
 from .floorplan import FloorPlan, PlanRoom, plan_to_scene, polygon_problem, rectangle_footprint
+from .reachable import MapRasterParams, ReachableGrid
 
 ASSET_DATABASE_ENV = "SELROS_PROCTHOR_ASSET_DATABASE"
 FALLBACK_SIZE_M = (0.5, 0.5, 0.5)
@@ -254,7 +255,8 @@ def _read_objects(entries: list, assets: AssetDatabase, robot_height: float, ski
 
 
 def house_to_scene(house: dict, resolution: float = 0.02, house_id: str = "house", wall_thickness: float = 0.1,
-                   robot_height: float = 0.5, assets: AssetDatabase | None = None) -> Scene:
+                   robot_height: float = 0.5, assets: AssetDatabase | None = None,
+                   reachable: ReachableGrid | None = None, furniture_in_map: bool = True) -> Scene:
     """Convert one ProcTHOR house into a Scene.
 
     Parameters
@@ -273,6 +275,10 @@ def house_to_scene(house: dict, resolution: float = 0.02, house_id: str = "house
         other objects are not.
     assets : AssetDatabase, optional
         Default: the installed ProcTHOR asset database.
+    reachable : ReachableGrid, optional
+        Draw the map from AI2-THOR-like reachable positions (see :func:`.floorplan.plan_to_scene`).
+    furniture_in_map : bool
+        Whether furniture blocks the map (the objects are in the scene either way).
 
     Returns
     -------
@@ -299,7 +305,8 @@ def house_to_scene(house: dict, resolution: float = 0.02, house_id: str = "house
     plan = FloorPlan(rooms=rooms, walls=walls, openings=openings, objects=objects, skipped=skipped)
     metadata = house.get("metadata")
     meta = {"source": "procthor", "room_spec": metadata.get("roomSpecId") if isinstance(metadata, dict) else None}
-    return plan_to_scene(plan, house_id, resolution=resolution, wall_thickness=wall_thickness, meta=meta)
+    return plan_to_scene(plan, house_id, resolution=resolution, wall_thickness=wall_thickness, meta=meta,
+                         reachable=reachable, furniture_in_map=furniture_in_map)
 
 
 def _stem(path: Path) -> str:
@@ -357,8 +364,7 @@ def load_house(path: str | os.PathLike, index: int = 0, **options: Any) -> Scene
 class ProcthorHouse(Environment):
     """One ProcTHOR house from a JSON / JSONL / JSONL.gz file, read without AI2-THOR."""
 
-    class Params(BaseModel):
-        model_config = ConfigDict(extra="forbid")
+    class Params(MapRasterParams):
         path: str = Field(default="", description="house file: .json (one house), .jsonl or .jsonl.gz (one per line)")
         index: int = Field(default=0, ge=0, description="0-based house (line) index in a JSONL file")
         resolution: float = Field(default=0.02, gt=0, description="metres per pixel of the map")
@@ -374,4 +380,5 @@ class ProcthorHouse(Environment):
             raise SelrosError("the procthor environment needs params.path: a ProcTHOR .json, .jsonl or .jsonl.gz file")
         assets = load_asset_database(p.asset_database or None)
         return load_house(p.path, p.index, resolution=p.resolution, wall_thickness=p.wall_thickness,
-                          robot_height=p.robot_height, assets=assets)
+                          robot_height=p.robot_height, assets=assets, reachable=p.reachable_grid(),
+                          furniture_in_map=p.furniture_in_map)

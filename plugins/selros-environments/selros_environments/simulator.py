@@ -15,11 +15,12 @@ from dataclasses import dataclass
 
 import cv2
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 from selros_core import ROOM_TYPES, Environment, Scene, SelrosError, WorldObject
 
 from .floorplan import FloorPlan, PlanRoom, plan_to_scene
 from .furniture import CATALOGUE, CHAIR, SMALL_OBJECT_SIZE, Furniture
+from .reachable import MapRasterParams, ReachableGrid
 
 ROOM_AREA_M2 = {"Kitchen": (12.0, 32.0), "LivingRoom": (16.0, 42.0), "Bedroom": (11.0, 28.0), "Bathroom": (5.0, 14.0)}
 MIN_SIDE_M = {"Kitchen": 2.4, "LivingRoom": 3.0, "Bedroom": 2.6, "Bathroom": 1.7}
@@ -447,7 +448,7 @@ def _unique_segments(segments: list[np.ndarray]) -> list[np.ndarray]:
 
 def generate_home(seed: int, rooms: int | list[str] | None = None, resolution: float = 0.02,
                   wall_thickness: float = 0.1, open_plan_probability: float = 0.35, notch_probability: float = 0.5,
-                  furnish: bool = True) -> Scene:
+                  furnish: bool = True, reachable: ReachableGrid | None = None, furniture_in_map: bool = True) -> Scene:
     """Generate one furnished home with ground truth.
 
     Parameters
@@ -466,6 +467,10 @@ def generate_home(seed: int, rooms: int | list[str] | None = None, resolution: f
         Chance that a home of three rooms or more has an L-, T- or U-shaped outline instead of a rectangle.
     furnish : bool
         Place furniture and small objects (an empty home when false).
+    reachable : ReachableGrid, optional
+        Draw the map from AI2-THOR-like reachable positions (see :func:`.floorplan.plan_to_scene`).
+    furniture_in_map : bool
+        Whether furniture blocks the map (the objects are in the scene either way).
 
     Returns
     -------
@@ -518,14 +523,14 @@ def generate_home(seed: int, rooms: int | list[str] | None = None, resolution: f
     )
     meta = {"seed": seed, "source": "home-simulator",
             "doors": [{"rooms": [f"room|{a}", f"room|{b}"], "segment": s.round(3).tolist()} for a, b, s in links]}
-    return plan_to_scene(plan, f"home-{seed}", resolution=resolution, wall_thickness=wall_thickness, meta=meta)
+    return plan_to_scene(plan, f"home-{seed}", resolution=resolution, wall_thickness=wall_thickness, meta=meta,
+                         reachable=reachable, furniture_in_map=furniture_in_map)
 
 
 class HomeSimulator(Environment):
     """Procedurally generated furnished homes with ground truth (the default environment)."""
 
-    class Params(BaseModel):
-        model_config = ConfigDict(extra="forbid")
+    class Params(MapRasterParams):
         seed: int = Field(default=0, description="seed of the home; the same seed gives the same home")
         rooms: int | list[str] | None = Field(
             default=None, description="number of rooms (1-10) or the list of room types; drawn from the seed if unset")
@@ -541,4 +546,4 @@ class HomeSimulator(Environment):
         p = self.params
         return generate_home(p.seed, rooms=p.rooms, resolution=p.resolution, wall_thickness=p.wall_thickness,
                              open_plan_probability=p.open_plan_probability, notch_probability=p.notch_probability,
-                             furnish=p.furnish)
+                             furnish=p.furnish, reachable=p.reachable_grid(), furniture_in_map=p.furniture_in_map)
