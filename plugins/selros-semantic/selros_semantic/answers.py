@@ -52,18 +52,56 @@ def response_schema(model: type[BaseModel]) -> dict[str, Any]:
 
 
 _FENCE = re.compile(r"```(?:json|JSON)?\s*(.*?)```", re.DOTALL)
-_ROOM_ID = r"(?:room|segment|space)?[\s_#\-]*0*(\d+)"
-_LINE = re.compile(rf"^\W*{_ROOM_ID}\W*?\s*[:=\-–>]+\s*\**\s*([A-Za-z][A-Za-z _\-]*?\s*\d*)\s*\**\s*(?:[(,.;].*)?$",
-                   re.IGNORECASE)
-_LABEL = re.compile(r"^([A-Za-z][A-Za-z _\-]*?)\s*(\d*)$")
+_NON_WORD = re.compile(r"\W*")
+_ROOM_WORD = re.compile(r"(?:room|segment|space)", re.IGNORECASE)
+_ID_GAP = re.compile(r"[\s_#\-]*")
+_DIGITS = re.compile(r"[0-9]+")
+_LABEL_WORDS = re.compile(r"[A-Za-z][A-Za-z _\-]*")
+_SEPARATORS = frozenset(":=-–>|")
+_LABEL_ENDS = frozenset("(,.;|")
+MAX_ID_DIGITS = 9
+# Answers are untrusted text: every pattern above is a single character class or literal run, so parsing
+# a line is linear in its length (no nested or overlapping quantifiers to backtrack through).
+
+
+def _room_id(text: str, start: int = 0) -> tuple[int, int] | None:
+    """(segment id, end) of ``Room 001`` / ``segment_3`` / ``#4`` / ``5`` at ``start``, or None."""
+    word = _ROOM_WORD.match(text, start)
+    position = _ID_GAP.match(text, word.end() if word else start).end()
+    digits = _DIGITS.match(text, position)
+    if digits is None or len(digits.group(0)) > MAX_ID_DIGITS:
+        return None
+    return int(digits.group(0)), digits.end()
+
+
+def _line_pair(line: str) -> tuple[int, str] | None:
+    """(segment id, label) of an answer line such as ``- **Room 003**: Living room 1 (sofa)``, or None."""
+    found = _room_id(line, _NON_WORD.match(line).end())
+    if found is None:
+        return None
+    seg, position = found
+    gap = _NON_WORD.match(line, position)
+    if not _SEPARATORS.intersection(gap.group(0)):
+        return None
+    words = _LABEL_WORDS.match(line, gap.end())
+    if words is None:
+        return None
+    digits = _DIGITS.match(line, words.end())
+    end = digits.end() if digits else words.end()
+    rest = line[end:].lstrip(" \t*")
+    if rest and rest[0] not in _LABEL_ENDS:
+        return None
+    return seg, (words.group(0) + (digits.group(0) if digits else "")).strip()
 
 
 def split_label(label: str) -> tuple[str, int | None]:
     """``'Living room 2'`` -> ('LivingRoom', 2); ``'Bedroom'`` -> ('Bedroom', None)."""
-    match = _LABEL.match(label.strip())
-    if not match:
+    text = label.strip()
+    words = text.rstrip("0123456789")
+    number = text[len(words):]
+    if not _LABEL_WORDS.fullmatch(words) or len(number) > MAX_ID_DIGITS:
         return room_type_of(label), None
-    return room_type_of(match.group(1)), int(match.group(2)) if match.group(2) else None
+    return room_type_of(words), int(number) if number else None
 
 
 def _json_candidates(text: str) -> list[Any]:
@@ -80,11 +118,11 @@ def _json_candidates(text: str) -> list[Any]:
         try:
             values.append(json.loads(piece))
             continue
-        except ValueError:
+        except (ValueError, RecursionError):
             pass
         try:
             values.append(json.loads(_repair_json(piece)))
-        except ValueError:
+        except (ValueError, RecursionError):
             continue
     return values
 
@@ -124,9 +162,10 @@ def _label_pairs_from_json(value: Any) -> list[tuple[int, str]] | None:
     if isinstance(value, dict):
         pairs = []
         for key, label in value.items():
-            match = re.fullmatch(_ROOM_ID, str(key).strip(), re.IGNORECASE)
-            if match and isinstance(label, str):
-                pairs.append((int(match.group(1)), label))
+            key = str(key).strip()
+            found = _room_id(key)
+            if found and found[1] == len(key) and isinstance(label, str):
+                pairs.append((found[0], label))
         return pairs
     return None
 
@@ -139,12 +178,7 @@ def _coerce_room(item: Any) -> Any:
 
 
 def _label_pairs_from_lines(text: str) -> list[tuple[int, str]]:
-    pairs = []
-    for line in text.splitlines():
-        match = _LINE.match(line.strip())
-        if match:
-            pairs.append((int(match.group(1)), match.group(2).strip()))
-    return pairs
+    return [pair for pair in map(_line_pair, text.splitlines()) if pair is not None]
 
 
 def parse_environment_answer(text: str) -> list[tuple[int, str]]:
