@@ -8,7 +8,8 @@ it from the recipe; embedding code can build it directly.
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from typing import Any, ClassVar, Iterable, Literal
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, ClassVar, Iterable, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
@@ -22,6 +23,11 @@ from .types import (
     SemanticInfo,
     View,
 )
+
+if TYPE_CHECKING:
+    import argparse
+
+    from .pipeline import RunResult
 
 
 class NoParams(BaseModel):
@@ -171,6 +177,40 @@ class DatasetReader(Plugin, ABC):
             yield self.load(location, home_id)
 
 
+class MapReader(Plugin, ABC):
+    """Reads an occupancy map from a file type the core does not read (a bag, a database).
+
+    Its plugin name says what it reads: a file suffix (``.mcap``), or for a folder the name
+    of a file the folder holds (``metadata.yaml``). ``selros segment`` and ``input.map`` use it.
+    """
+
+    @abstractmethod
+    def read(self, path: Path) -> OccupancyMap: ...
+
+
+class Exporter(Plugin, ABC):
+    """Writes a run's results to one more file; ``selros run --NAME PATH`` uses the exporter named NAME.
+
+    ``export`` must write to a temporary file and move it into place, so a failure leaves nothing half-written.
+    """
+
+    def check(self, path: Path) -> None:
+        """Raise SelrosError before the run if ``path`` is not a target this exporter can write."""
+
+    @abstractmethod
+    def export(self, result: RunResult, path: Path) -> None: ...
+
+
+class Command(Plugin, ABC):
+    """A ``selros NAME`` sub-command provided by a plugin (NAME is its plugin name)."""
+
+    @abstractmethod
+    def add_arguments(self, parser: argparse.ArgumentParser) -> None: ...
+
+    @abstractmethod
+    def run(self, args: argparse.Namespace) -> None: ...
+
+
 KINDS: dict[str, type[Plugin]] = {
     "segmenter": Segmenter,
     "detector": ObjectDetector,
@@ -180,4 +220,7 @@ KINDS: dict[str, type[Plugin]] = {
     "merger": Merger,
     "environment": Environment,
     "dataset": DatasetReader,
+    "map-reader": MapReader,
+    "exporter": Exporter,
+    "command": Command,
 }
