@@ -122,9 +122,22 @@ def cells_from_grey(grey: np.ndarray, negate: bool = False, occupied_thresh: flo
     return cells
 
 
-def load_map(path: str | os.PathLike, resolution: float | None = None) -> OccupancyMap:
-    """Load a map: a ROS map_server YAML, or a PNG/PGM with a resolution in metres per pixel."""
+def load_map(path: str | os.PathLike, resolution: float | None = None,
+             options: dict | None = None) -> OccupancyMap:
+    """Load a map: a ROS map_server YAML, a PNG/PGM with a resolution in metres per pixel, or a file
+    that a map-reader plugin reads (``options`` are that reader's parameters, e.g. a bag's topic)."""
     path = Path(path)
+    reader = None if path.suffix.lower() in (".yaml", ".yml") else map_reader_for(path)
+    if reader is not None:
+        from .registry import default_registry
+
+        if resolution is not None:
+            raise SelrosError(f"{path} is read by the {reader} map reader, which takes the resolution from the "
+                              "file; --resolution applies to images only")
+        return default_registry().create("map-reader", reader, options, where="map reader").read(path)
+    if options:
+        raise SelrosError(f"{', '.join(options)} applies to files a map-reader plugin reads (see `selros plugins`), "
+                          f"not to {path}")
     if path.suffix.lower() in (".yaml", ".yml"):
         return _load_map_yaml(path, resolution)
     if resolution is None:
@@ -133,6 +146,17 @@ def load_map(path: str | os.PathLike, resolution: float | None = None) -> Occupa
     resolution = check_resolution(resolution, str(path))
     grey = _to_grey(_read_image(path))
     return _checked(OccupancyMap(cells=cells_from_grey(grey), resolution=resolution), path)
+
+
+def map_reader_for(path: Path) -> str | None:
+    """The map-reader plugin for a path: the one named by its suffix, or for a folder by a file it holds."""
+    from .registry import default_registry
+
+    names = default_registry().names("map-reader")
+    if path.is_dir():
+        return next((name for name in names if not name.startswith(".") and (path / name).is_file()), None)
+    suffix = path.suffix.lower()
+    return suffix if suffix in names else None
 
 
 MAP_YAML_KEYS = "image, resolution (and optionally origin, negate, occupied_thresh, free_thresh)"
