@@ -12,21 +12,25 @@ from . import __version__
 from .errors import SelrosError
 
 EXIT_BAD_INPUT = 2
+EXPORT_PREFIX = "export:"
 
 
 def _build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="selros", description="Semantic room segmentation of robot maps.")
-    parser.add_argument("--version", action="version", version=f"selros {__version__}")
-    parser.add_argument("-v", "--verbose", action="store_true", help="log every stage (and tracebacks) to stderr")
+    _add_global_options(parser)
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     listing = commands.add_parser("plugins", help="list every registered plugin by kind")
     listing.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    listing.add_argument("--params", metavar="[KIND/]NAME", help="the parameters of one plugin: types, defaults, "
+                                                               "descriptions (KIND/NAME when several kinds use NAME)")
 
     segment = commands.add_parser("segment", help="segment one map into rooms (16-bit label PNG)")
-    segment.add_argument("map", type=Path, help="PNG/PGM image (with --resolution) or ROS map_server YAML")
+    segment.add_argument("map", type=Path, help="PNG/PGM image (with --resolution), ROS map_server YAML, or a file "
+                                                "a map-reader plugin reads (a bag, with --topic)")
     segment.add_argument("--algorithm", required=True, help="segmenter plugin name (see `selros plugins`)")
     segment.add_argument("--resolution", type=float, help="metres per pixel of an image map")
+    segment.add_argument("--topic", help="topic of a recording (bag) that carries the map (its map reader's default)")
     segment.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                          help="segmenter parameter, e.g. --set min_room_area_m2=2")
     segment.add_argument("--out", required=True, type=Path, help="output label PNG (a colour preview goes beside it)")
@@ -55,27 +59,73 @@ def _build_parser() -> argparse.ArgumentParser:
     metrics.add_argument("--gt-min-pixels", type=int, default=300, help="ground-truth colours under this are noise")
     metrics.add_argument("--pred-min-pixels", type=int, default=50, help="predicted colours under this are noise")
     metrics.add_argument("--json", action="store_true")
+    for command in (listing, segment, run, evaluate, metrics):
+        _add_global_options(command, after_command=True)
+    _add_plugin_options(commands, run)
     return parser
+
+
+def _add_global_options(parser: argparse.ArgumentParser, after_command: bool = False) -> None:
+    """``--version`` and ``--verbose``, accepted before the sub-command and after it."""
+    unset = {"default": argparse.SUPPRESS} if after_command else {}  # after: only when given, never a reset
+    parser.add_argument("--version", action="version", version=f"selros {__version__}")
+    parser.add_argument("-v", "--verbose", action="store_true", help="log every stage (and tracebacks) to stderr",
+                        **unset)
+
+
+def _add_plugin_options(commands: argparse._SubParsersAction, run: argparse.ArgumentParser) -> None:
+    """Plugin sub-commands (parsed by the plugin, loaded only when used) and ``selros run --EXPORTER PATH``."""
+    from .registry import default_registry
+
+    registry = default_registry()
+    for name in registry.names("command"):
+        if name not in commands.choices:  # a core command keeps its name
+            commands.add_parser(name, help=registry.spec("command", name).summary, add_help=False)
+    for name in registry.names("exporter"):
+        if f"--{name}" not in run._option_string_actions:
+            run.add_argument(f"--{name}", type=Path, metavar="PATH", dest=f"{EXPORT_PREFIX}{name}",
+                             help=registry.spec("exporter", name).summary)
 
 
 def _plugins(args: argparse.Namespace) -> None:
     from .registry import default_registry
 
     registry = default_registry()
-    by_kind: dict[str, list[dict]] = {}
-    for (kind, name), spec in sorted(registry.specs().items()):
-        by_kind.setdefault(kind, []).append(
-            {"name": name, "distribution": spec.distribution, "target": spec.target, "summary": spec.summary})
-    broken = [vars(b) for b in registry.broken]
-    if args.json:
-        print(json.dumps({"plugins": by_kind, "broken": broken}, indent=2))
+    if args.params:
+        _plugin_params(registry, args.params, args.json)
         return
-    for kind, entries in by_kind.items():
+    report = registry.report()
+    if args.json:
+        print(json.dumps(report, indent=2))
+        return
+    for kind, entries in report["plugins"].items():
         print(f"{kind}:")
         for entry in entries:
             print(f"  {entry['name']:<16} {entry['distribution']:<22} {entry['summary']}")
-    for entry in broken:
+    for clash in report["clashes"]:
+        outcome = f"{clash['winner']} keeps it" if clash["winner"] else "refused"
+        print(f"name clash: {clash['kind']} {clash['name']!r}: {outcome} ({clash['rule']}); "
+              f"name the others as {', '.join(clash['shadowed'])}")
+    for entry in report["broken"]:
         print(f"broken: {entry['entry_point']} ({entry['distribution']}): {entry['error']}")
+
+
+def _plugin_params(registry, name: str, as_json: bool) -> None:
+    from .registry import describe_params
+
+    spec = registry.find(name)
+    rows = describe_params(registry.load_class(spec.kind, spec.qualified_name).Params)
+    if as_json:
+        print(json.dumps({"kind": spec.kind, "name": spec.name, "distribution": spec.distribution,
+                          "target": spec.target, "params": rows}, indent=2))
+        return
+    print(f"{spec.kind} {spec.name} ({spec.distribution}, {spec.target}): {len(rows)} parameters")
+    for row in rows:
+        default = "required" if row["required"] else f"default {json.dumps(row['default'])}"
+        bounds = f", {' and '.join(row['bounds'])}" if row["bounds"] else ""
+        print(f"  {row['name']}: {row['type']}, {default}{bounds}")
+        if row["description"]:
+            print(f"      {row['description']}")
 
 
 def _segment(args: argparse.Namespace) -> None:
@@ -83,7 +133,7 @@ def _segment(args: argparse.Namespace) -> None:
     from .recipe import apply_overrides
     from .registry import default_registry
 
-    occupancy = mapio.load_map(args.map, args.resolution)
+    occupancy = mapio.load_map(args.map, args.resolution, {"topic": args.topic} if args.topic else None)
     params = apply_overrides({}, args.overrides)
     segmenter = default_registry().create("segmenter", args.algorithm, params, where="--set")
     _check_output_file(args.out)
@@ -114,11 +164,15 @@ def _run(args: argparse.Namespace) -> None:
                           "(or use `selros eval --dataset`)")
     out_dir = args.out or Path("out") / recipe.name
     check_writable(out_dir)
+    exports = _exporters(args)
     pipeline = Pipeline.from_recipe(recipe)
     scene = load_scene(recipe.input)
     progress = Progress(len(STAGES), label=f"{recipe.name} {scene.id}")
     result = pipeline.run(scene, on_stage=lambda stage: progress.advance(stage))
     write_outputs(result, out_dir)
+    for path, exporter in exports:
+        exporter.export(result, path)
+        print(f"{scene.id}: results -> {path}")
     summary = f"{len(result.segmentation.rooms)} segments -> {len(result.improved.rooms)} rooms"
     if result.metrics:
         summary += (f"; IoU {result.metrics['iou']:.3f}, MSIoU {result.metrics['msiou']:.3f}, "
@@ -126,6 +180,29 @@ def _run(args: argparse.Namespace) -> None:
     print(f"{scene.id}: {summary} -> {out_dir}")
     for warning in result.semantic.warnings:
         print(f"warning: {warning}", file=sys.stderr)
+
+
+def _exporters(args: argparse.Namespace) -> list:
+    """The exporters that ``--NAME PATH`` options of ``selros run`` ask for, their targets checked before any work."""
+    from .registry import default_registry
+
+    exports = []
+    for dest, path in vars(args).items():
+        if dest.startswith(EXPORT_PREFIX) and path is not None:
+            exporter = default_registry().create("exporter", dest[len(EXPORT_PREFIX):])
+            exporter.check(path)
+            exports.append((path, exporter))
+    return exports
+
+
+def _plugin_command(name: str, argv: list[str]) -> None:
+    from .registry import default_registry
+
+    registry = default_registry()
+    command = registry.create("command", name)
+    parser = argparse.ArgumentParser(prog=f"selros {name}", description=registry.spec("command", name).summary)
+    command.add_arguments(parser)
+    command.run(parser.parse_args(argv))
 
 
 def _eval(args: argparse.Namespace) -> None:
@@ -154,11 +231,17 @@ COMMANDS = {"plugins": _plugins, "segment": _segment, "run": _run, "eval": _eval
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = _build_parser().parse_args(argv)
+    parser = _build_parser()
+    args, plugin_argv = parser.parse_known_args(argv)
+    if args.command in COMMANDS and plugin_argv:
+        parser.error(f"unrecognized arguments: {' '.join(plugin_argv)}")
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
                         format="%(levelname)s %(name)s: %(message)s")
     try:
-        COMMANDS[args.command](args)
+        if args.command in COMMANDS:
+            COMMANDS[args.command](args)
+        else:
+            _plugin_command(args.command, plugin_argv)
     except SelrosError as error:
         print(f"selros: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
