@@ -13,6 +13,7 @@ from typing import Any, Callable
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
+from .checks import check_detections, check_labels, check_merge, check_semantic, object_label
 from .errors import SelrosError
 from .interfaces import (
     LLMBackend,
@@ -65,7 +66,9 @@ class Observation(BaseModel):
         best_score: dict[str, float] = {}
         for detections in per_view:
             for d in detections:
-                best_score[d.label] = max(best_score.get(d.label, 0.0), d.score)
+                label = object_label(d.label)
+                if label:
+                    best_score[label] = max(best_score.get(label, 0.0), d.score)
         seen_elsewhere = {segment: _views_per_label(views) for segment, views in sorted((elsewhere or {}).items())}
         return cls(objects=sorted(sightings), sightings=sightings, best_score=best_score,
                    seen_elsewhere={segment: labels for segment, labels in seen_elsewhere.items() if labels})
@@ -74,7 +77,7 @@ class Observation(BaseModel):
 def _views_per_label(per_view: list[list[DetectedObject]]) -> dict[str, int]:
     views: dict[str, int] = {}
     for detections in per_view:
-        for label in {d.label for d in detections}:
+        for label in {object_label(d.label) for d in detections} - {""}:
             views[label] = views.get(label, 0) + 1
     return views
 
@@ -154,16 +157,16 @@ class Pipeline:
     def segment(self, scene: Scene) -> np.ndarray:
         """Stage 1: S = f(M), or the scene's given segmentation."""
         if scene.segmentation is not None:
-            labels = scene.segmentation
-        else:
-            if self.segmenter is None:
-                raise SelrosError(f"home {scene.id} has no given segmentation and the recipe has no segmenter")
-            labels = self.segmenter.segment(scene.map)
-        labels = np.asarray(labels)
-        if labels.shape != scene.map.shape:
-            raise SelrosError(f"segmentation of home {scene.id} is {labels.shape[1]}x{labels.shape[0]} pixels "
-                              f"but its map is {scene.map.shape[1]}x{scene.map.shape[0]}")
-        return labels.astype(np.int32)
+            return check_labels(scene.segmentation, scene.map.shape, f"the given segmentation of home {scene.id}")
+        if self.segmenter is None:
+            raise SelrosError(f"home {scene.id} has no given segmentation and the recipe has no segmenter")
+        return check_labels(self.segmenter.segment(scene.map), scene.map.shape, self._source("segmenter"))
+
+    def _source(self, stage: str) -> str:
+        """How errors name a stage's plugin: its recipe name, or its class when built directly."""
+        config = getattr(self.recipe, stage, None) if self.recipe is not None else None
+        name = config.name if config is not None else type(getattr(self, stage)).__name__
+        return f"{stage} {name!r}"
 
     def observe(self, scene: Scene, labels: np.ndarray) -> tuple[dict[int, Viewpoint], dict[int, Observation]]:
         """Stage 2: a viewpoint per segment and the objects of each segment (O_s, with per-label sightings).
@@ -174,8 +177,8 @@ class Pipeline:
         """
         viewpoints = viewpoints_for(labels, scene, self.viewpoint_method)
         if scene.objects is not None:
-            return viewpoints, {seg: Observation(objects=sorted(set(scene.objects.get(seg, []))))
-                                for seg in viewpoints}
+            return viewpoints, {seg: Observation(objects=sorted({object_label(o) for o in scene.objects.get(seg, [])}
+                                                                - {""})) for seg in viewpoints}
         if self.detector is None:
             return viewpoints, {seg: Observation() for seg in viewpoints}
         seen_per_view: dict[int, list[list[DetectedObject]]] = {seg: [] for seg in viewpoints}
@@ -183,7 +186,8 @@ class Pipeline:
         owner: np.ndarray | None = None
         for seg, viewpoint in viewpoints.items():
             views = [View(x=viewpoint.x, y=viewpoint.y, heading=h) for h in self.headings]
-            for detections in self.detector.detect(scene, views):
+            for detections in check_detections(self.detector.detect(scene, views), len(views),
+                                               self._source("detector")):
                 by_segment: dict[int, list[DetectedObject]] = {}
                 for detection in detections:
                     target = seg
@@ -204,13 +208,41 @@ class Pipeline:
         """Stage 4: semantic information I; every segment ends up with a label."""
         if self.labeler is None:
             return SemanticInfo(labels={f.info.id: f"Segment{f.info.id}" for f in facts})
-        semantic = self.labeler.label(facts, self.backend, transcript)
+        semantic = check_semantic(self.labeler.label(facts, self.backend, transcript), [f.info.id for f in facts],
+                                  self._source("labeler"))
+        self._check_backend(transcript, semantic)
         missing = [f.info.id for f in facts if f.info.id not in semantic.labels]
         for seg in missing:
             semantic.labels[seg] = f"Unlabelled{seg}"
         if missing:
             semantic.warnings.append(f"labeler gave no label to segments {missing}; they are kept unmerged")
         return semantic
+
+    def _interpret(self, labels: np.ndarray, resolution: float) -> dict:
+        rooms = self.interpreter.interpret(labels, resolution)
+        segments = set(np.unique(labels).tolist()) - {0}
+        if not isinstance(rooms, dict) or set(rooms) != segments:
+            got = sorted(rooms)[:8] if isinstance(rooms, dict) else type(rooms).__name__
+            raise SelrosError(f"{self._source('interpreter')} returned facts for segments {got}; it must return "
+                              f"one RoomInfo for each segment of the label image {sorted(segments)[:8]}")
+        return rooms
+
+    def _check_backend(self, transcript: Transcript, semantic: SemanticInfo) -> None:
+        """A backend that failed every request fails the run (unless the recipe allows fallback labels);
+        failures of some requests become a warning."""
+        failed = [entry.error for entry in transcript.entries if entry.error is not None]
+        if not failed:
+            return
+        source, total = self._source("backend"), len(transcript.entries)
+        if len(failed) == total:
+            if not (self.recipe is not None and self.recipe.fallback_labels):
+                raise SelrosError(f"{source} failed every one of its {total} requests (first: {failed[0]}); "
+                                  "fix the backend, or set fallback_labels: true in the recipe to keep the "
+                                  "labeler's fallback labels")
+            semantic.warnings.insert(0, f"{source} failed every one of its {total} requests (first: {failed[0]}); "
+                                        "every label is a fallback (fallback_labels: true)")
+            return
+        semantic.warnings.insert(0, f"{source} failed {len(failed)} of its {total} requests (first: {failed[0]})")
 
     def run(self, scene: Scene, on_stage: Callable[[str], None] | None = None) -> RunResult:
         """Run every stage on one scene."""
@@ -229,22 +261,27 @@ class Pipeline:
         resolution = scene.map.resolution
         labels = self.segment(scene)
         mark("segment")
-        rooms = self.interpreter.interpret(labels, resolution)
+        rooms = self._interpret(labels, resolution)
         mark("interpret")
         viewpoints, observations = self.observe(scene, labels)
         mark("observe")
+        unknown = sorted(set(scene.objects or {}) - set(rooms))
+        notes = [f"the object lists of segments {unknown[:10]} were ignored: the segmentation has no such "
+                 "segment"] if unknown else []
         facts = [SegmentFacts(info=rooms[seg], objects=observations[seg].objects,
                               sightings=observations[seg].sightings, best_score=observations[seg].best_score,
                               seen_elsewhere=observations[seg].seen_elsewhere,
                               viewpoint=viewpoints[seg]) for seg in rooms]
         transcript = Transcript()
         semantic = self.label(facts, transcript)
+        semantic.warnings.extend(notes)
         mark("label")
         if self.labeler is None:
             merged, mapping = labels, {seg: seg for seg in rooms}
         else:
-            merged, mapping = self.merger.merge(labels, semantic, rooms)
-        merged_rooms = self.interpreter.interpret(merged, resolution)
+            merged, mapping = check_merge(*self.merger.merge(labels, semantic, rooms), list(rooms), labels.shape,
+                                          self._source("merger"))
+        merged_rooms = self._interpret(merged, resolution)
         room_labels = {}
         for seg, room in sorted(mapping.items()):
             room_labels.setdefault(room, semantic.labels[seg])
