@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import tempfile
 from pathlib import Path
@@ -42,15 +43,20 @@ def semantic_document(result: RunResult) -> dict[str, Any]:
     return {
         "home": result.scene.id, "resolution": result.scene.map.resolution, "origin": list(result.scene.map.origin),
         "rooms": rooms, "segments": segments, "warnings": result.semantic.warnings,
-        "skipped": result.scene.skipped, "timings_s": result.timings, "llm_usage": result.transcript.totals(),
+        "skipped": result.scene.skipped, "timings_s": result.timings, "llm_usage": {
+            **result.transcript.totals(),
+            "failed_requests": sum(entry.error is not None for entry in result.transcript.entries)},
     }
 
 
 def check_writable(out_dir: Path) -> None:
     """Fail before any work if the output directory cannot be created or written."""
     target = out_dir
-    while not target.exists():
+    while not os.path.lexists(target):
         target = target.parent
+    if not target.exists():
+        raise SelrosError(f"output directory {out_dir} cannot be created: {target} is a symbolic link that leads "
+                          "nowhere (dangling, or a loop)")
     if not target.is_dir():
         raise SelrosError(f"output directory {out_dir} cannot be created: {target} is a file")
     try:
@@ -66,6 +72,25 @@ def write_outputs(result: RunResult, out_dir: str | Path) -> Path:
     Files are written to a temporary folder beside ``out_dir`` and moved in only once
     all of them are complete.
     """
+    out_dir = Path(out_dir)
+    check_writable(out_dir)
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}-", dir=out_dir.parent))
+    try:
+        _write_files(result, staging)
+        out_dir.mkdir(parents=True, exist_ok=True)
+        (out_dir / "metrics.json").unlink(missing_ok=True)
+        for produced in staging.iterdir():
+            produced.replace(out_dir / produced.name)
+    except OSError as error:  # a full disk, or the folder removed meanwhile
+        raise SelrosError(f"could not write the outputs to {out_dir}: {error.strerror or error}") from None
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+    return out_dir
+
+
+def _write_files(result: RunResult, staging: Path) -> None:
+    """Every output file of a run, into the staging folder."""
     import cv2
     import numpy as np
     import yaml
@@ -73,39 +98,31 @@ def write_outputs(result: RunResult, out_dir: str | Path) -> Path:
     from . import mapio
     from .overview import draw_overview
 
-    out_dir = Path(out_dir)
-    check_writable(out_dir)
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}-", dir=out_dir.parent))
-    try:
-        mapio.save_labels(result.segmentation.labels, staging / "segmentation.png")
-        mapio.save_labels(result.improved.labels, staging / "improved.png")
-        cv2.imwrite(str(staging / "overview.png"), draw_overview(result))
-        write_json(staging / "semantic.json", semantic_document(result))
-        with open(staging / "transcript.jsonl", "w") as handle:
-            for entry in result.transcript.entries:
-                handle.write(entry.model_dump_json() + "\n")
-        top_view = result.scene.meta.get("top_view")
-        if isinstance(top_view, dict) and isinstance(top_view.get("image"), np.ndarray):
-            cv2.imwrite(str(staging / "top_view.png"), cv2.cvtColor(top_view["image"], cv2.COLOR_RGB2BGR))
-        if result.recipe:
-            (staging / "recipe.yaml").write_text(yaml.safe_dump(result.recipe, sort_keys=False))
-        if result.metrics is not None:
-            write_json(staging / "metrics.json", result.metrics)
-        out_dir.mkdir(parents=True, exist_ok=True)
-        (out_dir / "metrics.json").unlink(missing_ok=True)
-        for produced in staging.iterdir():
-            produced.replace(out_dir / produced.name)
-    finally:
-        shutil.rmtree(staging, ignore_errors=True)
-    return out_dir
+    mapio.save_labels(result.segmentation.labels, staging / "segmentation.png")
+    mapio.save_labels(result.improved.labels, staging / "improved.png")
+    mapio.write_image(staging / "overview.png", draw_overview(result))
+    write_json(staging / "semantic.json", semantic_document(result))
+    with open(staging / "transcript.jsonl", "w") as handle:
+        for entry in result.transcript.entries:
+            handle.write(entry.model_dump_json() + "\n")
+    top_view = result.scene.meta.get("top_view")
+    if isinstance(top_view, dict) and isinstance(top_view.get("image"), np.ndarray):
+        mapio.write_image(staging / "top_view.png", cv2.cvtColor(top_view["image"], cv2.COLOR_RGB2BGR))
+    if result.recipe:
+        (staging / "recipe.yaml").write_text(yaml.safe_dump(result.recipe, sort_keys=False))
+    if result.metrics is not None:
+        write_json(staging / "metrics.json", result.metrics)
 
 
 def write_json(path: Path, data: Any) -> None:
     """Write JSON through a temporary file, so a reader never sees half a file."""
     partial = path.with_name(f".{path.name}.partial")
-    partial.write_text(json.dumps(data, indent=2, default=_json_default) + "\n")
-    partial.replace(path)
+    try:
+        partial.write_text(json.dumps(data, indent=2, default=_json_default) + "\n")
+        partial.replace(path)
+    except OSError:
+        partial.unlink(missing_ok=True)
+        raise
 
 
 def _json_default(value: Any) -> Any:
