@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 from . import mapio
+from .checks import object_label
 from .errors import SelrosError
+from .limits import parse_json, read_input_text
 from .recipe import InputConfig
 from .registry import Registry, default_registry
 from .types import GroundTruth, Scene
@@ -19,6 +20,9 @@ def load_scene(source: InputConfig, registry: Registry | None = None) -> Scene:
         environment = registry.create("environment", source.environment.name, source.environment.params,
                                       where="input.environment.params")
         scene = environment.load()
+        if not isinstance(scene, Scene):
+            raise SelrosError(f"environment {source.environment.name!r} returned {type(scene).__name__}; an "
+                              "environment's load() must return a selros_core.Scene")
     else:
         scene = Scene(id=Path(source.map.path).stem, map=mapio.load_map(source.map.path, source.map.resolution))
     if source.segmentation is not None:
@@ -28,7 +32,7 @@ def load_scene(source: InputConfig, registry: Registry | None = None) -> Scene:
                               f"pixels but the map is {scene.map.shape[1]}x{scene.map.shape[0]}")
         scene.segmentation = labels
     if source.objects is not None:
-        scene.objects = read_objects(Path(source.objects))
+        scene.objects = read_objects(Path(source.objects), scene.skipped)
     if source.ground_truth is not None:
         gt = mapio.read_label_image(source.ground_truth.labels, min_pixels=source.ground_truth.min_pixels)
         if gt.shape != scene.map.shape:
@@ -38,13 +42,39 @@ def load_scene(source: InputConfig, registry: Registry | None = None) -> Scene:
     return scene
 
 
-def read_objects(path: Path) -> dict[int, list[str]]:
-    """Read given object lists: JSON ``{"<segment id>": ["label", ...]}``."""
-    try:
-        data = json.loads(path.read_text())
-        return {int(seg): [str(label) for label in labels] for seg, labels in data.items()}
-    except FileNotFoundError:
-        raise SelrosError(f"object list file {path} does not exist") from None
-    except (ValueError, TypeError, AttributeError):
+def read_objects(path: Path, ignored: list[str] | None = None) -> dict[int, list[str]]:
+    """Read given object lists: JSON ``{"<segment id>": ["label", ...]}``.
+
+    Entries that are not of this form are left out and described in ``ignored``: a key
+    that is not a segment id, a value that is not a list, a list item that is not a
+    non-empty string. A single string is read as a list of that one label.
+    """
+    where = f"object list {path}"
+    data = parse_json(read_input_text(path, "object list"), where)
+    if not isinstance(data, dict):
         raise SelrosError(f"{path} must be JSON of the form {{\"1\": [\"bed\", \"lamp\"], ...}} "
-                          "(segment id -> list of object labels)") from None
+                          f"(segment id -> list of object labels), not a {type(data).__name__}")
+    objects: dict[int, list[str]] = {}
+    problems: list[str] = []
+    for key, labels in data.items():
+        if not (key.strip().isdecimal() and len(key.strip()) <= 9 and int(key) > 0):
+            problems.append(f"key {_short(key)} (not a segment id)")
+            continue
+        if isinstance(labels, str):
+            problems.append(f"segment {key}: {_short(labels)} is a string, read as one label")
+            labels = [labels]
+        if not isinstance(labels, list):
+            problems.append(f"segment {key}: {_short(labels)} (not a list of labels)")
+            continue
+        kept = [object_label(label) for label in labels if isinstance(label, str) and object_label(label)]
+        if len(kept) < len(labels):
+            problems.append(f"segment {key}: {len(labels) - len(kept)} items that are not non-empty strings")
+        objects.setdefault(int(key), []).extend(kept)
+    if problems and ignored is not None:
+        ignored.append(f"{where}: ignored " + "; ".join(problems[:5]) + (" ..." if len(problems) > 5 else ""))
+    return objects
+
+
+def _short(value: object) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
