@@ -130,6 +130,7 @@ def _plugin_params(registry, name: str, as_json: bool) -> None:
 
 def _segment(args: argparse.Namespace) -> None:
     from . import mapio
+    from .checks import check_labels
     from .recipe import apply_overrides
     from .registry import default_registry
 
@@ -137,7 +138,7 @@ def _segment(args: argparse.Namespace) -> None:
     params = apply_overrides({}, args.overrides)
     segmenter = default_registry().create("segmenter", args.algorithm, params, where="--set")
     _check_output_file(args.out)
-    labels = segmenter.segment(occupancy)
+    labels = check_labels(segmenter.segment(occupancy), occupancy.shape, f"segmenter {args.algorithm!r}")
     mapio.save_labels(labels, args.out)
     print(f"{int(labels.max(initial=0))} segments -> {args.out}")
 
@@ -178,7 +179,7 @@ def _run(args: argparse.Namespace) -> None:
         summary += (f"; IoU {result.metrics['iou']:.3f}, MSIoU {result.metrics['msiou']:.3f}, "
                     f"accuracy {result.metrics['accuracy']:.3f}")
     print(f"{scene.id}: {summary} -> {out_dir}")
-    for warning in result.semantic.warnings:
+    for warning in [*result.scene.skipped, *result.semantic.warnings]:
         print(f"warning: {warning}", file=sys.stderr)
 
 

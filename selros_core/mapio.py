@@ -227,7 +227,11 @@ def save_labels(labels: np.ndarray, path: str | os.PathLike) -> None:
     if labels.max(initial=0) > 65535:
         raise SelrosError(f"{labels.max()} segments do not fit a 16-bit label image (at most 65535)")
     write_image(path, labels.astype(np.uint16))
-    write_image(path.with_name(path.stem + "_preview.png"), colorize(labels))
+    try:
+        write_image(path.with_name(path.stem + "_preview.png"), colorize(labels))
+    except SelrosError:
+        path.unlink(missing_ok=True)
+        raise
 
 
 def write_image(path: str | os.PathLike, image: np.ndarray) -> None:
