@@ -5,6 +5,8 @@ from __future__ import annotations
 import pluggy
 
 PROJECT = "selros"
+PLUGIN_API_VERSION = 1
+"""The plugin API this core provides; a hook module declares the one it was written for as SELROS_PLUGIN_API."""
 hookspec = pluggy.HookspecMarker(PROJECT)
 hookimpl = pluggy.HookimplMarker(PROJECT)
 

@@ -1,6 +1,7 @@
 import subprocess
 import sys
 import types
+from pathlib import Path
 
 import pytest
 
@@ -83,7 +84,202 @@ def test_core_defaults_come_through_entry_points():
 
 def test_listing_plugins_imports_no_heavy_dependency():
     code = ("import sys; from selros_core.cli import main; main(['plugins', '--json']);"
-            "heavy = [m for m in ('torch', 'transformers', 'litellm', 'ai2thor', 'ray') if m in sys.modules];"
+            "heavy = [m for m in ('torch', 'transformers', 'litellm', 'ai2thor', 'ray', 'numpy', 'pydantic', 'cv2',"
+            " 'scipy', 'matplotlib') if m in sys.modules];"
             "assert not heavy, heavy")
     completed = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert completed.returncode == 0, completed.stderr
+
+
+def test_every_kind_has_a_base_class():
+    from selros_core.interfaces import KINDS as BASE_CLASSES
+    from selros_core.registry import KINDS
+
+    assert tuple(BASE_CLASSES) == KINDS
+
+
+def hook_module(name: str, *specs: PluginSpec, api=None) -> types.ModuleType:
+    module = types.ModuleType(name)
+
+    @hookimpl
+    def selros_plugins():
+        return list(specs)
+
+    module.selros_plugins = selros_plugins
+    if api is not None:
+        module.SELROS_PLUGIN_API = api
+    return module
+
+
+def test_plugin_written_for_another_api_version_is_listed_broken_not_registered():
+    from selros_core import PLUGIN_API_VERSION
+
+    registry = Registry(load_entry_points=False)
+    spec = PluginSpec("segmenter", "future", "core_fixtures:ComponentSegmenter")
+    registry.register(hook_module("future_plugin", spec, api=PLUGIN_API_VERSION + 1), distribution="future-dist")
+    registry.register(hook_module("bad_declaration", spec, api="one"), distribution="odd-dist")
+    registry.register(hook_module("current", PluginSpec("segmenter", "now", "core_fixtures:ComponentSegmenter"),
+                                  api=(PLUGIN_API_VERSION, PLUGIN_API_VERSION + 1)), distribution="now-dist")
+    assert registry.names("segmenter") == ["now"]
+    errors = {b.distribution: b.error for b in registry.broken}
+    assert f"written for plugin API {PLUGIN_API_VERSION + 1}" in errors["future-dist"]
+    assert f"provides plugin API {PLUGIN_API_VERSION}" in errors["future-dist"]
+    assert "SELROS_PLUGIN_API must be an integer" in errors["odd-dist"]
+    with pytest.raises(SelrosError, match="future_plugin from future-dist failed to load .*plugin API"):
+        registry.spec("segmenter", "future")
+
+
+def test_a_builtin_name_stays_builtin_and_the_other_is_reachable_by_its_qualified_name():
+    registry = Registry(load_entry_points=False)
+    third = PluginSpec("segmenter", "components", "core_fixtures:NearestObjectDetector", "imitation")
+    builtin = PluginSpec("segmenter", "components", "core_fixtures:ComponentSegmenter", "ours")
+    for order in (0, 1):  # the outcome does not depend on discovery order
+        registry = Registry(load_entry_points=False)
+        modules = [(hook_module("acme", third), "acme-tools"), (hook_module("ours", builtin), "selros-segmenters")]
+        for module, distribution in modules[::1 if order else -1]:
+            registry.register(module, distribution=distribution)
+        assert registry.spec("segmenter", "components").distribution == "selros-segmenters"
+        assert registry.spec("segmenter", "acme-tools:components").summary == "imitation"
+        assert registry.spec("segmenter", "Acme_Tools:components").summary == "imitation"
+        [clash] = registry.clashes
+        assert clash.winner.distribution == "selros-segmenters"
+        assert [s.qualified_name for s in clash.shadowed] == ["acme-tools:components"]
+        report = registry.report()
+        [entry] = report["plugins"]["segmenter"]
+        assert entry["shadows"] == ["acme-tools:components"] and entry["builtin"]
+        assert report["clashes"][0]["winner"] == "selros-segmenters:components"
+
+
+def test_a_clash_between_third_parties_refuses_the_plain_name():
+    registry = Registry(load_entry_points=False)
+    spec = PluginSpec("segmenter", "blobs", "core_fixtures:ComponentSegmenter")
+    registry.register(hook_module("a", spec), distribution="a-dist")
+    registry.register(hook_module("b", spec), distribution="b-dist")
+    assert registry.names("segmenter") == []
+    with pytest.raises(SelrosError, match="'blobs' is registered by several distributions; name the one you mean: "
+                                          "a-dist:blobs or b-dist:blobs"):
+        registry.create("segmenter", "blobs")
+    assert isinstance(registry.create("segmenter", "b-dist:blobs"), ComponentSegmenter)
+    assert registry.report()["clashes"][0]["winner"] is None
+
+
+def test_one_distribution_registering_a_name_twice_is_reported():
+    registry = Registry(load_entry_points=False)
+    first = PluginSpec("segmenter", "twice", "core_fixtures:ComponentSegmenter", "first")
+    registry.register(hook_module("m", first, PluginSpec("segmenter", "twice", "x:Y", "second")), "dup-dist")
+    assert registry.spec("segmenter", "twice").summary == "first"
+    assert any("registers segmenter 'twice' more than once" in b.error for b in registry.broken)
+
+
+def test_adding_a_name_again_replaces_the_in_process_plugin():
+    from core_fixtures import NearestObjectDetector
+
+    registry = Registry(load_entry_points=False)
+    registry.add("detector", "nearest", NearestObjectDetector)
+    registry.add("detector", "nearest", NearestObjectDetector, summary="again")
+    assert registry.clashes == [] and registry.spec("detector", "nearest").summary == "again"
+    assert registry.spec("detector", "in-process:nearest").distribution == "in-process"
+
+
+def test_find_resolves_a_name_across_kinds_and_asks_for_the_kind_when_ambiguous():
+    from core_fixtures import FixedEnvironment
+
+    registry = Registry(load_entry_points=False)
+    registry.add("segmenter", "components", ComponentSegmenter)
+    registry.add("segmenter", "shared", ComponentSegmenter)
+    registry.add("environment", "shared", FixedEnvironment)
+    assert registry.find("components").kind == "segmenter"
+    assert registry.find("environment/shared").kind == "environment"
+    with pytest.raises(SelrosError, match="'shared' names plugins of several kinds; write one of "
+                                          "environment/shared, segmenter/shared"):
+        registry.find("shared")
+    with pytest.raises(SelrosError, match="no plugin is named 'nothing'"):
+        registry.find("nothing")
+
+
+SEGMENTER_MODULE = '''
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+from selros_core import PluginSpec, Segmenter
+from selros_core.hookspecs import hookimpl
+
+SELROS_PLUGIN_API = {api}
+
+
+class HalvesSegmenter(Segmenter):
+    """Left and right half of the free space ({distribution})."""
+
+    class Params(BaseModel):
+        model_config = ConfigDict(extra="forbid")
+        split: float = Field(0.5, gt=0, lt=1, description="where the map is cut, as a share of its width")
+
+    def segment(self, occupancy):
+        cut = int(occupancy.shape[1] * self.params.split)
+        labels = np.where(occupancy.free, 1, 0).astype(np.int32)
+        labels[:, cut:] *= 2
+        return labels
+
+
+@hookimpl
+def selros_plugins():
+    return [PluginSpec("segmenter", "halves", f"{{__name__}}:HalvesSegmenter", "halves"),
+            PluginSpec("backend", "offline", f"{{__name__}}:HalvesSegmenter", "an imitation of the built-in")]
+'''
+
+
+def install_distribution(site: Path, distribution: str, module: str, source: str) -> None:
+    """A distribution as pip leaves it: a module and a .dist-info folder with METADATA and entry points."""
+    (site / f"{module}.py").write_text(source)
+    info = site / f"{module}-1.0.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: {distribution}\nVersion: 1.0\n")
+    (info / "entry_points.txt").write_text(f"[selros]\n{module} = {module}\n")
+
+
+def selros(site, *argv, cwd=None):
+    import os
+
+    env = {**os.environ, "PYTHONPATH": str(site)}
+    return subprocess.run([sys.executable, "-m", "selros_core.cli", *argv], capture_output=True, text=True,
+                          env=env, cwd=cwd, timeout=120)
+
+
+def test_clashes_and_api_versions_of_installed_distributions(tmp_path):
+    import json
+
+    import cv2
+    import numpy as np
+
+    site = tmp_path / "site"
+    site.mkdir()
+    for distribution, module, api in (("acme-tools", "acme_tools", 1), ("zeta_Tools", "zeta_tools", 1),
+                                      ("future-tools", "future_tools", 99)):
+        install_distribution(site, distribution, module,
+                             SEGMENTER_MODULE.format(api=api, distribution=distribution))
+    listed = selros(site, "plugins", "--json")
+    assert listed.returncode == 0, listed.stderr
+    report = json.loads(listed.stdout)
+    offline = next(e for e in report["plugins"]["backend"] if e["name"] == "offline")
+    assert offline["distribution"] == "selros-semantic"  # the built-in keeps its name
+    assert offline["shadows"] == ["acme-tools:offline", "zeta-tools:offline"]
+    halves = next(c for c in report["clashes"] if c["name"] == "halves")
+    assert halves["winner"] is None and halves["shadowed"] == ["acme-tools:halves", "zeta-tools:halves"]
+    assert [b["distribution"] for b in report["broken"]] == ["future-tools"]
+    assert "written for plugin API 99" in report["broken"][0]["error"]
+
+    table = selros(site, "plugins").stdout
+    assert "name clash: backend 'offline': selros-semantic:offline keeps it" in table
+    assert "name clash: segmenter 'halves': refused" in table and "broken: future_tools (future-tools)" in table
+
+    free = np.zeros((40, 60), np.uint8)
+    free[5:35, 5:55] = 255
+    cv2.imwrite(str(tmp_path / "map.png"), free)
+    refused = selros(site, "segment", "map.png", "--resolution", "0.05", "--algorithm", "halves",
+                     "--out", "out.png", cwd=tmp_path)
+    assert refused.returncode == 2
+    assert "name the one you mean: acme-tools:halves or zeta-tools:halves" in refused.stderr
+    chosen = selros(site, "segment", "map.png", "--resolution", "0.05", "--algorithm", "zeta-tools:halves",
+                    "--set", "split=0.25", "--out", "out.png", cwd=tmp_path)
+    assert chosen.returncode == 0, chosen.stderr
+    labels = cv2.imread(str(tmp_path / "out.png"), cv2.IMREAD_UNCHANGED)
+    assert sorted(np.unique(labels)) == [0, 1, 2] and labels[20, 14] == 1 and labels[20, 15] == 2
