@@ -5,6 +5,7 @@ from __future__ import annotations
 from pydantic import BaseModel, ConfigDict, Field
 
 from selros_core import DatasetReader, Scene, SelrosError
+from selros_core.limits import limit, over_limit
 
 
 def _simulator():
@@ -19,12 +20,15 @@ def _simulator():
 def generated_home_ids(location: str, seed: int = 0) -> list[str]:
     """Ids of ``COUNT`` generated homes: their seeds ``seed .. seed + COUNT - 1``, zero-padded to one width."""
     try:
-        count = int(location)
+        count = int(location) if len(str(location).strip()) <= 18 else 0
     except ValueError:
         count = 0
     if count < 1 or str(location).strip() != str(count):
-        raise SelrosError(f"generated:{location} is not a number of homes; use generated:COUNT with a whole "
+        shown = location if len(str(location)) <= 30 else f"{str(location)[:27]}..."
+        raise SelrosError(f"generated:{shown} is not a number of homes; use generated:COUNT with a whole "
                           "number of at least 1, e.g. generated:100")
+    if count > limit("homes"):
+        raise over_limit("homes", f"generated:{count} asks for {count:,} homes")
     width = len(str(seed + count - 1))
     return [f"{seed + index:0{width}d}" for index in range(count)]
 
