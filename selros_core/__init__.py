@@ -13,9 +13,9 @@ __version__ = "0.1.0"
 
 _MODULE_OF = {
     **dict.fromkeys((
-        "Completion", "CompletionRequest", "DatasetReader", "Environment", "LLMBackend", "Merger", "Message",
-        "ObjectDetector", "Plugin", "Query", "RoomInterpreter", "Segmenter", "SemanticLabeler", "Transcript",
-        "TranscriptEntry"), "interfaces"),
+        "Command", "Completion", "CompletionRequest", "DatasetReader", "Environment", "Exporter", "LLMBackend",
+        "MapReader", "Merger", "Message", "ObjectDetector", "Plugin", "Query", "RoomInterpreter", "Segmenter",
+        "SemanticLabeler", "Transcript", "TranscriptEntry"), "interfaces"),
     **dict.fromkeys(("PluginSpec", "Registry", "default_registry"), "registry"),
     **dict.fromkeys((
         "FREE", "OCCUPIED", "ROOM_TYPES", "UNKNOWN", "Boundary", "DetectedObject", "GroundTruth",
