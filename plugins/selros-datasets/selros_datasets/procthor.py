@@ -41,9 +41,15 @@ def house_files(location: str | Path) -> list[Path]:
 
 
 def procthor_house_ids(location: str | Path) -> list[str]:
-    """Ids of every house: the file stem for a JSON file, ``<stem>-<line index>`` for JSONL."""
-    iter_houses = _reader().iter_houses
-    ids = [house_id for path in house_files(location) for house_id, _ in iter_houses(path)]
+    """Ids of every house: the file stem for a JSON file, ``<stem>-<line index>`` for JSONL.
+
+    A JSONL line that is not a house keeps its id; loading it fails with the reason, so an
+    evaluation reports that house and scores the others.
+    """
+    ids: list[str] = []
+    for path in house_files(location):
+        for house_id, _ in _reader().iter_houses(path, on_bad_line=lambda house_id, _: ids.append(house_id)):
+            ids.append(house_id)
     if not ids:
         raise SelrosError(f"{location} holds no ProcTHOR house")
     return ids
@@ -51,10 +57,13 @@ def procthor_house_ids(location: str | Path) -> list[str]:
 
 def find_house(location: str | Path, home_id: str) -> dict[str, Any]:
     """The parsed house with this id (reads the files up to that house)."""
+    bad_lines: dict[str, SelrosError] = {}
     for path in house_files(location):
-        for house_id, house in _reader().iter_houses(path):
+        for house_id, house in _reader().iter_houses(path, on_bad_line=bad_lines.__setitem__):
             if house_id == home_id:
                 return house
+        if home_id in bad_lines:
+            raise bad_lines[home_id]
     raise SelrosError(f"house {home_id!r} is not in {location}; ids are <file stem> for a .json file and "
                       "<file stem>-<line index from 0> for a .jsonl(.gz) file")
 

@@ -18,7 +18,7 @@ import re
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any, Callable, Iterator
 
 import numpy as np
 from pydantic import Field
@@ -317,15 +317,18 @@ def _stem(path: Path) -> str:
     return path.stem
 
 
-def iter_houses(path: str | os.PathLike) -> Iterator[tuple[str, dict]]:
+def iter_houses(path: str | os.PathLike,
+                on_bad_line: Callable[[str, SelrosError], None] | None = None) -> Iterator[tuple[str, dict]]:
     """Yield ``(house id, house)`` for a house JSON file (one house) or a JSONL / JSONL.gz file (one per line).
 
     Ids are the file's stem for a JSON file and ``<stem>-<line index from 0>`` for JSONL.
+    With ``on_bad_line``, a JSONL line that is not a JSON object is passed to it (house id,
+    error) and skipped, and the other houses are still read.
 
     Raises
     ------
     SelrosError
-        If the file is missing or a line is not JSON.
+        If the file is missing or (without ``on_bad_line``) a line is not JSON.
     """
     location = Path(path)
     if not location.is_file():
@@ -336,8 +339,16 @@ def iter_houses(path: str | os.PathLike) -> Iterator[tuple[str, dict]]:
         with opener(location, "rt", encoding="utf-8") as handle:
             if location.name.endswith((".jsonl", ".jsonl.gz")):
                 for index, line in enumerate(handle):
-                    if line.strip():
-                        yield f"{stem}-{index}", _parse(line, f"{location} line {index + 1}")
+                    if not line.strip():
+                        continue
+                    try:
+                        house = _parse(line, f"{location} line {index + 1}")
+                    except SelrosError as error:
+                        if on_bad_line is None:
+                            raise
+                        on_bad_line(f"{stem}-{index}", error)
+                        continue
+                    yield f"{stem}-{index}", house
             else:
                 yield stem, _parse(handle.read(), str(location))
     except (OSError, EOFError, UnicodeDecodeError) as error:
@@ -346,9 +357,12 @@ def iter_houses(path: str | os.PathLike) -> Iterator[tuple[str, dict]]:
 
 def _parse(text: str, where: str) -> dict:
     try:
-        return json.loads(text)
-    except ValueError as error:
+        house = json.loads(text)
+    except (ValueError, RecursionError) as error:
         raise SelrosError(f"{where} is not valid JSON ({error}); expected one ProcTHOR house object") from None
+    if not isinstance(house, dict):
+        raise SelrosError(f"{where} is a JSON {type(house).__name__}; expected one ProcTHOR house object")
+    return house
 
 
 def load_house(path: str | os.PathLike, index: int = 0, **options: Any) -> Scene:
