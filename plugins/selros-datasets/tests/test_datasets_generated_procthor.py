@@ -106,9 +106,15 @@ def test_procthor_bad_locations(tmp_path, procthor_reader):
     (tmp_path / "empty").mkdir()
     with pytest.raises(SelrosError, match="holds no .json"):
         procthor_reader.home_ids(str(tmp_path / "empty"))
-    (tmp_path / "bad.jsonl").write_text(json.dumps(tiny_house(3.0)) + "\n{not json\n")
-    with pytest.raises(SelrosError, match="line 2"):
-        procthor_reader.home_ids(str(tmp_path / "bad.jsonl"))
+    (tmp_path / "bad.jsonl").write_text(json.dumps(tiny_house(3.0)) + "\n{not json\n[1, 2]\n"
+                                        + json.dumps(tiny_house(4.0)) + "\n")
+    bad = str(tmp_path / "bad.jsonl")
+    assert procthor_reader.home_ids(bad) == ["bad-0", "bad-1", "bad-2", "bad-3"]  # a corrupt line keeps its id
+    with pytest.raises(SelrosError, match="line 2 is not valid JSON"):
+        procthor_reader.load(bad, "bad-1")
+    with pytest.raises(SelrosError, match="line 3 is a JSON list"):
+        procthor_reader.load(bad, "bad-2")
+    assert procthor_reader.load(bad, "bad-3").ground_truth is not None  # the houses after it are still read
     (tmp_path / "good.jsonl").write_text(json.dumps(tiny_house(3.0)) + "\n")
     with pytest.raises(SelrosError, match="is not in"):
         procthor_reader.load(str(tmp_path / "good.jsonl"), "good-4")
