@@ -1,4 +1,10 @@
-"""Record completions to a cassette file and replay them exactly, with no network."""
+"""Record completions to a cassette file and replay them exactly, with no network.
+
+Several processes may record into one cassette at once (``selros eval --workers N``, Ray
+workers on one machine): every write holds an exclusive lock on ``<cassette>.lock``, merges
+the entries already on disk with its own and atomically replaces the file, so no answer
+recorded by any of them is lost.
+"""
 
 from __future__ import annotations
 
@@ -6,12 +12,14 @@ import hashlib
 import json
 import os
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Iterator, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
 from selros_core import Completion, CompletionRequest, LLMBackend, SelrosError
+from selros_core.limits import parse_json, read_input_text
 from selros_core.registry import default_registry
 
 CASSETTE_FORMAT = 1
@@ -70,24 +78,33 @@ class ReplayBackend(LLMBackend):
                                       f"output; record into a new file")
 
     def _read(self) -> dict[str, Any]:
-        try:
-            cassette = json.loads(self.path.read_text(encoding="utf-8"))
-        except (OSError, json.JSONDecodeError) as error:
-            raise SelrosError(f"cannot read replay cassette {self.path}: {error}") from None
-        if not isinstance(cassette, dict) or cassette.get("format") != CASSETTE_FORMAT \
-                or not isinstance(cassette.get("entries"), dict):
-            raise SelrosError(f"{self.path} is not a SeLRoS replay cassette (format {CASSETTE_FORMAT})")
+        cassette = self._load()
         self.entries = cassette["entries"]
         return cassette
 
+    def _load(self) -> dict[str, Any]:
+        cassette = parse_json(read_input_text(self.path, "replay cassette"), f"replay cassette {self.path}")
+        if not isinstance(cassette, dict) or cassette.get("format") != CASSETTE_FORMAT \
+                or not isinstance(cassette.get("entries"), dict):
+            raise SelrosError(f"{self.path} is not a SeLRoS replay cassette (format {CASSETTE_FORMAT})")
+        return cassette
+
     def _write(self) -> None:
+        """Merge this recorder's entries into the cassette on disk, under the cassette's lock."""
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        data = {"format": CASSETTE_FORMAT, "supports_schema": self.supports_schema,
-                "recorded_through": self.params.inner.name, "entries": self.entries}
-        handle, temporary = tempfile.mkstemp(dir=self.path.parent, prefix=self.path.name, suffix=".tmp")
-        with os.fdopen(handle, "w", encoding="utf-8") as stream:
-            json.dump(data, stream, indent=1, ensure_ascii=False)
-        os.replace(temporary, self.path)
+        with _locked(self.path.with_name(self.path.name + ".lock")):
+            if self.path.is_file():
+                self.entries = {**self._load()["entries"], **self.entries}
+            data = {"format": CASSETTE_FORMAT, "supports_schema": self.supports_schema,
+                    "recorded_through": self.params.inner.name, "entries": self.entries}
+            handle, temporary = tempfile.mkstemp(dir=self.path.parent, prefix=self.path.name, suffix=".tmp")
+            try:
+                with os.fdopen(handle, "w", encoding="utf-8") as stream:
+                    json.dump(data, stream, indent=1, ensure_ascii=False)
+                os.replace(temporary, self.path)
+            except OSError as error:
+                Path(temporary).unlink(missing_ok=True)
+                raise SelrosError(f"could not write replay cassette {self.path}: {error.strerror or error}") from None
 
     def _record(self, request: CompletionRequest, completion: Completion) -> None:
         self.entries[request_key(request)] = {"request": describe_request(request),
@@ -117,3 +134,16 @@ class ReplayBackend(LLMBackend):
                 self._record(request, result)
         self._write()
         return results
+
+
+@contextmanager
+def _locked(lock_path: Path) -> Iterator[None]:
+    """Hold an exclusive lock on ``lock_path`` (created if missing) while the block runs."""
+    import fcntl
+
+    with open(lock_path, "a") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
