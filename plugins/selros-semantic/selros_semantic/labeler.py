@@ -90,6 +90,7 @@ class HierarchicalLabeler(SemanticLabeler):
         stage = STAGE_ENVIRONMENT if self.params.mode == "selros" else STAGE_SINGLE
         check = self._ask_environment(request, segments, backend, transcript, prompts, structured, stage)
         warnings += [f"{stage} answer repaired: {r}" for r in check.repairs]
+        warnings += [f"{stage} answer kept the first label given: {p}" for p in check.problems if "more than once" in p]
         labels = self._final_labels(segments, check, guesses, warnings, stage)
         return SemanticInfo(labels=labels, first_guess=guesses, warnings=warnings)
 
