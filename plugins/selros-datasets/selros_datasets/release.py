@@ -316,6 +316,11 @@ def read_release_home(directory: str | Path, home_id: str, resolution: float = 0
             skipped.append(f"{listed_path.name}: the map size {listed.map_size_m} m is not the size of "
                            f"{vrf_path.name} at {resolution} m per pixel in either order")
         objects = {segment: [] for segment in centre_of}
+        unlisted = sorted(set(centre_of) - set(listed.rooms))
+        if unlisted:
+            skipped.append(f"{listed_path.name} has no 'Room 00k - Area: ...' line for "
+                           f"{'any segment' if len(unlisted) == len(centre_of) else f'segments {unlisted}'}; "
+                           "those segments have no objects")
         for number, room in listed.rooms.items():
             if number in centre_of:
                 objects[number] = room.objects
