@@ -91,6 +91,17 @@ def canonical_distribution(name: str) -> str:
     return re.sub(r"[-_.]+", "-", name).lower()
 
 
+def _distribution_name(distribution: importlib.metadata.Distribution | None) -> str:
+    """The canonical name of an entry point's distribution, from its folder name where it has one.
+
+    Reading ``.name`` parses the METADATA file of every distribution, the largest part of
+    discovering the entry points.
+    """
+    if distribution is None:
+        return "?"
+    return canonical_distribution(getattr(distribution, "_normalized_name", None) or distribution.name)
+
+
 def declared_api(plugin: object) -> tuple[int, ...]:
     """The plugin-API versions a hook module was written for (``SELROS_PLUGIN_API``; absent: 1)."""
     declared = getattr(plugin, "SELROS_PLUGIN_API", 1)
@@ -119,7 +130,7 @@ class Registry:
 
     def _load_entry_points(self) -> None:
         for entry_point in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
-            distribution = canonical_distribution(entry_point.dist.name) if entry_point.dist else "?"
+            distribution = _distribution_name(entry_point.dist)
             try:
                 module = entry_point.load()
             except Exception as error:  # a broken plugin must not break unrelated ones
