@@ -1,38 +1,90 @@
-"""Semantic stage on the authors' release (homes of ../shared/data/selros30-dev).
+"""Semantic stage on the authors' release (homes of ../shared/data/selros30-dev), cross-validated.
 
 For every home: the VRF input S, the offline reasoner with the hierarchical
-query and its two single-query ablations (S' and the labels of S and S'), the
-oracle merge (exactly the segments of each true room joined), and the authors'
-own SeLRoS output; IoU / MSIoU and semantic accuracy (SPEC.md section 3), and
-the time of the semantic stage (labeler + offline reasoner + merger) per home.
-Writes the tables into docs/semantic.md between its results markers.
+query (S' and the labels of S and S'), the oracle merge (exactly the segments of
+each true room joined) and the authors' own SeLRoS output; IoU / MSIoU and
+semantic accuracy (SPEC.md section 3). The knobs chosen while looking at these
+homes (the grid ``KNOBS``: reasoner settings and the merger's evidence rule) are
+chosen by leave-one-home-out cross-validation (``selros_semantic.crossval``): each
+home is scored with the knobs that score best on the other homes. That is the
+result; beside it the in-sample figure (the knobs that score best on all homes,
+which ``examples/selros_release.yaml`` ships) and the recipe as it is. With
+``--cassette`` a recorded LLM's answers (prompts v1) are run through the merger
+too. Writes the tables into docs/semantic.md between its results markers.
 
     nice .venv/bin/python benchmarks/semantic_release.py [--data DIR] [--doc docs/semantic.md]
+        [--cassette ../shared/data/llm/selros30-dev-v1.cassette.json]
 """
 
 from __future__ import annotations
 
 import argparse
+import itertools
 import statistics
 import sys
 import time
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from selros_core import SegmentFacts, Transcript
-from selros_core.interpret import interpret_rooms
 from selros_core.mapio import read_label_image
-from selros_core.merge import merge_segments
+from selros_core.merge import AdjacencyMerger
 from selros_core.metrics import segmentation_metrics, semantic_accuracy
+from selros_core.pipeline import Pipeline
+from selros_core.recipe import load_recipe
+from selros_core.registry import default_registry
 from selros_datasets.release import read_release_home, release_home_ids
+from selros_semantic.crossval import cross_validate, stratified_folds
 from selros_semantic.labeler import HierarchicalLabeler
-from selros_semantic.offline import OfflineReasoner
 
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_DATA = ROOT.parent / "shared" / "data" / "selros30-dev"
-MODES = {"selros": "SeLRoS (hierarchical)", "obj_room_info": "Obj & Room Info", "obj_info": "Obj Info"}
+RECIPE = ROOT / "examples" / "selros_release.yaml"
 START, END = "<!-- results:start -->", "<!-- results:end -->"
+
+# The knobs fitted by cross-validation: stage -> param -> values tried. Every
+# combination is one candidate. The recipe's own values need not be in the grid.
+KNOBS: dict[str, dict[str, list[Any]]] = {
+    "backend": {"home_idf_power": [0.0, 1.0, 2.0, 3.0], "evidence_scale": [0.5, 1.0]},
+    "merger": {"fragment_m2": [1.0, 2.5], "wide_border_share": [1.0, 10.0]},
+}
+
+
+@dataclass
+class Home:
+    """One release home, read and interpreted once."""
+
+    id: str
+    kind: str
+    labels: np.ndarray
+    rooms: dict
+    facts: list[SegmentFacts]
+    gt: Any
+    authors: np.ndarray | None
+
+
+def home_kind(data: Path, home_id: str) -> str:
+    """The release's layout variant of a home: its centres file writes colours in double brackets or not."""
+    text = (data / "vrf" / f"{home_id}_bgr_centers.txt").read_text(errors="replace")
+    return "double-bracket centres" if "[[" in text else "single-bracket centres"
+
+
+def load_homes(data: Path, pipeline: Pipeline) -> list[Home]:
+    """Read, interpret and observe every home the way ``selros eval`` does."""
+    homes = []
+    for home_id in release_home_ids(data):
+        scene = read_release_home(data, home_id)
+        labels = pipeline.segment(scene)
+        rooms = pipeline.interpreter.interpret(labels, scene.map.resolution)
+        viewpoints, observations = pipeline.observe(scene, labels)
+        facts = [SegmentFacts(info=rooms[s], objects=observations[s].objects, viewpoint=viewpoints[s])
+                 for s in rooms]
+        authors = read_label_image(scene.meta["selros_output"], 50) if "selros_output" in scene.meta else None
+        homes.append(Home(home_id, home_kind(data, home_id), labels, rooms, facts, scene.ground_truth, authors))
+    return homes
 
 
 def oracle_merge(labels: np.ndarray, gt: np.ndarray) -> np.ndarray:
@@ -45,57 +97,91 @@ def oracle_merge(labels: np.ndarray, gt: np.ndarray) -> np.ndarray:
     return merged
 
 
-def run_mode(mode: str, labels: np.ndarray, facts: list[SegmentFacts], backend: OfflineReasoner,
-             repeats: int) -> tuple[np.ndarray, dict[int, str], dict[int, str], float]:
-    """Label and merge one home; returns S', labels of S, labels of S' and the best time in seconds."""
-    labeler = HierarchicalLabeler(HierarchicalLabeler.Params(mode=mode))
-    adjacency = {f.info.id: f.info.adjacent for f in facts}
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        semantic = labeler.label(facts, backend, Transcript())
-        merged, mapping = merge_segments(labels, semantic.labels, adjacency)
-        times.append(time.perf_counter() - start)
+def candidates(recipe: dict) -> list[dict[str, dict[str, Any]]]:
+    """Every combination of ``KNOBS``, each laid over the recipe's backend and merger params."""
+    names = [(stage, name) for stage, knobs in KNOBS.items() for name in knobs]
+    grid = itertools.product(*(KNOBS[stage][name] for stage, name in names))
+    result = []
+    for values in grid:
+        params = {stage: dict((recipe.get(stage) or {}).get("params", {})) for stage in KNOBS}
+        for (stage, name), value in zip(names, values):
+            params[stage][name] = value
+        result.append(params)
+    return result
+
+
+def run_home(home: Home, labeler: HierarchicalLabeler, backend, merger: AdjacencyMerger) -> dict:
+    """S' of one home and its scores (IoU, MSIoU, accuracy of the S and S' labels, seconds)."""
+    start = time.perf_counter()
+    semantic = labeler.label(home.facts, backend, Transcript())
+    merged, mapping = merger.merge(home.labels, semantic, home.rooms)
+    seconds = time.perf_counter() - start
     room_labels: dict[int, str] = {}
     for seg, room in sorted(mapping.items()):
         room_labels.setdefault(room, semantic.labels[seg])
-    return merged, semantic.labels, room_labels, min(times)
+    return segmentation_metrics(home.gt.labels, merged) | {
+        "acc_s": semantic_accuracy(home.gt.labels, home.gt.types, home.labels, semantic.labels),
+        "acc_s2": semantic_accuracy(home.gt.labels, home.gt.types, merged, room_labels),
+        "seconds": seconds}
 
 
-def evaluate(data: Path, repeats: int) -> tuple[dict, dict]:
-    backend = OfflineReasoner()
-    homes: dict[str, dict] = {}
-    for home_id in release_home_ids(data):
-        scene = read_release_home(data, home_id)
-        gt = scene.ground_truth
-        labels = scene.segmentation
-        rooms = interpret_rooms(labels, scene.map.resolution)
-        facts = [SegmentFacts(info=rooms[i], objects=(scene.objects or {}).get(i, [])) for i in sorted(rooms)]
-        row = {"input": segmentation_metrics(gt.labels, labels),
-               "oracle": segmentation_metrics(gt.labels, oracle_merge(labels, gt.labels))}
-        if "selros_output" in scene.meta:
-            row["authors"] = segmentation_metrics(gt.labels, read_label_image(scene.meta["selros_output"], 50))
-        for mode in MODES:
-            merged, seg_labels, room_labels, seconds = run_mode(mode, labels, facts, backend, repeats)
-            row[mode] = segmentation_metrics(gt.labels, merged) | {
-                "acc_s": semantic_accuracy(gt.labels, gt.types, labels, seg_labels),
-                "acc_s2": semantic_accuracy(gt.labels, gt.types, merged, room_labels),
-                "seconds": seconds}
-        homes[home_id] = row
-    return homes, summarise(homes)
+def objective(row: dict, base: dict) -> float:
+    """What a candidate is fitted to on a home: gain of IoU and MSIoU over S plus the accuracy of the S labels."""
+    return (row["iou"] - base["iou"]) + (row["msiou"] - base["msiou"]) + row["acc_s"]["accuracy"]
 
 
-def summarise(homes: dict) -> dict:
+def evaluate(data: Path, recipe_path: Path, cassette: Path | None) -> dict:
+    recipe = load_recipe(recipe_path)
+    recipe_dict = recipe.model_dump(mode="json")
+    pipeline = Pipeline.from_recipe(recipe)
+    homes = load_homes(data, pipeline)
+    registry = default_registry()
+    labeler = pipeline.labeler
+    rows: dict[str, dict[str, dict]] = {h.id: {} for h in homes}
+    for home in homes:
+        rows[home.id]["input"] = segmentation_metrics(home.gt.labels, home.labels)
+        rows[home.id]["oracle"] = segmentation_metrics(home.gt.labels, oracle_merge(home.labels, home.gt.labels))
+        if home.authors is not None:
+            rows[home.id]["authors"] = segmentation_metrics(home.gt.labels, home.authors)
+        rows[home.id]["recipe"] = run_home(home, labeler, pipeline.backend, pipeline.merger)
+
+    grid = candidates(recipe_dict)
+    table: dict[int, dict[str, dict]] = {}
+    for index, params in enumerate(grid):
+        backend = registry.create("backend", recipe.backend.name, params["backend"])
+        merger = registry.create("merger", recipe.merger.name, params["merger"])
+        table[index] = {home.id: run_home(home, labeler, backend, merger) for home in homes}
+    ids = [h.id for h in homes]
+    folds = stratified_folds({h.id: h.kind for h in homes})
+    cv = cross_validate(ids, len(grid), lambda c, h: objective(table[c][h], rows[h]["input"]), folds)
+    for home_id, row in cv.held_out(table).items():
+        rows[home_id]["cv"] = row
+        rows[home_id]["in_sample"] = table[cv.in_sample][home_id]
+
+    if cassette is not None:
+        replay = registry.create("backend", "replay", {"path": str(cassette)})
+        v1 = HierarchicalLabeler(HierarchicalLabeler.Params(mode="selros", prompt_version="v1", max_retries=2))
+        for name, merger_params in (("llm_paper_merge", {"evidence": False}), ("llm", grid[cv.in_sample]["merger"])):
+            merger = registry.create("merger", recipe.merger.name, merger_params)
+            for home in homes:
+                rows[home.id][name] = run_home(home, v1, replay, merger)
+    return {"rows": rows, "grid": grid, "cv": cv, "kinds": {h.id: h.kind for h in homes}, "folds": folds}
+
+
+def summarise(rows: dict[str, dict], homes: list[str]) -> dict:
     summary = {}
-    for method in ["input", "oracle", "authors", *MODES]:
-        rows = [h[method] for h in homes.values() if method in h]
-        entry = {"iou": statistics.mean(r["iou"] for r in rows), "msiou": statistics.mean(r["msiou"] for r in rows)}
-        if method in MODES:
+    methods = sorted({m for h in homes for m in rows[h]})
+    for method in methods:
+        present = [h for h in homes if method in rows[h]]
+        entry = {"iou": statistics.mean(rows[h][method]["iou"] for h in present),
+                 "msiou": statistics.mean(rows[h][method]["msiou"] for h in present)}
+        if "acc_s" in rows[present[0]][method]:
             for key in ("acc_s", "acc_s2"):
-                entry[key] = sum(r[key]["correct"] for r in rows) / sum(r[key]["judged"] for r in rows)
-            entry["ms"] = 1000 * statistics.mean(r["seconds"] for r in rows)
-            entry["ms_max"] = 1000 * max(r["seconds"] for r in rows)
-            entry["worse_homes"] = [h for h, r in homes.items() if r[method]["iou"] < r["input"]["iou"] - 1e-9]
+                entry[key] = (sum(rows[h][method][key]["correct"] for h in present)
+                              / sum(rows[h][method][key]["judged"] for h in present))
+            entry["ms"] = 1000 * statistics.mean(rows[h][method]["seconds"] for h in present)
+            entry["worst_drop"] = max(rows[h]["input"]["iou"] - rows[h][method]["iou"] for h in present)
+            entry["worse_homes"] = [h for h in present if rows[h][method]["iou"] < rows[h]["input"]["iou"] - 1e-9]
         summary[method] = entry
     return summary
 
@@ -104,33 +190,65 @@ def pct(value: float) -> str:
     return f"{100 * value:.1f}"
 
 
-def tables(homes: dict, summary: dict, data: Path) -> str:
-    lines = [f"Measured on `{data.name}` ({len(homes)} homes) by `benchmarks/semantic_release.py`.", "",
-             "| method | IoU | MSIoU | accuracy of S labels | accuracy of S' labels | ms per home (mean / max) "
-             "| homes with lower IoU than the input |", "|---|---:|---:|---:|---:|---:|---|"]
-    names = {"input": "VRF input S (authors' segmentation)", "authors": "authors' SeLRoS output (their LLM)",
-             "oracle": "oracle merge of S (upper bound of merging)"}
-    for method in ["input", "authors", *MODES, "oracle"]:
-        if method not in summary:
-            continue
-        s = summary[method]
-        name = names.get(method, f"offline reasoner, {MODES.get(method)}")
-        if method in MODES:
-            lines.append(f"| {name} | {pct(s['iou'])} | {pct(s['msiou'])} | {pct(s['acc_s'])} | {pct(s['acc_s2'])} "
-                         f"| {s['ms']:.1f} / {s['ms_max']:.1f} | {', '.join(s['worse_homes']) or 'none'} |")
-        else:
-            lines.append(f"| {name} | {pct(s['iou'])} | {pct(s['msiou'])} | — | — | — | — |")
-    lines += ["", "Per home, IoU / MSIoU (%) and semantic accuracy (correct / judged segments) of the offline "
-              "reasoner with the hierarchical query:", "",
-              "| home | input S | S' | oracle | authors | accuracy S | accuracy S' | ms |",
-              "|---|---:|---:|---:|---:|---:|---:|---:|"]
-    for home_id, row in homes.items():
-        r = row["selros"]
+def signed(value: float) -> str:
+    return f"{100 * value:+.1f}"
+
+
+NAMES = {"input": "VRF input S (authors' segmentation)", "authors": "authors' SeLRoS output (their LLM)",
+         "cv": "**offline reasoner, knobs fitted leave-one-home-out (the result)**",
+         "in_sample": "offline reasoner, knobs fitted on all these homes (in-sample)",
+         "recipe": "offline reasoner, `examples/selros_release.yaml` as it is",
+         "llm_paper_merge": "recorded LLM, prompts v1, paper's merge (equal labels)",
+         "llm": "recorded LLM, prompts v1, evidence merge (in-sample merger knobs)",
+         "oracle": "oracle merge of S (upper bound of merging)"}
+
+
+def knob_text(params: dict[str, dict[str, Any]]) -> str:
+    return ", ".join(f"{stage}.{name}={params[stage][name]}" for stage, knobs in KNOBS.items() for name in knobs)
+
+
+def tables(result: dict, data: Path) -> str:
+    rows, grid, cv = result["rows"], result["grid"], result["cv"]
+    out = [f"Measured on `{data.name}` ({len(rows)} homes) by `benchmarks/semantic_release.py`; "
+           f"{len(grid)} candidate knob settings, leave-one-home-out.", ""]
+    groups = {"all homes": sorted(rows)}
+    for kind in sorted(set(result["kinds"].values())):
+        groups[f"{kind} ({', '.join(h for h in sorted(rows) if result['kinds'][h] == kind)})"] = \
+            [h for h in sorted(rows) if result["kinds"][h] == kind]
+    for title, homes in groups.items():
+        summary = summarise(rows, homes)
+        out += [f"{title}:", "",
+                "| method | IoU | MSIoU | accuracy of S labels | accuracy of S' labels | ms per home "
+                "| largest IoU drop below S | homes below S |", "|---|---:|---:|---:|---:|---:|---:|---|"]
+        for method in ["input", "authors", "cv", "in_sample", "recipe", "llm_paper_merge", "llm", "oracle"]:
+            if method not in summary:
+                continue
+            s = summary[method]
+            if "acc_s" in s:
+                out.append(f"| {NAMES[method]} | {pct(s['iou'])} | {pct(s['msiou'])} | {pct(s['acc_s'])} "
+                           f"| {pct(s['acc_s2'])} | {s['ms']:.1f} | {pct(max(s['worst_drop'], 0))} "
+                           f"| {', '.join(s['worse_homes']) or 'none'} |")
+            else:
+                out.append(f"| {NAMES[method]} | {pct(s['iou'])} | {pct(s['msiou'])} | — | — | — | — | — |")
+        out.append("")
+    out += [f"In-sample knobs: {knob_text(grid[cv.in_sample])}.", "",
+            "Per home: IoU / MSIoU (%) of S, the change of IoU from S to S' (cross-validated, in-sample, "
+            "recorded LLM with each merge), accuracy of the S labels (correct / judged segments, "
+            "cross-validated) and the knobs the home was scored with (fitted without it):", "",
+            "| home | S | S' (cross-validated) | ΔIoU cv | ΔIoU in-sample | ΔIoU LLM, paper merge "
+            "| ΔIoU LLM, evidence merge | oracle | authors | accuracy S (cv) | knobs fitted without the home |",
+            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+    for home_id, row in sorted(rows.items()):
+        base = row["input"]["iou"]
+        delta = [signed(row[m]["iou"] - base) if m in row else "—"
+                 for m in ("cv", "in_sample", "llm_paper_merge", "llm")]
         cells = [f"{pct(row[m]['iou'])} / {pct(row[m]['msiou'])}" if m in row else "—"
-                 for m in ("input", "selros", "oracle", "authors")]
-        lines.append(f"| {home_id} | {' | '.join(cells)} | {r['acc_s']['correct']}/{r['acc_s']['judged']} "
-                     f"| {r['acc_s2']['correct']}/{r['acc_s2']['judged']} | {1000 * r['seconds']:.1f} |")
-    return "\n".join(lines)
+                 for m in ("input", "cv")]
+        extra = [f"{pct(row[m]['iou'])} / {pct(row[m]['msiou'])}" if m in row else "—" for m in ("oracle", "authors")]
+        acc = row["cv"]["acc_s"]
+        out.append(f"| {home_id} | {' | '.join(cells)} | {' | '.join(delta)} | {' | '.join(extra)} "
+                   f"| {acc['correct']}/{acc['judged']} | {knob_text(grid[cv.chosen[home_id]])} |")
+    return "\n".join(out)
 
 
 def write_doc(doc: Path, text: str) -> None:
@@ -145,16 +263,18 @@ def write_doc(doc: Path, text: str) -> None:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--data", type=Path, default=DEFAULT_DATA, help="release directory (default: %(default)s)")
-    parser.add_argument("--doc", type=Path, default=ROOT / "docs" / "semantic.md", help="Markdown file to update")
-    parser.add_argument("--repeats", type=int, default=3, help="timing repeats per home (the best is kept)")
+    parser.add_argument("--recipe", type=Path, default=RECIPE, help="recipe whose stages are run (default: %(default)s)")
+    parser.add_argument("--cassette", type=Path, default=None, help="replay cassette of an LLM's answers to prompts v1")
+    parser.add_argument("--doc", type=Path, default=None, help="Markdown file to update (e.g. docs/semantic.md)")
     args = parser.parse_args(argv)
     if not args.data.is_dir():
         print(f"release directory {args.data} does not exist; pass --data DIR", file=sys.stderr)
         return 2
-    homes, summary = evaluate(args.data, args.repeats)
-    text = tables(homes, summary, args.data)
+    result = evaluate(args.data, args.recipe, args.cassette)
+    text = tables(result, args.data)
     print(text)
-    write_doc(args.doc, text)
+    if args.doc:
+        write_doc(args.doc, text)
     return 0
 
 

@@ -37,3 +37,52 @@ def test_merger_plugin_uses_interpreted_adjacency_and_keeps_background():
         labels, SemanticInfo(labels={1: "LivingRoom1", 2: "LivingRoom1", 3: "Bathroom1", 4: "Bathroom1"}), rooms)
     assert mapping == {1: 1, 2: 1, 3: 2, 4: 2}
     assert (merged[:, 38:] == 0).all()
+
+
+def _two_rooms_and_a_door(door_px: int = 16, right_width_px: int = 60) -> np.ndarray:
+    """Two 3 m deep segments at 0.05 m/px side by side, a 2 px wall between them with a door of door_px."""
+    labels = np.zeros((64, 64 + right_width_px), np.int32)
+    labels[2:62, 2:62] = 1
+    labels[2:62, 64:64 + right_width_px] = 2
+    labels[2 + (60 - door_px) // 2:2 + (60 - door_px) // 2 + door_px, 62:64] = 1
+    return labels
+
+
+def _merged_pairs(labels, semantic, **params):
+    rooms = interpret_rooms(labels, 0.05)
+    _, mapping = AdjacencyMerger(AdjacencyMerger.Params(**params)).merge(labels, semantic, rooms)
+    return len(set(mapping.values()))
+
+
+def test_two_rooms_behind_a_door_with_one_label_need_their_own_objects_to_join():
+    labels = _two_rooms_and_a_door()
+    rooms = interpret_rooms(labels, 0.05)
+    assert rooms[1].boundaries[0].kind == "passage" and min(r.area_m2 for r in rooms.values()) > 2.5
+    same = {1: "Bedroom1", 2: "Bedroom1"}
+    # each room's own objects said something else: one label is not evidence enough
+    disagreeing = SemanticInfo(labels=same, first_guess={1: "Bedroom", 2: "LivingRoom"})
+    assert _merged_pairs(labels, disagreeing) == 2
+    assert _merged_pairs(labels, disagreeing, evidence=False) == 1   # the paper's merge joins them
+    agreeing = SemanticInfo(labels=same, first_guess={1: "Bedroom", 2: "Bedroom"})
+    assert _merged_pairs(labels, agreeing) == 1
+
+
+def test_a_fragment_behind_a_narrow_gap_joins_its_room():
+    labels = _two_rooms_and_a_door(door_px=8, right_width_px=16)   # 3 m x 0.8 m: 2.4 m2, below the fragment size
+    semantic = SemanticInfo(labels={1: "Kitchen1", 2: "Kitchen1"}, first_guess={1: "Kitchen", 2: "Bathroom"})
+    assert _merged_pairs(labels, semantic) == 1
+    assert _merged_pairs(labels, semantic, fragment_m2=2.0) == 2
+
+
+def test_a_wide_border_joins_room_sized_pieces_and_a_corner_never_does():
+    wide = _two_rooms_and_a_door(door_px=60)
+    semantic = SemanticInfo(labels={1: "LivingRoom1", 2: "LivingRoom1"}, first_guess={1: "Kitchen", 2: "Bedroom"})
+    assert interpret_rooms(wide, 0.05)[1].boundaries[0].kind == "opening"
+    assert _merged_pairs(wide, semantic) == 1
+    assert _merged_pairs(wide, semantic, wide_border_share=1.5) == 2
+    corner = np.zeros((40, 40), np.int32)
+    corner[:20, :20] = 1
+    corner[20:, 20:] = 2
+    assert interpret_rooms(corner, 0.05)[1].boundaries[0].kind == "corner"
+    tiny = SemanticInfo(labels={1: "Bathroom1", 2: "Bathroom1"}, first_guess={1: "Bathroom", 2: "Bathroom"})
+    assert _merged_pairs(corner, tiny) == 2 and _merged_pairs(corner, tiny, evidence=False) == 1

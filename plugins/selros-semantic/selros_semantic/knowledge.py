@@ -79,6 +79,13 @@ class Knowledge:
         entries = self.objects.objects.values()
         return np.array([[entry.get(t, 0.0) for t in ROOM_TYPES] for entry in entries]).mean(axis=0)
 
+    @cached_property
+    def expected_home_area_m2(self) -> float:
+        """Typical room areas times the expected number of rooms of each type: the area of a typical home."""
+        rooms = self.rooms
+        return float(sum(rooms.typical_area_m2[t] * sum(n * p for n, p in enumerate(rooms.count_probabilities[t]))
+                         / sum(rooms.count_probabilities[t]) for t in ROOM_TYPES))
+
     def log_count_probability(self, room_type: str, count: int) -> float:
         """``log P(count rooms of this type)``; past the end of the list the probability keeps falling.
 

@@ -51,6 +51,10 @@ class ReasonerSettings:
     false_label_share: float = 0.1
     chance_evidence: float = 0.5
     seen_elsewhere_weight: float = 0.5
+    home_idf_power: float = 0.0
+    area_scale_power: float = 0.0
+    share_across_home: bool = False
+    own_labels_per_room: float = 0.0
 
 
 @dataclass
@@ -61,24 +65,36 @@ class Evidence:
     support: dict[int, list[tuple[str, str, float]]] = field(default_factory=dict)
 
 
-def object_discounts(object_sets: list[set[str]], discount_from_share: float) -> dict[str, float]:
-    """Weight factor of each object: 1, falling linearly to 0 as the share of segments seeing it goes to 1.
+def object_discounts(object_sets: list[set[str]], discount_from_share: float,
+                     home_idf_power: float = 0.0) -> dict[str, float]:
+    """Weight factor of each object: how little it says because many segments of the home report it.
 
-    The fall starts above ``discount_from_share`` of the segments. In a home of
-    fewer than ``FEWEST_SEGMENTS_TO_DISCOUNT`` segments nothing is discounted: there
-    most segments neighbour each other, so a real object seen through the openings
-    from all of them is as likely as a detector's label reported everywhere (two
-    segments seeing the same bed may well be one bedroom; a fridge seen from all four
-    segments of an open-plan flat is still a fridge).
+    Two factors multiply:
+
+    * 1, falling linearly to 0 as the share of segments seeing it goes from
+      ``discount_from_share`` to 1. In a home of fewer than ``FEWEST_SEGMENTS_TO_DISCOUNT``
+      segments this factor is 1: there most segments neighbour each other, so a real
+      object seen through the openings from all of them is as likely as a detector's
+      label reported everywhere.
+    * the home-level inverse document frequency ``((N - n + 1) / N) ** home_idf_power``
+      of a label reported by ``n`` of the home's ``N`` segments: 1 for a label one segment
+      reports, ``(1 / N) ** power`` for one all report. An open-vocabulary detector reports
+      some labels (and objects of other rooms seen through openings) from most segments;
+      what one segment reports and the others do not tells most about that segment.
     """
     count = len(object_sets)
     seen: dict[str, int] = {}
     for objects in object_sets:
         for name in objects:
             seen[name] = seen.get(name, 0) + 1
-    if count < FEWEST_SEGMENTS_TO_DISCOUNT or discount_from_share >= 1:
-        return {name: 1.0 for name in seen}
-    return {name: min(1.0, max(0.0, (1 - n / count) / (1 - discount_from_share))) for name, n in seen.items()}
+    share_discount = count >= FEWEST_SEGMENTS_TO_DISCOUNT and discount_from_share < 1
+    factors = {}
+    for name, n in seen.items():
+        factor = ((count - n + 1) / count) ** home_idf_power if home_idf_power else 1.0
+        if share_discount:
+            factor *= min(1.0, max(0.0, (1 - n / count) / (1 - discount_from_share)))
+        factors[name] = factor
+    return factors
 
 
 def segment_evidence(segments: list[SegmentFacts], knowledge: Knowledge, settings: ReasonerSettings,
@@ -97,9 +113,10 @@ def segment_evidence(segments: list[SegmentFacts], knowledge: Knowledge, setting
     if not home_wide:
         return _evidence_pass(segments, object_sets, knowledge, settings, lambda seg, name: 1.0,
                               lambda seg, name: 0)
-    discounts = object_discounts(object_sets, settings.discount_from_share)
+    discounts = object_discounts(object_sets, settings.discount_from_share, settings.home_idf_power)
     seen_by = {s.info.id: o for s, o in zip(segments, object_sets)}
-    sharers = {(s.info.id, name): [n for n in s.info.adjacent if name in seen_by.get(n, ())]
+    candidates = {s.info.id: (list(seen_by) if settings.share_across_home else s.info.adjacent) for s in segments}
+    sharers = {(s.info.id, name): [n for n in candidates[s.info.id] if n != s.info.id and name in seen_by.get(n, ())]
                for s, objects in zip(segments, object_sets) for name in objects}
 
     def first(seg: int, name: str) -> float:
@@ -129,6 +146,7 @@ def _evidence_pass(segments: list[SegmentFacts], object_sets: list[set[str]], kn
     for segment, objects in zip(segments, object_sets):
         score = np.zeros(len(TYPES))
         reasons = []
+        list_false_share = _list_false_share(segment, objects, knowledge, settings)
         for name in sorted(objects):
             weights = knowledge.weights(name)
             if weights is None:
@@ -137,7 +155,9 @@ def _evidence_pass(segments: list[SegmentFacts], object_sets: list[set[str]], kn
             reports = segment.sightings.get(name, 0)
             if reports:
                 reports += corroborated_by(segment.info.id, name)
-            score += robust_weights(weights, reports, settings, knowledge.mean_weights) * factor
+                score += robust_weights(weights, reports, settings, knowledge.mean_weights) * factor
+            else:
+                score += doubted_weights(weights, list_false_share, list_false_share, knowledge.mean_weights) * factor
             best = int(np.argmax(weights))
             if weights[best] * factor > 0:
                 reasons.append((name, TYPES[best], float(weights[best] * factor)))
@@ -167,6 +187,36 @@ def _seen_elsewhere(segment: SegmentFacts, own: set[str]) -> dict[str, int]:
     return views
 
 
+def _list_false_share(segment: SegmentFacts, objects: set[str], knowledge: Knowledge,
+                      settings: ReasonerSettings) -> float:
+    """Share of false labels in a list given without view counts: ``1 - k / n``, at least 0.
+
+    ``n`` is the number of the segment's labels that carry evidence and ``k`` is
+    ``settings.own_labels_per_room``, how many such labels a room's own objects give
+    (0: every label of a given list is trusted). A detector that sees through
+    openings and reports 30 labels from a room with 10 objects of its own reports
+    20 that do not describe the room.
+    """
+    if settings.own_labels_per_room <= 0 or segment.sightings:
+        return 0.0
+    informative = sum(1 for name in objects if knowledge.weights(name) is not None)
+    return max(0.0, 1 - settings.own_labels_per_room / informative) if informative else 0.0
+
+
+def doubted_weights(weights: np.ndarray, share: float, chance_share: float,
+                    chance_weights: np.ndarray) -> np.ndarray:
+    """Evidence of a label that is false with probability ``share``, less ``chance_share`` of a random label's.
+
+    The mixture ``(1 - share) exp(w_t) + share exp(max w)`` keeps the weight of the
+    object's own type and raises the others towards it; ``chance_share * chance_weights``
+    (the mean weights of the knowledge's entries) is then taken off.
+    """
+    if share > 0:
+        top = float(weights.max())
+        weights = top + np.log((1 - share) * np.exp(weights - top) + share)
+    return weights - chance_share * chance_weights
+
+
 def robust_weights(weights: np.ndarray, reports: int, settings: ReasonerSettings,
                    chance_weights: np.ndarray) -> np.ndarray:
     """An object's evidence when its label may be a false detection.
@@ -188,11 +238,7 @@ def robust_weights(weights: np.ndarray, reports: int, settings: ReasonerSettings
     """
     if reports != 1:
         return weights
-    share = settings.false_label_share
-    if share > 0:
-        top = float(weights.max())
-        weights = top + np.log((1 - share) * np.exp(weights - top) + share)
-    return weights - settings.chance_evidence * chance_weights
+    return doubted_weights(weights, settings.false_label_share, settings.chance_evidence, chance_weights)
 
 
 def area_log_likelihood(area_m2: float, knowledge: Knowledge, fragment_penalty: float) -> np.ndarray:
@@ -209,13 +255,32 @@ def area_log_likelihood(area_m2: float, knowledge: Knowledge, fragment_penalty: 
     return -((np.log(area_m2) - typical) ** 2) / (2 * rooms.area_log_sd**2)
 
 
+def area_scale(home_area_m2: float, knowledge: Knowledge, power: float) -> float:
+    """Factor on every typical and minimum room area for a home of this mapped area.
+
+    ``(home area / expected home area) ** power``, the expected home area being the
+    knowledge's typical room areas times the expected room counts. Maps differ in how
+    much of a home's floor they show (the free floor between furniture, or only the
+    positions a robot reaches), and rooms shrink with them; 0 keeps the areas as written.
+    """
+    if power == 0 or home_area_m2 <= 0:
+        return 1.0
+    return (home_area_m2 / knowledge.expected_home_area_m2) ** power
+
+
 def room_level_type(segment: SegmentFacts, knowledge: Knowledge, settings: ReasonerSettings,
                     use_area: bool = True) -> tuple[str, list[tuple[str, str, float]]]:
-    """The most likely type of one segment seen on its own, and the objects that support it."""
+    """The most likely type of one segment seen on its own, and the objects that support it.
+
+    The home's mapped area, for :func:`area_scale`, follows from the segment's area and its share of it.
+    """
     evidence = segment_evidence([segment], knowledge, settings, home_wide=False)
     score = evidence.log_q[segment.info.id].copy()
-    if use_area and segment.info.area_m2 >= knowledge.rooms.minimum_room_area_m2:
-        score += area_log_likelihood(segment.info.area_m2, knowledge, settings.fragment_penalty)
+    info = segment.info
+    home_area = info.area_m2 * 100 / info.area_pct if info.area_pct > 0 else 0.0
+    area = info.area_m2 / area_scale(home_area, knowledge, settings.area_scale_power)
+    if use_area and area >= knowledge.rooms.minimum_room_area_m2:
+        score += area_log_likelihood(area, knowledge, settings.fragment_penalty)
     return TYPES[int(np.argmax(score))], evidence.support[segment.info.id]
 
 
@@ -247,12 +312,13 @@ def group_rooms(segments: list[SegmentFacts], knowledge: Knowledge, settings: Re
         if seg in by_id and guess in TYPES:
             guess_vectors[seg] = settings.guess_weight * (np.array(TYPES) == guess)
     link = _links(segments, knowledge)
+    scale = area_scale(sum(s.info.area_m2 for s in segments), knowledge, settings.area_scale_power)
 
     cache: dict[tuple[int, ...], list[float]] = {}
 
     def room_scores(members: tuple[int, ...]) -> list[float]:
         if members not in cache:
-            area = sum(by_id[m].info.area_m2 for m in members)
+            area = sum(by_id[m].info.area_m2 for m in members) / scale
             total = area_log_likelihood(area, knowledge, settings.fragment_penalty)
             for m in members:
                 total = total + evidence.log_q[m] + guess_vectors.get(m, 0.0)
