@@ -118,11 +118,11 @@ def check_document(value: Any, source: str) -> Any:
         item, depth = stack.pop()
         seen += 1
         if seen > max_values:
-            raise over_limit("document_values", f"{source} holds more than {max_values:,} values "
-                                                "(counting each use of a YAML alias)")
+            raise over_limit("document_values", f"{source} holds too many values (each use of a YAML "
+                                                "alias counts)")
         if isinstance(item, (dict, list, tuple)):
             if depth > max_depth:
-                raise over_limit("nesting_depth", f"{source} is nested more than {max_depth} levels deep")
+                raise over_limit("nesting_depth", f"{source} is nested too deeply (levels)")
             children = [*item.keys(), *item.values()] if isinstance(item, dict) else item
             stack.extend((child, depth + 1) for child in children)
     return value
@@ -137,7 +137,7 @@ def parse_yaml(text: str, source: str) -> Any:
     except yaml.YAMLError as error:
         raise SelrosError(f"{source} is not valid YAML: {' '.join(str(error).split())}") from None
     except RecursionError:
-        raise over_limit("nesting_depth", f"{source} is nested too deeply to read") from None
+        raise over_limit("nesting_depth", f"{source} is nested too deeply (levels)") from None
     return check_document(value, source)
 
 
@@ -149,7 +149,7 @@ def parse_json(text: str, source: str) -> Any:
     try:
         value = json.loads(text, parse_constant=refuse_constant)
     except RecursionError:
-        raise over_limit("nesting_depth", f"{source} is nested too deeply to read") from None
+        raise over_limit("nesting_depth", f"{source} is nested too deeply (levels)") from None
     except ValueError as error:
         raise SelrosError(f"{source} is not valid JSON: {error}") from None
     return check_document(value, source)

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import math
 import os
+import re
 from pathlib import Path
 
 import cv2
@@ -70,15 +72,29 @@ def _read_image(path: Path, flags: int = cv2.IMREAD_UNCHANGED, what: str = "map 
     return image
 
 
+def yaml_number(value: object) -> float | None:
+    """A YAML value as a number: an int or float, or a string such as ``1e-2`` (a number in YAML 1.2,
+    a string to PyYAML); None for anything else (booleans included)."""
+    if isinstance(value, str) and NUMBER.fullmatch(value.strip()):
+        return float(value)
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return float(value)
+    return None
+
+
+NUMBER = re.compile(r"[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?")
+
+
 def check_resolution(resolution: object, where: str) -> float:
     """A resolution as a float, or one clear error: a number of metres per pixel in the supported range."""
-    if isinstance(resolution, bool) or not isinstance(resolution, (int, float)):
+    number = yaml_number(resolution)
+    if number is None:
         raise SelrosError(f"{where}: resolution must be a positive number of metres per pixel, got "
                           f"{_short(resolution)}")
-    if not MIN_RESOLUTION <= resolution <= MAX_RESOLUTION:
+    if not MIN_RESOLUTION <= number <= MAX_RESOLUTION:
         raise SelrosError(f"{where}: resolution must be a positive number of metres per pixel from "
-                          f"{MIN_RESOLUTION} to {MAX_RESOLUTION}, got {resolution}")
-    return float(resolution)
+                          f"{MIN_RESOLUTION} to {MAX_RESOLUTION}, got {number}")
+    return number
 
 
 def _short(value: object) -> str:
@@ -171,8 +187,10 @@ def _load_map_yaml(path: Path, resolution_override: float | None) -> OccupancyMa
     resolution = check_resolution(resolution_override if resolution_override is not None else meta.get("resolution"),
                                   str(path))
     origin = meta.get("origin", [0.0, 0.0, 0.0])
-    if not (isinstance(origin, list) and len(origin) == 3 and all(_is_finite_number(v) for v in origin)):
-        raise SelrosError(f"{path}: origin must be a list of three finite numbers [x, y, yaw], got {_short(origin)}")
+    origin = [yaml_number(v) for v in origin] if isinstance(origin, list) and len(origin) == 3 else None
+    if origin is None or not all(v is not None and math.isfinite(v) for v in origin):
+        raise SelrosError(f"{path}: origin must be a list of three finite numbers [x, y, yaw], got "
+                          f"{_short(meta['origin'])}")
     negate = meta.get("negate", 0)
     if negate not in (0, 1) or not isinstance(negate, (bool, int)):
         raise SelrosError(f"{path}: negate must be 0 or 1 (or false / true), got {_short(negate)}")
@@ -190,15 +208,12 @@ def _load_map_yaml(path: Path, resolution_override: float | None) -> OccupancyMa
     return _checked(occupancy, image_path)
 
 
-def _is_finite_number(value: object) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and np.isfinite(value)
-
-
 def _threshold(meta: dict, key: str, default: float, path: Path) -> float:
-    value = meta.get(key, default)
-    if not _is_finite_number(value) or not 0 <= value <= 1:
-        raise SelrosError(f"{path}: {key} must be an occupancy probability between 0 and 1, got {_short(value)}")
-    return float(value)
+    value = yaml_number(meta.get(key, default))
+    if value is None or not 0 <= value <= 1:
+        raise SelrosError(f"{path}: {key} must be an occupancy probability between 0 and 1, got "
+                          f"{_short(meta[key])}")
+    return value
 
 
 def _checked(occupancy: OccupancyMap, path: Path) -> OccupancyMap:
