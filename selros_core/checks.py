@@ -28,24 +28,24 @@ def check_labels(labels: Any, shape: tuple[int, int], source: str) -> np.ndarray
     at least one segment and N at most the ``segments`` limit.
     """
     if not isinstance(labels, np.ndarray):
-        raise SelrosError(f"{source} returned {type(labels).__name__}, not a label image; it must return a 2-D "
+        raise SelrosError(f"{source} gave {type(labels).__name__}, not a label image; it must return a 2-D "
                           "integer numpy array (0 = no room, 1..N segments)")
     if labels.ndim != 2:
-        raise SelrosError(f"{source} returned a {labels.ndim}-D array; a label image is 2-D (rows, columns)")
+        raise SelrosError(f"{source} gave a {labels.ndim}-D array; a label image is 2-D (rows, columns)")
     if labels.dtype == np.bool_ or not np.issubdtype(labels.dtype, np.integer):
-        raise SelrosError(f"{source} returned labels of type {labels.dtype}; segment ids must be integers "
+        raise SelrosError(f"{source} gave labels of type {labels.dtype}; segment ids must be integers "
                           "(e.g. int32: 0 = no room, 1..N segments)")
     if labels.shape != tuple(shape):
-        raise SelrosError(f"{source} returned a {labels.shape[1]}x{labels.shape[0]} label image but the map is "
+        raise SelrosError(f"{source} gave a {labels.shape[1]}x{labels.shape[0]} label image but the map is "
                           f"{shape[1]}x{shape[0]} pixels; it must have the map's shape")
     if labels.size and labels.min() < 0:
-        raise SelrosError(f"{source} returned negative segment ids (smallest {labels.min()}); ids are 0 (no room) "
+        raise SelrosError(f"{source} gave negative segment ids (smallest {labels.min()}); ids are 0 (no room) "
                           "and 1..N")
     highest = int(labels.max(initial=0))
     if highest == 0:
         raise SelrosError(f"{source} found no segment (every label is 0); a segmentation needs at least one room")
     if highest > limit("segments"):
-        raise over_limit("segments", f"{source} returned segment ids up to {highest:,}")
+        raise over_limit("segments", f"{source} gave segment ids up to {highest:,}")
     return labels.astype(np.int32, copy=False)
 
 

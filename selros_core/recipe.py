@@ -117,14 +117,15 @@ def apply_overrides(data: dict[str, Any], overrides: list[str]) -> dict[str, Any
     """Apply ``dotted.key=value`` overrides (values parsed as YAML scalars) to a recipe dict."""
     for override in overrides:
         key, sep, raw = override.partition("=")
+        shown = override if len(override) <= 80 else override[:77] + "..."
         if not sep or not key.strip():
-            raise SelrosError(f"--set {override!r} is not of the form dotted.key=value")
+            raise SelrosError(f"--set {shown!r} is not of the form dotted.key=value")
         try:
             value = yaml.safe_load(raw) if raw.strip() else ""
         except yaml.YAMLError:
             value = raw
         except RecursionError:
-            raise SelrosError(f"--set {override!r}: the value is nested too deeply") from None
+            raise SelrosError(f"--set {shown!r}: the value is nested too deeply") from None
         check_document(value, f"--set {key.strip()}")
         node = data
         parts = key.strip().split(".")
@@ -133,7 +134,7 @@ def apply_overrides(data: dict[str, Any], overrides: list[str]) -> dict[str, Any
             if child is None:
                 child = node[part] = {}
             if not isinstance(child, dict):
-                raise SelrosError(f"--set {override!r}: {'.'.join(parts[:depth + 1])} is {child!r}, not a mapping")
+                raise SelrosError(f"--set {shown!r}: {'.'.join(parts[:depth + 1])} is a {type(child).__name__}, not a mapping")
             node = child
         node[parts[-1]] = value
     return data
