@@ -119,7 +119,8 @@ def _plugin_params(registry, name: str, as_json: bool) -> None:
         print(json.dumps({"kind": spec.kind, "name": spec.name, "distribution": spec.distribution,
                           "target": spec.target, "params": rows}, indent=2))
         return
-    print(f"{spec.kind} {spec.name} ({spec.distribution}, {spec.target}): {len(rows)} parameters")
+    print(f"{spec.kind} {spec.name} ({spec.distribution}, {spec.target}): {len(rows)} parameter"
+          + ("" if len(rows) == 1 else "s"))
     for row in rows:
         default = "required" if row["required"] else f"default {json.dumps(row['default'])}"
         bounds = f", {' and '.join(row['bounds'])}" if row["bounds"] else ""

@@ -1,0 +1,1 @@
+"""A SeLRoS plugin distribution made from the template."""
