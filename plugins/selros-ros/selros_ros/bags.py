@@ -34,7 +34,7 @@ def is_bag(path: Path) -> bool:
     return (path.is_file() and path.suffix.lower() in BAG_FILE_SUFFIXES) or (path / "metadata.yaml").is_file()
 
 
-def _open(path: Path):
+def open_bag(path: Path):
     from rosbags.highlevel import AnyReader
     from rosbags.typesys import Stores, get_typestore
 
@@ -90,7 +90,7 @@ def read_grid(path: str | os.PathLike, topic: str = "/map", stamp: float | None 
     Scene with the map and, in ``meta["ros"]``, its frame id, stamp and exact origin pose.
     """
     path = Path(path)
-    reader = _open(path)
+    reader = open_bag(path)
     try:
         message, recorded = _pick(reader, path, topic, stamp)
         occupancy, frame = grid_from_message(message, f"{topic} in {path}")

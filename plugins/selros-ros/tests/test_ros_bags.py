@@ -23,6 +23,8 @@ from selros_core.cli import main
 from selros_core.registry import default_registry
 from selros_ros.bags import read_grid, write_bag
 from selros_ros.messages import GRID, default_frame, map_message, to_json
+from selros_ros.preview import draw_results, main as preview_main
+from selros_ros.sample_bag import main as sample_bag_main
 
 FORMATS = ("run.mcap", "run_sqlite3", "run.bag")
 
@@ -253,3 +255,19 @@ def test_listing_plugins_imports_no_ros_library():
     assert done.stdout.rstrip().endswith("[]")
     for listed in ("rosbag ", "ros-bridge", ".mcap", "metadata.yaml", "bag "):
         assert listed in done.stdout
+
+
+def test_example_recipe_on_a_sample_bag_and_its_preview(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert sample_bag_main(["run.mcap", "--seed", "7"]) == 0
+    recipe = Path(__file__).resolve().parents[3] / "examples" / "ros_bag.yaml"
+    assert main(["run", str(recipe), "--out", "out", "--bag", "results.mcap"]) == 0
+    image = draw_results(tmp_path / "results.mcap")
+    semantic = json.loads((tmp_path / "out" / "semantic.json").read_text())
+    grid = read_back(tmp_path / "results.mcap")["/selros/rooms"][1]
+    assert image.shape[1] == 1000 or image.shape[0] == 1000
+    assert max(image.shape[:2]) / min(image.shape[:2]) == pytest.approx(
+        max(grid.info.width, grid.info.height) / min(grid.info.width, grid.info.height), rel=0.01)
+    tints = {tuple(pixel) for pixel in image.reshape(-1, 3)[::97]}
+    assert len(semantic["rooms"]) >= 2 and len(tints) > len(semantic["rooms"])
+    assert preview_main([str(tmp_path / "run.mcap"), "x.png"]) == 2  # the input bag holds no results
