@@ -18,14 +18,20 @@ Regenerate the document (from the repository root)::
 
     nice .venv/bin/python benchmarks/segmentation.py
 
+Issue 12: the thresholds of ``CV_GRIDS`` are cross-validated over the dev maps and generated
+Bormann-like plans (``selros_segmenters.floorplans``); the cross-validated figures are
+printed beside the in-sample ones.
+
 Options: ``--only NAME`` (repeatable) runs a subset; ``--no-docs`` only prints;
-``--set NAME.KEY=VALUE`` (repeatable) tries a non-default parameter (and only prints).
+``--no-cv`` skips the cross-validation; ``--set NAME.KEY=VALUE`` (repeatable) tries a
+non-default parameter (and only prints).
 """
 
 from __future__ import annotations
 
 import argparse
 import gc
+import itertools
 import statistics
 import subprocess
 import sys
@@ -41,6 +47,7 @@ from selros_core.mapio import read_label_image
 from selros_core.metrics import segmentation_metrics
 from selros_core.registry import default_registry
 from selros_core.types import OccupancyMap
+from selros_segmenters.floorplans import floorplan_corpus
 
 REPO = Path(__file__).resolve().parents[1]
 DATA = REPO.parent / "shared" / "data"
@@ -70,6 +77,18 @@ MEMORY_MAP_SIZE = 2000
 GT_MIN_PIXELS = 50
 TIMING_REPEATS = 3  # the fastest of three calls per map: the least disturbed by other work on shared cores
 REPEAT_BELOW_S = 1.0  # slower calls are timed once
+# Issue 12: the thresholds that furniture and room sizes act on are chosen by cross-validation over the
+# dev maps and generated Bormann-like plans (selros_segmenters.floorplans), plain and furnished. Each
+# fold holds out one dev map (both versions) and a fifth of the generated plans; a candidate's score is
+# the mean of the dev-map mean IoU and the generated-plan mean IoU over the training part.
+CV_GRIDS = {
+    "morphological": {"max_room_area_m2": [10.0, 20.0, 30.0, 45.0, 60.0], "clutter_area_m2": [0.1, 0.25, 0.5]},
+    "distance": {"clutter_area_m2": [0.1, 0.25, 0.5], "max_room_area_m2": [100.0, 163.0]},
+    "voronoi": {"clutter_area_m2": [0.0, 0.1, 0.25, 0.5], "max_passage_width_m": [2.0, 2.6]},
+}
+CV_FOLDS = 5
+CORPUS_PLANS = 30
+CORPUS_SEED = 1
 
 
 @dataclass
@@ -106,6 +125,15 @@ def ipa_cases(root: Path) -> list[Case]:
         for group, suffix in (("empty", ""), ("furnished", "_furnitures")):
             free = cv2.imread(str(root / f"{name}{suffix}.png"), cv2.IMREAD_GRAYSCALE) > 250
             cases.append(Case(group, name, free, gt, IPA_RESOLUTION, unfiltered))
+    return cases
+
+
+def corpus_cases(count: int = CORPUS_PLANS, seed: int = CORPUS_SEED) -> list[Case]:
+    """Generated Bormann-like plans (``selros_segmenters.floorplans``), each plain and furnished."""
+    cases = []
+    for plan in floorplan_corpus(count, seed):
+        cases.append(Case("generated plain", plan.name, plan.free, plan.rooms, plan.resolution))
+        cases.append(Case("generated furnished", plan.name, plan.furnished, plan.rooms, plan.resolution))
     return cases
 
 
@@ -192,6 +220,103 @@ def measure_memory(name: str) -> tuple[float, float, float]:
     return after, after - before, seconds
 
 
+def case_scores(name: str, params: dict, cases: list[Case]) -> np.ndarray:
+    """IoU of one segmenter with ``params`` on every case."""
+    segmenter = default_registry().create("segmenter", name, params)
+    return np.array([segmentation_metrics(case.gt, segmenter.segment(OccupancyMap.from_free(case.free, case.resolution)),
+                                          mask=case.free)["iou"] for case in cases])
+
+
+@dataclass
+class CrossValidation:
+    """Scores of every candidate on every case, the candidates chosen per fold and the held-out scores."""
+
+    name: str
+    candidates: list[dict]
+    cases: list[Case]
+    scores: np.ndarray  # (candidates, cases) IoU
+    fold_of: np.ndarray  # fold of every case
+    chosen: list[int]  # candidate chosen on the training part of each fold
+    held_out: np.ndarray  # (cases,) IoU of the candidate chosen without the case's fold
+    default: int  # index of the shipped defaults among the candidates
+    chosen_on_all: int
+
+
+def objective(scores: np.ndarray, cases: list[Case], mask: np.ndarray) -> np.ndarray:
+    """Per candidate: the mean of its dev-map mean IoU and its generated-plan mean IoU over ``mask``."""
+    generated = np.array([case.group.startswith("generated") for case in cases])
+    return (scores[:, mask & ~generated].mean(axis=1) + scores[:, mask & generated].mean(axis=1)) / 2
+
+
+def cross_validate(name: str, dev: list[Case], generated: list[Case]) -> CrossValidation:
+    """Choose the thresholds of ``CV_GRIDS[name]`` by ``CV_FOLDS``-fold cross-validation over dev maps and plans."""
+    grid = CV_GRIDS[name]
+    candidates = [dict(zip(grid, values)) for values in itertools.product(*grid.values())]
+    defaults = default_registry().load_class("segmenter", name).Params().model_dump()
+    current = {key: defaults[key] for key in grid}
+    if current not in candidates:
+        candidates.append(current)
+    cases = dev + generated
+    dev_names = sorted({case.name for case in dev})
+    plan_names = sorted({case.name for case in generated})
+    fold_of = np.array([dev_names.index(case.name) % CV_FOLDS if not case.group.startswith("generated")
+                        else plan_names.index(case.name) % CV_FOLDS for case in cases])
+    scores = np.stack([case_scores(name, candidate, cases) for candidate in candidates])
+    chosen, held_out = [], np.zeros(len(cases))
+    for fold in range(CV_FOLDS):
+        best = int(np.argmax(objective(scores, cases, fold_of != fold)))
+        chosen.append(best)
+        held_out[fold_of == fold] = scores[best, fold_of == fold]
+    every = np.ones(len(cases), dtype=bool)
+    return CrossValidation(name, candidates, cases, scores, fold_of, chosen, held_out,
+                           candidates.index(current), int(np.argmax(objective(scores, cases, every))))
+
+
+CV_GROUPS = ("empty", "furnished", "generated plain", "generated furnished")
+
+
+def cv_lines(validations: list[CrossValidation]) -> list[str]:
+    """Markdown: cross-validated beside in-sample IoU per group, furnished loss, and the choices per fold."""
+    lines = ["", "## Cross-validated thresholds (issue 12)", "",
+             f"Thresholds that furniture and room sizes act on are chosen by {CV_FOLDS}-fold cross-validation",
+             f"over the five dev maps and {CORPUS_PLANS} generated Bormann-like plans (`selros_segmenters.floorplans`,",
+             f"seed {CORPUS_SEED}: offices, labs, scan-like labs), each plain and furnished. A fold holds out one dev map",
+             "(both versions) and a fifth of the plans; a candidate's score is the mean of its dev-map and its",
+             "generated-plan mean IoU on the other folds. *Cross-validated* is the IoU of the candidate chosen",
+             "without the map's fold; *in-sample* the IoU of the shipped defaults (chosen on all folds).",
+             "Furnished loss: plain minus furnished IoU of the same maps (defaults).", "",
+             "| segmenter | IoU cross-validated / in-sample: dev empty | dev furnished | generated plain "
+             "| generated furnished | furnished loss dev / generated | candidates | defaults | chosen per fold |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for cv in validations:
+        groups = np.array([case.group for case in cv.cases])
+        cells = []
+        for group in CV_GROUPS:
+            mask = groups == group
+            cells.append(f"{100 * cv.held_out[mask].mean():.1f} / {100 * cv.scores[cv.default, mask].mean():.1f}")
+        default_scores = cv.scores[cv.default]
+        loss = [100 * (default_scores[groups == plain].mean() - default_scores[groups == furnished].mean())
+                for plain, furnished in (("empty", "furnished"), ("generated plain", "generated furnished"))]
+        grid = ", ".join(f"`{key}` {values}" for key, values in CV_GRIDS[cv.name].items())
+        default = ", ".join(f"{key}={value}" for key, value in cv.candidates[cv.default].items())
+        folds = "; ".join(", ".join(f"{value}" for value in cv.candidates[index].values()) for index in cv.chosen)
+        lines.append(f"| `{cv.name}` | " + " | ".join(cells) + f" | {loss[0]:.1f} / {loss[1]:.1f} | {grid} "
+                     f"| {default} | {folds} |")
+        if cv.chosen_on_all != cv.default:
+            lines.append(f"| | all folds would choose {cv.candidates[cv.chosen_on_all]} | | | | | | | |")
+    return lines
+
+
+def home_tables() -> list[str]:
+    """The dev-home tables of ``benchmarks/segmentation_homes.py`` (the vrf part of issue 12), when it is there."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    try:
+        from segmentation_homes import home_tables as tables
+    except ImportError:
+        return []
+    return tables()
+
+
 def available(names: tuple[str, ...]) -> tuple[list[str], list[str]]:
     registry = default_registry()
     found, missing = [], []
@@ -251,7 +376,8 @@ def target_lines(results: dict[str, dict], memory: dict[str, tuple]) -> list[str
     return lines
 
 
-def render(results: dict[str, dict], memory: dict[str, tuple], missing: list[str]) -> str:
+def render(results: dict[str, dict], memory: dict[str, tuple], missing: list[str],
+           extra: list[str] | None = None) -> str:
     lines = [
         "# Geometric segmentation benchmark",
         "",
@@ -294,6 +420,7 @@ def render(results: dict[str, dict], memory: dict[str, tuple], missing: list[str
             f"| {median_s(empty['cpu_seconds'])} / {median_s(furnished['cpu_seconds'])} "
             f"| {median_s(empty['seconds'])} / {median_s(furnished['seconds'])} | {ref[0]} / {ref[1]} | {ref[2]} "
             f"| {mean_pct(empty['unfiltered_iou'])} / {mean_pct(furnished['unfiltered_iou'])} |")
+    lines += extra or []
     if any("homes" in groups for groups in results.values()):
         lines += ["", "## SeLRoS release homes", "",
                   "| segmenter | IoU / MSIoU | median CPU time | median wall time "
@@ -348,6 +475,7 @@ def main() -> None:
     parser.add_argument("--set", action="append", default=[], metavar="NAME.KEY=VALUE",
                         help="a non-default parameter, e.g. distance.threshold_choice=global "
                              "(implies --no-docs: the document shows the defaults)")
+    parser.add_argument("--no-cv", action="store_true", help="skip the cross-validation of thresholds")
     parser.add_argument("--memory-child", help=argparse.SUPPRESS)
     args = parser.parse_args()
     cv2.setNumThreads(1)
@@ -372,8 +500,21 @@ def main() -> None:
         memory[name] = measure_memory(name)
         print(f"{name:14s} 2000x2000 map: peak RSS {memory[name][0]:.0f} MiB "
               f"(+{memory[name][1]:.0f} MiB during the call), CPU {memory[name][2]:.2f} s")
+    extra: list[str] = []
+    if not args.no_cv:
+        generated = corpus_cases()
+        dev = [case for case in cases if case.group in ("empty", "furnished")]
+        validations = []
+        for name in names:
+            if name in CV_GRIDS:
+                start = time.perf_counter()
+                validations.append(cross_validate(name, dev, generated))
+                print(f"{name:14s} cross-validated in {time.perf_counter() - start:.0f} s")
+        extra += cv_lines(validations)
+        extra += home_tables()
+        print("\n".join(extra))
     if not (args.no_docs or overrides):
-        (REPO / "docs" / "segmentation.md").write_text(render(results, memory, missing))
+        (REPO / "docs" / "segmentation.md").write_text(render(results, memory, missing, extra))
         print("wrote docs/segmentation.md")
 
 

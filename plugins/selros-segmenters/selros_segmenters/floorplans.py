@@ -7,7 +7,7 @@ desks as solid blocks standing against a wall. The layout is a corridor network 
 to three long corridors, up to two cross corridors crossing them) with rows of small offices or
 larger labs and halls between the corridors and the outer walls; rows deeper than
 one room get back rooms entered through the front room. ``kind="scan"`` plans also
-get the ragged wall edges of a laser-scanned map. The ground truth is one room per
+get a few ragged wall pixels and specks, as a laser-scanned map may. The ground truth is one room per
 office, lab or hall and one for the whole corridor network, as in the Bormann ground
 truth; door openings belong to the room they open.
 
@@ -244,10 +244,10 @@ def _draw_doors(canvas: _Canvas, rng: np.random.Generator, rooms: list[_Room], w
 
 
 def _ragged(free: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-    """Free space with laser-scan-like wall edges: pixels along walls randomly not free, a few specks."""
+    """Free space with laser-scan-like wall edges: a few pixels along walls not free, a few specks."""
     edge = free & ~cv2.erode(free.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
-    noisy = free & ~(edge & (rng.random(free.shape) < 0.35))
-    specks = cv2.dilate((rng.random(free.shape) < 2e-4).astype(np.uint8), np.ones((2, 2), np.uint8)).astype(bool)
+    noisy = free & ~(edge & (rng.random(free.shape) < 0.05))
+    specks = cv2.dilate((rng.random(free.shape) < 2e-5).astype(np.uint8), np.ones((2, 2), np.uint8)).astype(bool)
     return noisy & ~specks
 
 
