@@ -58,22 +58,25 @@ def main(argv: list[str] | None = None) -> int:
             topics = Topics(**{key: values[f"{key}_topic"] for key in Topics.model_fields})
             self.publishers_by_key = {key: self.create_publisher(classes[msgtype], topic, latched)
                                       for key, (topic, msgtype) in topics.outputs().items()}
-            self.types = {key: classes[msgtype] for key, (_, msgtype) in topics.outputs().items()}
-            self.service = MapService(values["recipe"], self.publish_results, float(values["debounce_s"]),
-                                      values["frame_id"])
-            self.create_subscription(OccupancyGrid, topics.map, self.service.on_map, latched)
+            self.message_classes = {key: classes[msgtype] for key, (_, msgtype) in topics.outputs().items()}
+            if not values["recipe"]:
+                raise SelrosError("no recipe: start the node with --ros-args -p recipe:=PATH (e.g. "
+                                  "examples/ros_bag.yaml)")
+            self.map_service = MapService(values["recipe"], self.publish_results, float(values["debounce_s"]),
+                                          values["frame_id"])
+            self.create_subscription(OccupancyGrid, topics.map, self.map_service.on_map, latched)
             self.create_service(Trigger, values["trigger_service"], self.on_trigger)
-            self.get_logger().info(f"serving {self.service.recipe.name}: {topics.map} -> "
+            self.get_logger().info(f"serving {self.map_service.recipe.name}: {topics.map} -> "
                                    f"{', '.join(topic for topic, _ in topics.outputs().values())}")
 
         def publish_results(self, messages: dict[str, dict[str, Any]]) -> None:
             for key, message in messages.items():
-                ros_message = self.types[key]()
+                ros_message = self.message_classes[key]()
                 set_message_fields(ros_message, to_json(message))
                 self.publishers_by_key[key].publish(ros_message)
 
         def on_trigger(self, request: Any, response: Any) -> Any:
-            response.success, response.message = self.service.trigger()
+            response.success, response.message = self.map_service.trigger()
             return response
 
     rclpy.init(args=argv)
@@ -88,7 +91,7 @@ def main(argv: list[str] | None = None) -> int:
         pass
     finally:
         if node is not None:
-            node.service.close()
+            node.map_service.close()
             node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()
