@@ -15,4 +15,7 @@ def selros_plugins() -> list[PluginSpec]:
                    "generated:COUNT furnished homes of the embedded home simulator, seeded"),
         PluginSpec("dataset", "procthor", "selros_datasets.procthor:ProcthorHouses",
                    "ProcTHOR houses from a .json / .jsonl / .jsonl.gz file or a folder of them"),
+        PluginSpec("dataset", "release-like", "selros_datasets.release_like:ReleaseLikeHomes",
+                   "release-like:COUNT generated homes as the SeLRoS release gives them (reachable maps, vrf S, "
+                   "Detic-like lists), seeded"),
     ]

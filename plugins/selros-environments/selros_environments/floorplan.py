@@ -202,7 +202,8 @@ def plan_to_scene(plan: FloorPlan, scene_id: str, resolution: float = 0.02, wall
     -------
     Scene
         ``map``: FREE on the floor, OCCUPIED on walls and on obstacle footprints,
-        UNKNOWN outside the home (with ``reachable``: FREE on reachable cells only). ``ground_truth``: one id per room of the four
+        UNKNOWN outside the home (with ``reachable``: FREE on reachable cells only, a room
+        without any left out of the ground truth). ``ground_truth``: one id per room of the four
         types (``GroundTruth.types``), restricted to free cells. ``world_objects``:
         the plan's objects, each with its room key (objects outside every room keep
         ``room=None`` and are reported in ``skipped``). ``meta["rooms"]`` maps each

@@ -13,4 +13,7 @@ def selros_plugins() -> list[PluginSpec]:
                    "a ProcTHOR house (JSON, or one line of a JSONL / JSONL.gz) read without AI2-THOR"),
         PluginSpec("detector", "visibility", "selros_environments.visibility:VisibilityDetector",
                    "objects of the scene visible from each view (ray casting on the map) with a noise model"),
+        PluginSpec("detector", "detic-like", "selros_environments.detic_like:DeticLikeDetector",
+                   "LVIS lists like Detic's on the SeLRoS release (own room, neighbours, home-wide, false), "
+                   "rates fitted to the dev homes"),
     ]

@@ -119,16 +119,18 @@ def _slice(rng: random.Random, rect: Rect, areas: list[float]) -> list[Rect]:
     return _slice(rng, first, areas[:k]) + _slice(rng, second, areas[k:])
 
 
-def layout_rooms(rng: random.Random, types: list[str], notch_probability: float = 0.5) -> list[Rect]:
+def layout_rooms(rng: random.Random, types: list[str], notch_probability: float = 0.5,
+                 room_scale: float = 1.0) -> list[Rect]:
     """Rectangles (metres) of the rooms, sharing walls, with realistic sizes and proportions.
 
     With ``notch_probability`` (homes of three rooms or more) a corner of the home's
-    rectangle is left out, which gives L-, T- and U-shaped outlines.
+    rectangle is left out, which gives L-, T- and U-shaped outlines. Room areas are
+    ``room_scale`` times the usual ones (minimum sides scale with its square root).
     """
     best: list[Rect] = []
     best_badness = np.inf
     for _ in range(LAYOUT_ATTEMPTS):
-        areas = [float(rng.uniform(*ROOM_AREA_M2[t])) for t in types]
+        areas = [float(rng.uniform(*ROOM_AREA_M2[t])) * room_scale for t in types]
         notch = len(types) >= 3 and rng.random() < notch_probability
         notch_first = rng.random() < 0.5
         if notch:
@@ -146,7 +148,8 @@ def layout_rooms(rng: random.Random, types: list[str], notch_probability: float 
         badness = 0.0 if _connected(rects) else 100.0
         for room_type, rect in zip(types, rects):
             short, long = sorted((rect.width, rect.height))
-            badness += max(0.0, MIN_SIDE_M[room_type] - short) + max(0.0, long / short - MAX_ASPECT)
+            min_side = MIN_SIDE_M[room_type] * np.sqrt(room_scale)
+            badness += max(0.0, min_side - short) + max(0.0, long / short - MAX_ASPECT)
         if badness < best_badness:
             best, best_badness = rects, badness
         if badness == 0.0:
@@ -283,6 +286,7 @@ class _Furnisher:
         self.blocked = blocked
         self.placed: list[Rect] = []
         self.objects: list[WorldObject] = []
+        self.surfaces: list[Rect] = []  # furniture that small objects stand on
         # coarse free-space grid of the room: furniture must never cut the room in two
         self.grid = np.ones((max(1, int(np.ceil(inner.height / CHECK_GRID_M))),
                              max(1, int(np.ceil(inner.width / CHECK_GRID_M)))), np.uint8)
@@ -429,12 +433,21 @@ class _Furnisher:
     def _with_small_objects(self, item: Furniture, parent: WorldObject, rect: Rect) -> None:
         if not item.small:
             return
-        count = self.rng.randint(1, min(4, len(item.small)))
+        self.surfaces.append(rect)
+        for kind in self.rng.sample(item.small, self.rng.randint(1, min(4, len(item.small)))):
+            self._small_object(kind, rect)
+
+    def _small_object(self, kind: str, rect: Rect) -> None:
         half = SMALL_OBJECT_SIZE / 2
-        for kind in self.rng.sample(item.small, count):
-            x = self.rng.uniform(rect.x0 + half, max(rect.x0 + half, rect.x1 - half))
-            y = self.rng.uniform(rect.y0 + half, max(rect.y0 + half, rect.y1 - half))
-            self._object(kind, Rect(x - half, y - half, x + half, y + half), SMALL_OBJECT_SIZE, False)
+        x = self.rng.uniform(rect.x0 + half, max(rect.x0 + half, rect.x1 - half))
+        y = self.rng.uniform(rect.y0 + half, max(rect.y0 + half, rect.y1 - half))
+        self._object(kind, Rect(x - half, y - half, x + half, y + half), SMALL_OBJECT_SIZE, False)
+
+    def scatter(self, count: int) -> None:
+        """``count`` more small objects of the room's kinds on its furniture (ProcTHOR fills rooms richly)."""
+        kinds = sorted({kind for item in CATALOGUE[self.room_type] for kind in item.small})
+        for _ in range(count if self.surfaces and kinds else 0):
+            self._small_object(self.rng.choice(kinds), self.rng.choice(self.surfaces))
 
 
 def _unique_segments(segments: list[np.ndarray]) -> list[np.ndarray]:
@@ -448,7 +461,8 @@ def _unique_segments(segments: list[np.ndarray]) -> list[np.ndarray]:
 
 def generate_home(seed: int, rooms: int | list[str] | None = None, resolution: float = 0.02,
                   wall_thickness: float = 0.1, open_plan_probability: float = 0.35, notch_probability: float = 0.5,
-                  furnish: bool = True, reachable: ReachableGrid | None = None, furniture_in_map: bool = True) -> Scene:
+                  furnish: bool = True, reachable: ReachableGrid | None = None, furniture_in_map: bool = True,
+                  room_scale: float = 1.0, clutter: int = 0) -> Scene:
     """Generate one furnished home with ground truth.
 
     Parameters
@@ -471,6 +485,10 @@ def generate_home(seed: int, rooms: int | list[str] | None = None, resolution: f
         Draw the map from AI2-THOR-like reachable positions (see :func:`.floorplan.plan_to_scene`).
     furniture_in_map : bool
         Whether furniture blocks the map (the objects are in the scene either way).
+    room_scale : float
+        Room areas are this times the usual ones (small homes below 1).
+    clutter : int
+        Further small objects per room, of the kinds its furniture carries.
 
     Returns
     -------
@@ -496,7 +514,7 @@ def generate_home(seed: int, rooms: int | list[str] | None = None, resolution: f
             raise SelrosError(f"rooms must list 1 to {MAX_ROOMS} room types among {', '.join(ROOM_TYPES)}; "
                               f"got {list(rooms)}")
         types = list(rooms)
-    rects = layout_rooms(rng, types, notch_probability)
+    rects = layout_rooms(rng, types, notch_probability, room_scale)
     openings, links = connect_rooms(rng, types, rects, open_plan_probability)
     house = Rect(min(r.x0 for r in rects), min(r.y0 for r in rects), max(r.x1 for r in rects), max(r.y1 for r in rects))
     entrance = next((i for i, t in enumerate(types) if t in PUBLIC), 0)
@@ -513,6 +531,7 @@ def generate_home(seed: int, rooms: int | list[str] | None = None, resolution: f
             furnisher = _Furnisher(rng, index, room_type, rect.shrunk(wall_thickness / 2), wall_thickness / 2, blocked)
             for item in CATALOGUE[room_type]:
                 furnisher.place(item)
+            furnisher.scatter(clutter)
             objects.extend(furnisher.objects)
 
     plan = FloorPlan(
@@ -541,9 +560,12 @@ class HomeSimulator(Environment):
         notch_probability: float = Field(
             default=0.5, ge=0, le=1, description="chance that a home of 3+ rooms has an L-, T- or U-shaped outline")
         furnish: bool = Field(default=True, description="place furniture and small objects")
+        room_scale: float = Field(default=1.0, gt=0, le=4, description="room areas are this times the usual ones")
+        clutter: int = Field(default=0, ge=0, le=100, description="further small objects per room on its furniture")
 
     def load(self) -> Scene:
         p = self.params
         return generate_home(p.seed, rooms=p.rooms, resolution=p.resolution, wall_thickness=p.wall_thickness,
                              open_plan_probability=p.open_plan_probability, notch_probability=p.notch_probability,
-                             furnish=p.furnish, reachable=p.reachable_grid(), furniture_in_map=p.furniture_in_map)
+                             furnish=p.furnish, reachable=p.reachable_grid(), furniture_in_map=p.furniture_in_map,
+                             room_scale=p.room_scale, clutter=p.clutter)

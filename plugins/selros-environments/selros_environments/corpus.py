@@ -1,0 +1,135 @@
+"""Release-like homes: the SeLRoS release's inputs, generated.
+
+A home of the release is a ProcTHOR house whose map comes from AI2-THOR's
+reachable positions, segmented by VRF, with a Detic list per segment. A
+release-like home is a home of the simulator (or a ProcTHOR house) drawn the same
+way (:mod:`.reachable`), segmented by this project's ``vrf`` segmenter, with
+:mod:`.detic_like` lists. Two kinds, as in the release: ``02m`` like homes 01-10
+(two to five rooms of usual size) and ``025m`` like homes 21-25 (four to seven small
+rooms, corridors typed LivingRoom as ProcTHOR does). The room programs and sizes
+of the kinds are chosen to match the dev homes' room counts and free areas, the vrf
+params of each kind to match the authors' VRF on the dev homes (segments per room,
+IoU and MSIoU of S).
+"""
+
+from __future__ import annotations
+
+import warnings
+import zlib
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from selros_core import FREE, Scene, SelrosError
+
+from .detic_like import DeticLikeModel, model_of_kind, segment_lists
+from .reachable import ReachableGrid
+from .simulator import generate_home
+
+BASE_ROOMS = ("Kitchen", "LivingRoom", "Bedroom", "Bathroom")
+
+
+@dataclass(frozen=True)
+class HomeKind:
+    """How the homes of one kind are drawn: room programs (weight, extra rooms) and the range of room scales."""
+
+    programs: tuple[tuple[float, tuple[str, ...], tuple[str, ...]], ...]  # weight, rooms, rooms to drop
+    extra_living: tuple[int, ...]  # further LivingRooms (corridors), drawn uniformly
+    extra_other: tuple[str | None, ...]  # one further room, drawn uniformly
+    room_scale: tuple[float, float]
+    clutter: tuple[int, int]  # range of further small objects per room
+    vrf_params: dict[str, float]  # the vrf segmenter's params when the corpus uses it
+
+
+
+HOME_KINDS: dict[str, HomeKind] = {
+    "02m": HomeKind(programs=((0.6, (), ()), (0.2, (), ("Bedroom", "Bathroom")), (0.2, ("Bedroom",), ()),
+                              (0.1, (), ("Bathroom",))),
+                    extra_living=(0,), extra_other=(None,), room_scale=(0.55, 1.1), clutter=(0, 4),
+                    vrf_params={"min_room_area_m2": 0.5, "max_merge_area_m2": 2.0, "doorway_threshold": 0.05,
+                                "min_cut_spacing_m": 0.4}),
+    "025m": HomeKind(programs=((1.0, (), ()),), extra_living=(0, 1, 2, 2), extra_other=(None, "Bathroom", "Kitchen"),
+                     room_scale=(0.3, 0.5), clutter=(4, 10),
+                     vrf_params={"min_room_area_m2": 0.4, "max_merge_area_m2": 1.5, "doorway_threshold": 0.04,
+                                 "min_cut_spacing_m": 0.35, "merge_border_fraction": 0.35}),
+}
+
+
+def kind_of(name: str) -> HomeKind:
+    """The :class:`HomeKind` named ``02m`` or ``025m``."""
+    if name not in HOME_KINDS:
+        raise SelrosError(f"release-like kind {name!r} is unknown; use one of {', '.join(HOME_KINDS)}")
+    return HOME_KINDS[name]
+
+
+def home_seed(seed: int, kind: str, index: int) -> int:
+    """The simulator seed of home ``index`` of a corpus."""
+    return zlib.crc32(f"release-like|{kind}|{seed}|{index}".encode())
+
+
+def room_types(kind: HomeKind, rng: np.random.Generator) -> list[str]:
+    """The room types of one home of a kind."""
+    weights = np.array([weight for weight, _, _ in kind.programs])
+    _, extra, dropped = kind.programs[int(rng.choice(len(weights), p=weights / weights.sum()))]
+    rooms = [room for room in BASE_ROOMS if room not in dropped] + list(extra)
+    rooms += ["LivingRoom"] * int(rng.choice(kind.extra_living))
+    other = kind.extra_other[int(rng.integers(len(kind.extra_other)))]
+    return rooms + ([other] if other else [])
+
+
+def corpus_home(index: int, kind: str = "025m", seed: int = 0, resolution: float = 0.02,
+                segmenter: str = "vrf", segmenter_params: dict[str, Any] | None = None,
+                detector: DeticLikeModel | None = None, furniture_in_map: bool = True,
+                grid: ReachableGrid = ReachableGrid()) -> Scene:
+    """Home ``index`` of a release-like corpus, with its segmentation S and a Detic-like list per segment.
+
+    Parameters
+    ----------
+    index : int
+        Which home; the same (index, kind, seed) gives the same home.
+    kind : str
+        ``02m`` or ``025m`` (see :data:`HOME_KINDS`).
+    seed : int
+        Seed of the corpus.
+    resolution : float
+        Metres per pixel of the map (the release: 0.02).
+    segmenter, segmenter_params :
+        The registered segmenter that gives S, and its params (default for ``vrf``: the
+        kind's ``vrf_params``).
+    detector : DeticLikeModel, optional
+        Rates of the lists; default: the model fitted for ``kind``.
+    furniture_in_map : bool
+        Whether furniture blocks the reachable positions.
+    grid : ReachableGrid
+        Lattice and agent of the reachable-position map.
+
+    Returns
+    -------
+    Scene
+        ``map`` (reachable cells), ``ground_truth``, ``world_objects``,
+        ``segmentation`` (S) and ``objects`` (segment -> LVIS labels);
+        ``meta["corpus"]`` names kind, seed, index and the simulator seed.
+    """
+    from selros_core import default_registry
+
+    home_kind = kind_of(kind)
+    simulator_seed = home_seed(seed, kind, index)
+    rng = np.random.default_rng(simulator_seed)
+    scale = float(rng.uniform(*home_kind.room_scale))
+    clutter = int(rng.integers(home_kind.clutter[0], home_kind.clutter[1] + 1))
+    scene = generate_home(simulator_seed, rooms=room_types(home_kind, rng), resolution=resolution,
+                          reachable=grid, furniture_in_map=furniture_in_map, room_scale=scale, clutter=clutter)
+    scene.id = f"{kind}-{index:05d}"
+    if segmenter_params is None:
+        segmenter_params = dict(home_kind.vrf_params) if segmenter == "vrf" else {}
+    plugin = default_registry().create("segmenter", segmenter, segmenter_params)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        labels = np.asarray(plugin.segment(scene.map), dtype=np.int32)
+    scene.skipped.extend(f"{segmenter}: {warning.message}" for warning in caught)
+    labels[scene.map.cells != FREE] = 0
+    scene.segmentation = labels
+    scene.objects = segment_lists(scene, labels, detector or model_of_kind(kind), seed)
+    scene.meta["corpus"] = {"kind": kind, "seed": seed, "index": index, "simulator_seed": simulator_seed,
+                            "room_scale": round(scale, 3), "clutter": clutter}
+    return scene

@@ -1,0 +1,129 @@
+"""Statistics of per-segment object lists, measured alike on the SeLRoS release and on generated homes.
+
+Each label of a segment's list is put in one class by what it names
+(:func:`.lvis.label_rooms`) and where the segment lies (its ground-truth room and
+that room's neighbours): ``own`` names an object of the segment's room type,
+``neighbour`` one of a neighbouring room's type only, ``elsewhere`` one of neither,
+``anywhere`` an object found in three or four room types, ``nowhere`` nothing a
+ProcTHOR home has. A label is ``home-wide`` when most segments of its home report it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from .lvis import label_rooms
+
+CLASSES = ("own", "neighbour", "elsewhere", "anywhere", "nowhere")
+NEIGHBOUR_REACH_M = 0.5  # ground-truth rooms closer than this are neighbours (reachable maps leave gaps)
+HOME_WIDE_SHARE = 0.6  # a label reported by at least this share of a home's segments is home-wide
+MIN_SEGMENTS_HOME_WIDE = 3
+
+
+@dataclass(frozen=True)
+class SegmentContext:
+    """Where a segment lies: the type of the ground-truth room it overlaps most, its neighbours' types."""
+
+    own: str | None
+    neighbours: frozenset[str]
+
+
+def room_neighbours(gt_labels: np.ndarray, resolution: float) -> dict[int, set[int]]:
+    """Ground-truth room id -> the ids of the rooms closer than ``NEIGHBOUR_REACH_M`` to it."""
+    reach = max(1, int(round(NEIGHBOUR_REACH_M / resolution)))
+    kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * reach + 1, 2 * reach + 1))
+    neighbours = {}
+    for room in np.unique(gt_labels).tolist():
+        if room:
+            grown = cv2.dilate((gt_labels == room).astype(np.uint8), kernel) > 0
+            neighbours[room] = set(np.unique(gt_labels[grown]).tolist()) - {0, room}
+    return neighbours
+
+
+def segment_contexts(segmentation: np.ndarray, gt_labels: np.ndarray, gt_types: dict[int, str],
+                     resolution: float) -> dict[int, SegmentContext]:
+    """The :class:`SegmentContext` of every segment of a label image.
+
+    Parameters
+    ----------
+    segmentation : (H, W) int segment ids, 0 = none
+    gt_labels : (H, W) int ground-truth room ids, 0 = none
+    gt_types : ground-truth room id -> room type
+    resolution : metres per pixel
+
+    Returns
+    -------
+    dict segment id -> context; a segment overlapping no typed room has ``own`` None.
+    """
+    near = room_neighbours(gt_labels, resolution)
+    neighbours = {room: {gt_types[r] for r in near.get(room, set()) if r in gt_types} for room in gt_types}
+    contexts = {}
+    for segment in np.unique(segmentation).tolist():
+        if segment == 0:
+            continue
+        rooms, counts = np.unique(gt_labels[(segmentation == segment) & (gt_labels > 0)], return_counts=True)
+        room = int(rooms[np.argmax(counts)]) if len(rooms) else 0
+        own = gt_types.get(room)
+        contexts[segment] = SegmentContext(own, frozenset(neighbours.get(room, set()) - ({own} if own else set())))
+    return contexts
+
+
+def label_class(label: str, context: SegmentContext) -> str:
+    """One of :data:`CLASSES` for a label reported in a segment with this context."""
+    rooms = label_rooms().get(label)
+    if not rooms:
+        return "nowhere"
+    if len(rooms) >= 3:
+        return "anywhere"
+    if context.own in rooms:
+        return "own"
+    if rooms & context.neighbours:
+        return "neighbour"
+    return "elsewhere"
+
+
+def home_statistics(lists: dict[int, list[str]], contexts: dict[int, SegmentContext]) -> dict[str, float]:
+    """Counts of one home: segments, labels, labels per class, and home-wide labels and their reports.
+
+    Only segments with a context that has a room type count.
+    """
+    segments = [s for s in lists if s in contexts and contexts[s].own is not None]
+    result = {"homes": 1.0, "segments": float(len(segments)), "labels": 0.0,
+              **{name: 0.0 for name in CLASSES}, "home_wide_reports": 0.0, "home_wide_labels": 0.0,
+              "segments_home_wide": 0.0, "labels_home_wide_homes": 0.0}
+    reports: dict[str, int] = {}
+    for segment in segments:
+        labels = sorted(set(lists[segment]))
+        result["labels"] += len(labels)
+        for label in labels:
+            result[label_class(label, contexts[segment])] += 1
+            reports[label] = reports.get(label, 0) + 1
+    if len(segments) >= MIN_SEGMENTS_HOME_WIDE:
+        wide = [label for label, count in reports.items() if count >= HOME_WIDE_SHARE * len(segments)]
+        result["home_wide_labels"] = float(len(wide))
+        result["home_wide_reports"] = float(sum(reports[label] for label in wide))
+        result["segments_home_wide"] = float(len(segments))
+        result["labels_home_wide_homes"] = float(sum(len(set(lists[s])) for s in segments))
+    return result
+
+
+def summarise(homes: list[dict[str, float]]) -> dict[str, float]:
+    """Corpus figures from :func:`home_statistics` of several homes.
+
+    ``labels_per_segment``; the share of each class among all labels; ``home_wide_share``:
+    the share of labels (in homes of at least three segments) that are home-wide;
+    ``home_wide_per_home``: home-wide labels per such home.
+    """
+    total = {key: sum(home[key] for home in homes) for key in homes[0]} if homes else {}
+    labels = max(total.get("labels", 0.0), 1.0)
+    wide_homes = sum(1 for home in homes if home["segments_home_wide"] > 0)
+    summary = {"homes": total.get("homes", 0.0),
+               "segments_per_home": total.get("segments", 0.0) / max(total.get("homes", 0.0), 1.0),
+               "labels_per_segment": total.get("labels", 0.0) / max(total.get("segments", 0.0), 1.0)}
+    summary.update({f"{name}_share": total.get(name, 0.0) / labels for name in CLASSES})
+    summary["home_wide_share"] = total.get("home_wide_reports", 0.0) / max(total.get("labels_home_wide_homes", 0.0), 1)
+    summary["home_wide_per_home"] = total.get("home_wide_labels", 0.0) / max(wide_homes, 1)
+    return summary

@@ -1,0 +1,113 @@
+import numpy as np
+import pytest
+from selros_core import SelrosError, View, default_registry
+from selros_environments.corpus import corpus_home
+from selros_environments.detic_like import (DeticLikeModel, fitted_model, load_models, object_types_by_room,
+                                            segment_lists)
+from selros_environments.list_statistics import home_statistics, label_class, segment_contexts, summarise
+from selros_environments.lvis import HALLUCINATIONS, OBJECT_NAMES
+from selros_environments.procthor import Asset, AssetDatabase, house_to_scene
+
+
+def point(x, z, y=0.0):
+    return {"x": x, "y": y, "z": z}
+
+
+def house():
+    """A kitchen (0-4 m) with a fridge and a microwave, a door, a bathroom (4-8 m) with a toilet and a sink."""
+    corners = [[(0, 0), (4, 0), (4, 3), (0, 3)], [(4, 0), (8, 0), (8, 3), (4, 3)]]
+    walls = [{"id": f"w{r}{i}", "polygon": [point(*c[i]), point(*c[(i + 1) % 4]), point(*c[i], 2.5)]}
+             for r, c in enumerate(corners) for i in range(4)]
+    objects = [("fridge", "Fridge_1", 0.5, 2.5), ("microwave", "Microwave_1", 2.0, 2.8),
+               ("toilet", "Toilet_1", 7.5, 2.5), ("sink", "Sink_1", 6.0, 2.8)]
+    return {
+        "rooms": [{"id": f"room|{r}", "roomType": t, "floorPolygon": [point(*p) for p in c]}
+                  for r, (t, c) in enumerate(zip(("Kitchen", "Bathroom"), corners))],
+        "walls": walls,
+        "doors": [{"id": "door", "wall0": "w01", "holePolygon": [point(1.0, 0), point(2.0, 0, 2.1)]}],
+        "objects": [{"id": i, "assetId": a, "position": point(x, z, 0.3), "rotation": point(0, 0)}
+                    for i, a, x, z in objects],
+    }
+
+
+ASSETS = AssetDatabase({name: Asset(name.split("_")[0], (0.4, 0.6, 0.4))
+                        for name in ("Fridge_1", "Microwave_1", "Toilet_1", "Sink_1")})
+SILENT = dict(own_rate=0.0, neighbour_rate=0.0, far_rate=0.0, home_wide_labels=0.0, fixtures=0.0, hallucinations=0.0)
+
+
+def names_of(types):
+    return {name for t in types for name, _ in OBJECT_NAMES[t][1]}
+
+
+def test_lists_come_from_the_rooms_the_rates_name():
+    scene = house_to_scene(house(), resolution=0.05, assets=ASSETS)
+    by_room = object_types_by_room(scene)
+    assert sorted(map(sorted, by_room.values())) == [["Fridge", "Microwave"], ["Sink", "Toilet"]]
+    kitchen = next(r for r, t in scene.ground_truth.types.items() if t == "Kitchen")
+    bathroom = next(r for r, t in scene.ground_truth.types.items() if t == "Bathroom")
+    segmentation = scene.ground_truth.labels  # one segment per room
+    own = segment_lists(scene, segmentation, DeticLikeModel(**{**SILENT, "own_rate": 1.0}))
+    assert own[kitchen] and set(own[kitchen]) <= names_of(["Fridge", "Microwave"])
+    assert own[bathroom] and set(own[bathroom]) <= names_of(["Sink", "Toilet"])
+    across = segment_lists(scene, segmentation, DeticLikeModel(**{**SILENT, "neighbour_rate": 1.0}))
+    assert across[kitchen] and set(across[kitchen]) <= names_of(["Sink", "Toilet"])
+    nothing = segment_lists(scene, segmentation, DeticLikeModel(**{**SILENT, "hallucinations": 30.0}), seed=1)
+    assert all(set(labels) <= set(HALLUCINATIONS) and len(labels) > 10 for labels in nothing.values())
+    assert nothing == segment_lists(scene, segmentation, DeticLikeModel(**{**SILENT, "hallucinations": 30.0}), seed=1)
+
+
+def test_detector_plugin_reports_the_viewers_room_over_its_views():
+    scene = house_to_scene(house(), resolution=0.05, assets=ASSETS)
+    detector = default_registry().create("detector", "detic-like", {"kind": "02m", "overrides": {
+        **SILENT, "own_rate": 1.0}})
+    views = [View(x=6.0, y=1.5, heading=h) for h in (0, 90, 180, 270)]
+    per_view = detector.detect(scene, views)
+    labels = {d.label for detections in per_view for d in detections}
+    assert len(per_view) == 4 and labels and labels <= names_of(["Sink", "Toilet"])
+    with pytest.raises(SelrosError, match="own_rate"):
+        default_registry().create("detector", "detic-like", {"overrides": {"own_rate": 2.0}})
+    with pytest.raises(SelrosError, match="kinds are"):
+        fitted_model("3m")
+
+
+def test_label_classes():
+    from selros_environments.list_statistics import SegmentContext
+
+    bathroom_next_to_kitchen = SegmentContext("Bathroom", frozenset({"Kitchen"}))
+    assert label_class("toilet", bathroom_next_to_kitchen) == "own"
+    assert label_class("refrigerator", bathroom_next_to_kitchen) == "neighbour"
+    assert label_class("bed", bathroom_next_to_kitchen) == "elsewhere"
+    assert label_class("trash_can", bathroom_next_to_kitchen) == "anywhere"
+    assert label_class("dolphin", bathroom_next_to_kitchen) == "nowhere"
+
+
+@pytest.mark.parametrize("kind", ["02m", "025m"])
+def test_fitted_model_reproduces_its_statistics_on_unseen_generated_homes(kind):
+    """The shipped rates were fitted on corpus seed 0; homes of another seed show the fitted statistics."""
+    shipped = load_models()
+    if kind not in shipped.dev:
+        pytest.skip("the shipped models file records no fitted statistics")
+    statistics = []
+    for index in range(24):
+        scene = corpus_home(index, kind, seed=7, resolution=0.05)
+        contexts = segment_contexts(scene.segmentation, scene.ground_truth.labels, scene.ground_truth.types,
+                                    scene.map.resolution)
+        statistics.append(home_statistics(scene.objects, contexts))
+    measured, target = summarise(statistics), shipped.dev[kind]
+    assert measured["own_share"] == pytest.approx(target["own_share"], abs=0.05)
+    assert measured["nowhere_share"] == pytest.approx(target["nowhere_share"], abs=0.05)
+    assert measured["neighbour_share"] == pytest.approx(target["neighbour_share"], abs=0.05)
+    assert measured["labels_per_segment"] == pytest.approx(target["labels_per_segment"], rel=0.2)
+    assert 0 < measured["home_wide_share"] < 0.6
+
+
+def test_corpus_homes_are_reproducible_and_release_like():
+    first = corpus_home(3, "025m", seed=2, resolution=0.05)
+    again = corpus_home(3, "025m", seed=2, resolution=0.05)
+    assert first.id == "025m-00003" and first.meta["corpus"]["kind"] == "025m"
+    assert np.array_equal(first.segmentation, again.segmentation) and first.objects == again.objects
+    assert set(first.objects) == set(np.unique(first.segmentation).tolist()) - {0}
+    assert first.meta["raster"]["kind"] == "reachable"
+    assert not (first.segmentation[~first.map.free]).any()
+    other = corpus_home(3, "025m", seed=3, resolution=0.05)
+    assert other.objects != first.objects
