@@ -1,7 +1,8 @@
 """Start-up time of the ``selros`` command, whole process (issue 14, item 11).
 
 Runs each command several times in a fresh process and prints the median and the
-fastest wall time: ``python -c pass`` (the interpreter alone), ``selros --version``,
+fastest wall time, and the median CPU time (user + system, which a busy machine
+inflates less than the wall time): ``python -c pass`` (the interpreter alone), ``selros --version``,
 ``selros plugins``, ``selros plugins --params offline``, and ``selros segment`` with
 ``morphological`` and ``distance`` on Bormann et al.'s ``office_a.png`` (0.05 m/px,
 from ``../shared/data/ipa-maps``; skipped when absent). IPA's own command takes
@@ -16,6 +17,8 @@ Figures are wall-clock times and depend on what else runs on the machine.
 from __future__ import annotations
 
 import argparse
+import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -29,15 +32,21 @@ SCRIPT = Path(sys.executable).with_name("selros")  # the console script users ru
 SELROS = [str(SCRIPT)] if SCRIPT.exists() else [sys.executable, "-m", "selros_core.cli"]
 
 
-def wall_times(argv: list[str], runs: int) -> list[float]:
-    """Wall time of ``runs`` fresh processes running ``argv`` (after one warm-up run for the file cache)."""
+def timed_runs(argv: list[str], runs: int) -> tuple[list[float], list[float]]:
+    """Wall and CPU (user + system) seconds of ``runs`` fresh processes running ``argv``, after one warm-up run.
+
+    CPU time is what the process itself spent; on a busy machine the wall time grows, it does not.
+    """
     subprocess.run(argv, check=True, capture_output=True)
-    times = []
+    walls, cpus = [], []
     for _ in range(runs):
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         started = time.perf_counter()
         subprocess.run(argv, check=True, capture_output=True)
-        times.append(time.perf_counter() - started)
-    return times
+        walls.append(time.perf_counter() - started)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpus.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+    return walls, cpus
 
 
 def commands(out: Path) -> dict[str, list[str]]:
@@ -61,12 +70,13 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=9, help="timed runs per command (default 9)")
     args = parser.parse_args()
+    print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores; {args.runs} runs per command")
     with tempfile.TemporaryDirectory() as folder:
-        print("| command | median (s) | fastest (s) |\n|---|---:|---:|")
+        print("| command | wall, median (s) | wall, fastest (s) | CPU, median (s) |\n|---|---:|---:|---:|")
         for title, argv in commands(Path(folder)).items():
-            times = wall_times(argv, args.runs)
-            print(f"| `{title}` | {statistics.median(times):.3f} | {min(times):.3f} |", flush=True)
-
+            walls, cpus = timed_runs(argv, args.runs)
+            print(f"| `{title}` | {statistics.median(walls):.3f} | {min(walls):.3f} | {statistics.median(cpus):.3f} |",
+                  flush=True)
 
 if __name__ == "__main__":
     main()
