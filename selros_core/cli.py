@@ -132,6 +132,7 @@ def _plugin_params(registry, name: str, as_json: bool) -> None:
 def _segment(args: argparse.Namespace) -> None:
     from . import mapio
     from .checks import check_labels
+    from .errors import collect_segmentation_warnings
     from .recipe import apply_overrides
     from .registry import default_registry
 
@@ -139,9 +140,12 @@ def _segment(args: argparse.Namespace) -> None:
     params = apply_overrides({}, args.overrides)
     segmenter = default_registry().create("segmenter", args.algorithm, params, where="--set")
     _check_output_file(args.out)
-    labels = check_labels(segmenter.segment(occupancy), occupancy.shape, f"segmenter {args.algorithm!r}")
+    labels, notes = collect_segmentation_warnings(segmenter.segment, occupancy)
+    labels = check_labels(labels, occupancy.shape, f"segmenter {args.algorithm!r}")
     mapio.save_labels(labels, args.out)
     print(f"{int(labels.max(initial=0))} segments -> {args.out}")
+    for note in notes:
+        print(f"warning: {note}", file=sys.stderr)
 
 
 def _check_output_file(path: Path) -> None:

@@ -3,3 +3,27 @@
 
 class SelrosError(Exception):
     """Bad input or configuration: the message names what is wrong and what would be valid."""
+
+
+class SegmentationWarning(UserWarning):
+    """A segmenter's note that its result may be wrong (a map of several rooms it could not split).
+
+    Segmenters issue it with :func:`warnings.warn`; the pipeline adds its message to
+    the run's warnings and ``selros segment`` prints it on stderr.
+    """
+
+
+def collect_segmentation_warnings(call, *args, **kwargs) -> tuple[object, list[str]]:
+    """Run ``call(*args, **kwargs)`` and return its result with the messages of the SegmentationWarnings it issued."""
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", SegmentationWarning)
+        result = call(*args, **kwargs)
+    messages = []
+    for warning in caught:
+        if issubclass(warning.category, SegmentationWarning):
+            messages.append(str(warning.message))
+        else:  # not ours to swallow
+            warnings.warn_explicit(warning.message, warning.category, warning.filename, warning.lineno)
+    return result, messages

@@ -14,7 +14,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from .checks import check_detections, check_labels, check_merge, check_semantic, object_label
-from .errors import SelrosError
+from .errors import SelrosError, collect_segmentation_warnings
 from .interfaces import (
     LLMBackend,
     Merger,
@@ -259,7 +259,7 @@ class Pipeline:
                 on_stage(stage)
 
         resolution = scene.map.resolution
-        labels = self.segment(scene)
+        labels, segment_notes = collect_segmentation_warnings(self.segment, scene)
         mark("segment")
         rooms = self._interpret(labels, resolution)
         mark("interpret")
@@ -274,7 +274,7 @@ class Pipeline:
                               viewpoint=viewpoints[seg]) for seg in rooms]
         transcript = Transcript()
         semantic = self.label(facts, transcript)
-        semantic.warnings.extend(notes)
+        semantic.warnings.extend(segment_notes + notes)
         mark("label")
         if self.labeler is None:
             merged, mapping = labels, {seg: seg for seg in rooms}

@@ -13,6 +13,7 @@ segment. VRF over-segments somewhat on purpose: the semantic stage merges.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
@@ -22,7 +23,7 @@ import cv2
 import numpy as np
 from pydantic import Field
 
-from selros_core.errors import SelrosError
+from selros_core.errors import SegmentationWarning, SelrosError
 from selros_core.interfaces import Segmenter
 from selros_core.types import OccupancyMap
 
@@ -48,6 +49,7 @@ from .vrf_features import FEATURE_NAMES, VoronoiGraph, node_features, voronoi_gr
 from .vrf_model import DOORWAY, VRFModel
 
 SHIPPED_WEIGHTS = "vrf_weights.json"
+SMALL_OBSTACLE_M = 2.5  # the default of small_obstacle_m, and what the shipped weights were trained with
 
 
 @lru_cache(maxsize=4)
@@ -88,7 +90,7 @@ class VRFGraph:
 
 
 def build_vrf_graph(free: np.ndarray, resolution: float, node_spacing_m: float = 0.3,
-                    spur_length_m: float = 0.3, small_obstacle_m: float = 0.6) -> VRFGraph:
+                    spur_length_m: float = 0.3, small_obstacle_m: float = SMALL_OBSTACLE_M) -> VRFGraph:
     """Skeleton, Voronoi node graph and node features of a free-space mask.
 
     Parameters
@@ -141,7 +143,7 @@ def doorway_cuts(vrf: VRFGraph, doorway: np.ndarray, min_spacing_px: float) -> l
 def segment_vrf(free: np.ndarray, resolution: float, model: VRFModel | None = None, *,
                 doorway_threshold: float = 0.1, min_room_area_m2: float = 1.0, max_merge_area_m2: float = 10.0,
                 merge_border_fraction: float = 0.2, node_spacing_m: float = 0.3, min_cut_spacing_m: float = 0.6,
-                spur_length_m: float = 0.3, small_obstacle_m: float = 0.6, working_resolution_m: float = 0.05,
+                spur_length_m: float = 0.3, small_obstacle_m: float = SMALL_OBSTACLE_M, working_resolution_m: float = 0.05,
                 bp_iterations: int = 30) -> np.ndarray:
     """VRF room segmentation of a free-space mask.
 
@@ -200,16 +202,42 @@ def segment_vrf(free: np.ndarray, resolution: float, model: VRFModel | None = No
         labels[window] = complete_segmentation(np.zeros(crop.shape, np.int32), crop)
         return labels
     vrf = build_vrf_graph(coarse, step, node_spacing_m, spur_length_m, small_obstacle_m)
-    if vrf.nodes.size:
-        marginals = model.marginals(vrf.features, vrf.nodes.edges, iterations=bp_iterations)
-        doorway = marginals[:, DOORWAY] >= doorway_threshold
-    else:
-        doorway = np.zeros(0, dtype=bool)
-    cuts = doorway_cuts(vrf, doorway, min_cut_spacing_m / step)
-    pieces = cut_at_critical_points(vrf.skeleton, cuts)
-    pieces = merge_pieces(pieces, min_area_px, max_merge_px, merge_border_fraction)
+    doorway = (model.marginals(vrf.features, vrf.nodes.edges, iterations=bp_iterations)[:, DOORWAY]
+               if vrf.nodes.size else np.zeros(0))
+
+    def split(threshold: float, max_merge_px: float = max_merge_px) -> np.ndarray:
+        pieces = cut_at_critical_points(vrf.skeleton, doorway_cuts(vrf, doorway >= threshold, min_cut_spacing_m / step))
+        return merge_pieces(pieces, min_area_px, max_merge_px, merge_border_fraction)
+
+    pieces = split(doorway_threshold)
+    if pieces.max(initial=0) == 1 and coarse.sum() >= 2 * min_area_px:
+        pieces = _split_at_strongest_doorways(split, doorway[~vrf.nodes.is_junction], doorway_threshold, pieces)
+        if pieces.max(initial=0) == 1:
+            warnings.warn(f"vrf returns the map as one segment ({coarse.sum() * step ** 2:.1f} m² of free space): "
+                          f"no doorway separates pieces of at least {min_room_area_m2} m² that the merge rules keep "
+                          "apart", SegmentationWarning, stacklevel=2)
     labels[window] = complete_segmentation(np.where(crop, fine_labels(pieces, factor, crop.shape), 0), crop)
     return labels
+
+
+def _split_at_strongest_doorways(split, doorway: np.ndarray, threshold: float, unsplit: np.ndarray) -> np.ndarray:
+    """Pieces when the 1, 2, 4, ... nodes likeliest to be doorways are cut, up to the first split in two or more.
+
+    The fallback of a map that the doorway threshold leaves in one piece: a map of
+    small rooms without walls (reachable positions on a 0.25 m grid) can give every
+    node a doorway marginal below the threshold, and one segment for several rooms
+    is the worst answer. A piece sharing more than ``merge_border_fraction`` of its
+    perimeter with a neighbour merges into it whatever its area, so a cut through
+    open space (a single room) is undone and only doorway-like cuts stay.
+    """
+    candidates = np.sort(doorway[doorway < threshold])[::-1]
+    counts = sorted({min(2 ** k, candidates.size) for k in range(int(np.log2(max(candidates.size, 1))) + 2)})
+    pieces = unsplit
+    for count in counts if candidates.size else ():
+        pieces = split(float(candidates[count - 1]), np.inf)
+        if pieces.max(initial=0) > 1:
+            break
+    return pieces
 
 
 class VRFSegmenter(Segmenter):
@@ -226,7 +254,7 @@ class VRFSegmenter(Segmenter):
         node_spacing_m: float = Field(0.3, gt=0, description="distance between Voronoi graph nodes along the skeleton, m")
         min_cut_spacing_m: float = Field(0.6, gt=0, description="of two doorway cuts closer than this only the narrower is kept, m")
         spur_length_m: float = Field(0.3, ge=0, description="skeleton side branches shorter than this plus the local clearance are pruned, m")
-        small_obstacle_m: float = Field(0.6, ge=0, description="isolated obstacles fitting in a square of this side (chairs) are ignored when building the graph, m")
+        small_obstacle_m: float = Field(SMALL_OBSTACLE_M, ge=0, description="isolated obstacles fitting in a square of this side (chairs) are ignored when building the graph, m")
         working_resolution_m: float = Field(0.05, gt=0, description="the graph is built on a grid downsampled to about this resolution, m/px")
         bp_iterations: int = Field(30, ge=1, le=500, description="loopy belief propagation iterations")
 

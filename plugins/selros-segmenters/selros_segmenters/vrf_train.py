@@ -7,7 +7,8 @@ Two sources, both deterministic from a seed:
   labelled hallway;
 * homes of the embedded home simulator (``selros_environments.simulator.generate_home``,
   distribution ``selros-environments``), empty and furnished, at 0.02 m/px; every
-  second one quantised like the SeLRoS release maps (:func:`release_like`).
+  second one drawn as AI2-THOR-like reachable positions on a 0.25 m grid, like the
+  SeLRoS release maps, and shrunk to a random scale (:func:`simulated_home`).
 
 Node labels come from the ground truth (:func:`node_labels`): a node whose
 neighbourhood reaches free space of two rooms is a doorway, else hallway or room
@@ -30,9 +31,9 @@ import numpy as np
 
 from selros_core.errors import SelrosError
 
-from .common import bounding_slices, coarse_free, grow_regions
+from .common import bounding_slices, coarse_free
 from .skeleton import working_factor
-from .vrf import build_vrf_graph
+from .vrf import SMALL_OBSTACLE_M, build_vrf_graph
 from .vrf_features import FEATURE_NAMES
 from .vrf_model import DOORWAY, HALLWAY, IGNORE, LABELS, ROOM, VRFModel, train_boosting, train_crf
 
@@ -160,37 +161,28 @@ def _furnish(rooms: np.ndarray, rng: np.random.Generator, x0: float, y0: float, 
                            max(1, int(round(0.2 / resolution))), 0, -1)
 
 
-def simulated_home(seed: int, furnished: bool) -> TrainingMap:
-    """A home of the embedded simulator (needs the ``selros-environments`` distribution)."""
+def simulated_home(seed: int, furnished: bool, scale: float | None = None) -> TrainingMap:
+    """A home of the embedded simulator (needs the ``selros-environments`` distribution).
+
+    With ``scale``, the map is the home's AI2-THOR-like reachable positions (cells of
+    0.25 m, agent radius 0.2 m, no walls drawn) as if every length of the home were
+    ``scale`` times smaller: the lattice and the agent are made ``1 / scale`` times
+    larger on the generated plan and the resolution is multiplied by ``scale``. So a
+    home generated with ProcTHOR-like room sizes stands for the small homes of the
+    SeLRoS release as well (``scale`` 0.6: rooms of a third of the area).
+    """
     try:
+        from selros_environments.reachable import AGENT_RADIUS_M, GRID_SIZE_M, ReachableGrid
         from selros_environments.simulator import generate_home
     except ImportError:
         raise SelrosError("training on simulated homes needs the selros-environments distribution "
                           "(pip install -e plugins/selros-environments), or pass --homes 0") from None
-    scene = generate_home(seed, furnish=furnished)
+    reachable = None if scale is None else ReachableGrid(GRID_SIZE_M / scale, AGENT_RADIUS_M / scale)
+    scene = generate_home(seed, furnish=furnished, reachable=reachable)
     free = scene.map.free
     rooms = np.where(free, scene.ground_truth.labels, 0).astype(np.int32)
-    return TrainingMap(name=f"home-{seed}", free=free, rooms=rooms, resolution=scene.map.resolution)
-
-
-def release_like(sample: TrainingMap, rng: np.random.Generator, cell_m: float = 0.25) -> TrainingMap:
-    """A home as the SeLRoS release maps look: free space quantised to ``cell_m`` cells.
-
-    A cell is free when a random share (40-60 %) of its pixels is, so thin walls
-    mostly vanish and rooms meet in open free space, as in the reachable-position
-    grids of the release homes; the ground truth is grown onto the new free space.
-    """
-    block = max(1, int(round(cell_m / sample.resolution)))
-    height, width = sample.free.shape
-    pad = ((0, (-height) % block), (0, (-width) % block))
-    padded = np.pad(sample.free, pad)
-    share = padded.reshape(padded.shape[0] // block, block, padded.shape[1] // block, block).mean(axis=(1, 3))
-    cells = share > rng.uniform(0.4, 0.6)
-    free = cells.repeat(block, axis=0).repeat(block, axis=1)[:height, :width]
-    rooms = grow_regions(sample.rooms, free | (sample.rooms > 0))
-    rooms = np.where(free, rooms, 0)
-    return TrainingMap(name=sample.name + "-release", free=free & (rooms > 0), rooms=rooms,
-                       resolution=sample.resolution, hallways=sample.hallways)
+    name = f"home-{seed}" if scale is None else f"home-{seed}-reachable-{scale:.2f}"
+    return TrainingMap(name=name, free=free, rooms=rooms, resolution=scene.map.resolution * (scale or 1.0))
 
 
 def node_labels(vrf, rooms: np.ndarray, hallways: frozenset[int], resolution: float) -> np.ndarray:
@@ -226,7 +218,8 @@ def node_labels(vrf, rooms: np.ndarray, hallways: frozenset[int], resolution: fl
 
 
 def map_examples(sample: TrainingMap, working_resolution_m: float = 0.05, node_spacing_m: float = 0.3,
-                 spur_length_m: float = 0.3) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                 spur_length_m: float = 0.3,
+                 small_obstacle_m: float = SMALL_OBSTACLE_M) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Features, labels and edges of one training map, on the same working grid as inference."""
     window = bounding_slices(sample.free, margin=1)
     factor = working_factor(sample.resolution, working_resolution_m, sample.free[window].shape)
@@ -236,21 +229,27 @@ def map_examples(sample: TrainingMap, working_resolution_m: float = 0.05, node_s
     rooms = np.pad(rooms, pad)[factor // 2::factor, factor // 2::factor]
     rooms = np.where(coarse, rooms, 0)
     step = sample.resolution * factor
-    vrf = build_vrf_graph(coarse, step, node_spacing_m, spur_length_m)
+    vrf = build_vrf_graph(coarse, step, node_spacing_m, spur_length_m, small_obstacle_m)
     return vrf.features, node_labels(vrf, rooms, sample.hallways, step), vrf.nodes.edges
 
 
-def training_maps(offices: int, homes: int, seed: int) -> list[TrainingMap]:
-    """The training set: ``offices`` office plans and ``homes`` simulated homes, seeds derived from ``seed``."""
+def training_maps(offices: int, homes: int, seed: int,
+                  reachable_scale: tuple[float, float] = (0.6, 1.0)) -> list[TrainingMap]:
+    """The training set: ``offices`` office plans and ``homes`` simulated homes, seeds derived from ``seed``.
+
+    Every second home is drawn as reachable positions (:func:`simulated_home`) at a
+    scale drawn uniformly from ``reachable_scale``; the others are fine maps.
+    """
     maps = [generate_office(seed * 1000 + i, furnished=i % 2 == 1) for i in range(offices)]
     rng = np.random.default_rng(seed)
     for i in range(homes):
-        home = simulated_home(seed * 1000 + i, furnished=i % 3 != 0)
-        maps.append(release_like(home, rng) if i % 2 == 1 else home)
+        scale = rng.uniform(*reachable_scale) if i % 2 == 1 else None
+        maps.append(simulated_home(seed * 1000 + i, furnished=i % 3 != 0, scale=scale))
     return maps
 
 
-def train(maps: list[TrainingMap], rounds: int = 60, seed: int = 0) -> VRFModel:
+def train(maps: list[TrainingMap], rounds: int = 60, seed: int = 0,
+          small_obstacle_m: float = SMALL_OBSTACLE_M) -> VRFModel:
     """Train boosting and CRF weights on ``maps``; the same maps and seed give the same model.
 
     Boosting is trained on all maps for the shipped model. The CRF weights are
@@ -259,7 +258,7 @@ def train(maps: list[TrainingMap], rounds: int = 60, seed: int = 0) -> VRFModel:
     """
     if not maps:
         raise SelrosError("VRF training needs at least one map with ground truth")
-    examples = [map_examples(sample) for sample in maps]
+    examples = [map_examples(sample, small_obstacle_m=small_obstacle_m) for sample in maps]
     examples = [e for e in examples if e[0].shape[0] > 0]
     if len(examples) < 2:
         raise SelrosError("VRF training needs at least two maps whose free space has a skeleton")
@@ -285,7 +284,7 @@ def train(maps: list[TrainingMap], rounds: int = 60, seed: int = 0) -> VRFModel:
     class_weights = np.where(counts > 0, counts.sum() / np.maximum(counts, 1) / 3, 0.0) ** 0.5
     scale, bias, pair = train_crf(boosted, labels, edges, class_weights)
     stumps = train_boosting(features, labels, rounds)
-    meta = {"maps": [m.name for m in maps], "rounds": rounds, "seed": seed,
+    meta = {"maps": [m.name for m in maps], "rounds": rounds, "seed": seed, "small_obstacle_m": small_obstacle_m,
             "nodes": {LABELS[k]: int(counts[k]) for k in range(3)}}
     return VRFModel(list(FEATURE_NAMES), stumps, scale, bias, pair, meta)
 
@@ -297,12 +296,19 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--homes", type=int, default=100, help="number of simulated homes")
     parser.add_argument("--rounds", type=int, default=60, help="boosting rounds per label")
     parser.add_argument("--seed", type=int, default=7, help="seed of the maps and of the folds")
+    parser.add_argument("--small-obstacle", type=float, default=SMALL_OBSTACLE_M,
+                        help="graph nodes are computed with isolated obstacles up to this size (m) filled, "
+                             "as the segmenter's small_obstacle_m")
+    parser.add_argument("--reachable-scale", type=float, nargs=2, default=(0.6, 1.0), metavar=("LOW", "HIGH"),
+                        help="range of the scale of the homes drawn as reachable positions")
     args = parser.parse_args(argv)
     start = time.time()
-    maps = training_maps(args.offices, args.homes, args.seed)
-    model = train(maps, rounds=args.rounds, seed=args.seed)
+    maps = training_maps(args.offices, args.homes, args.seed, tuple(args.reachable_scale))
+    model = train(maps, rounds=args.rounds, seed=args.seed, small_obstacle_m=args.small_obstacle)
     model.meta["command"] = (f"python -m selros_segmenters.vrf_train --offices {args.offices} --homes {args.homes} "
-                             f"--rounds {args.rounds} --seed {args.seed}")
+                             f"--rounds {args.rounds} --seed {args.seed} "
+                             f"--reachable-scale {args.reachable_scale[0]} {args.reachable_scale[1]} "
+                             f"--small-obstacle {args.small_obstacle}")
     model.save(args.out)
     print(f"trained on {len(maps)} maps ({model.meta['nodes']}) in {time.time() - start:.0f} s -> {args.out}")
 

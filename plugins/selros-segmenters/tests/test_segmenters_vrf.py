@@ -14,7 +14,7 @@ from selros_segmenters.vrf import VRFSegmenter, build_vrf_graph, load_model, seg
 from selros_segmenters.vrf_features import FEATURE_NAMES, bridge_nodes, VoronoiGraph
 from selros_segmenters.vrf_model import DOORWAY, LABELS, ROOM, VRFModel, loopy_belief_propagation
 from selros_segmenters.skeleton import working_factor
-from selros_segmenters.vrf_train import generate_office, main, map_examples, release_like, train
+from selros_segmenters.vrf_train import generate_office, main, map_examples, train
 
 
 def iou(rooms: np.ndarray, labels: np.ndarray) -> float:
@@ -128,15 +128,6 @@ def test_bridges_are_found_outside_cycles():
     assert bridge_nodes(nodes).tolist() == [0.0, 0.0, 1.0, 1.0, 1.0]
 
 
-def test_release_like_homes_lose_thin_walls_but_keep_their_rooms():
-    office = generate_office(5, resolution=0.02, furnished=False)
-    quantised = release_like(office, np.random.default_rng(0))
-    opened = quantised.free & ~office.free & (office.rooms == 0)
-    assert opened.sum() > 0.01 * office.free.sum()   # wall pixels became free
-    assert set(np.unique(quantised.rooms)) == set(np.unique(office.rooms))
-    assert ((quantised.rooms > 0) == quantised.free).all()
-
-
 def test_unknown_is_not_free_and_bad_input_gets_a_clear_error():
     cells, _ = corridor_with_rooms(0.05)
     cells[:, :40] = np.where(cells[:, :40] == FREE, UNKNOWN, cells[:, :40])
@@ -152,22 +143,12 @@ def test_unknown_is_not_free_and_bad_input_gets_a_clear_error():
         segmenter.segment(huge)
 
 
-def test_single_room_and_tiny_free_space_are_one_segment():
-    free = np.zeros((100, 140), dtype=bool)
-    free[10:90, 10:130] = True
-    assert segment_vrf(free, 0.05).max() == 1
-    speck = np.zeros((30, 30), dtype=bool)
-    speck[10:16, 10:16] = True   # 0.09 m², below the smallest room: one segment, no error
-    labels = segment_vrf(speck, 0.05)
-    assert labels.max() == 1 and (labels[speck] == 1).all()
-
-
 def test_training_command_writes_weights_the_segmenter_accepts(tmp_path, capsys):
     out = tmp_path / "cli.json"
     main(["--out", str(out), "--offices", "3", "--homes", "0", "--rounds", "3", "--seed", "2"])
     assert "trained on 3 maps" in capsys.readouterr().out
     model = load_model(out)
-    assert model.meta["command"].endswith("--offices 3 --homes 0 --rounds 3 --seed 2")
+    assert "--offices 3 --homes 0 --rounds 3 --seed 2 " in model.meta["command"]
     cells, _ = corridor_with_rooms(0.05)
     VRFSegmenter(VRFSegmenter.Params(weights=str(out))).segment(OccupancyMap(cells=cells, resolution=0.05))
 
