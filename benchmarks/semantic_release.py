@@ -48,9 +48,10 @@ START, END = "<!-- results:start -->", "<!-- results:end -->"
 # The knobs fitted by cross-validation: stage -> param -> values tried. Every
 # combination is one candidate. The recipe's own values need not be in the grid.
 KNOBS: dict[str, dict[str, list[Any]]] = {
-    "backend": {"home_idf_power": [0.0, 1.0, 2.0, 3.0], "evidence_scale": [0.5, 1.0]},
-    "merger": {"fragment_m2": [1.0, 2.5], "wide_border_share": [1.0, 10.0]},
+    "backend": {"area_scale_power": [0.0, 0.5, 1.0], "own_labels_per_room": [0.0, 10.0, 14.0, 20.0]},
+    "merger": {"fragment_m2": [0.5, 1.0, 2.5], "wide_border_share": [0.75, 1.0, 1.5], "first_guesses": [True, False]},
 }
+ALLOWED_DROP = 0.05
 
 
 @dataclass
@@ -126,8 +127,10 @@ def run_home(home: Home, labeler: HierarchicalLabeler, backend, merger: Adjacenc
 
 
 def objective(row: dict, base: dict) -> float:
-    """What a candidate is fitted to on a home: gain of IoU and MSIoU over S plus the accuracy of the S labels."""
-    return (row["iou"] - base["iou"]) + (row["msiou"] - base["msiou"]) + row["acc_s"]["accuracy"]
+    """What a candidate is fitted to on a home: gain of IoU and MSIoU over S plus the accuracy of the S labels,
+    less what the IoU falls more than ``ALLOWED_DROP`` below that of S."""
+    gain = row["iou"] - base["iou"]
+    return gain + (row["msiou"] - base["msiou"]) + row["acc_s"]["accuracy"] - max(0.0, -gain - ALLOWED_DROP)
 
 
 def evaluate(data: Path, recipe_path: Path, cassette: Path | None) -> dict:

@@ -4,11 +4,12 @@ Equal labels alone are not enough: an LLM (or the offline reasoner) may give two
 neighbouring rooms of the same type one label. A join of two neighbouring
 segments with the same label needs evidence that they are pieces of one room:
 
-* their border is more than a corner contact (two rooms touching at a corner are two rooms);
-* and one of them is a fragment (smaller than ``fragment_m2``, too small to be a room),
-  or their border is wide for their size (at least ``wide_border_share`` of the
-  narrower segment's width: one room cut by furniture), or each segment's own
-  objects point to the shared type (its first, room-level guess names it).
+* one of them is a fragment (smaller than ``fragment_m2``, too small to be a room: a
+  sliver left by the segmenter joins its room whatever the contact);
+* or, for two room-sized segments, their border is more than a corner contact (two
+  rooms touching at a corner are two rooms) and wide for their size (at least ``wide_border_share`` of the
+  narrower segment's width: one room cut by furniture), or (with ``first_guesses``)
+  each segment's own objects point to the shared type (its first, room-level guess names it).
 """
 
 from __future__ import annotations
@@ -76,18 +77,22 @@ def room_type_of(label: str) -> str:
 
 
 def one_room_evidence(a: RoomInfo, b: RoomInfo, semantic: SemanticInfo, fragment_m2: float,
-                      wide_border_share: float) -> bool:
+                      wide_border_share: float, first_guesses: bool = True) -> bool:
     """Whether two neighbouring segments with the same label show they are pieces of one room.
 
-    See the module docstring. A pair with no recorded border, or a corner contact, is not joined.
+    See the module docstring. A pair with no recorded border is not joined.
     """
     border = next((boundary for boundary in a.boundaries if boundary.neighbour == b.id), None)
-    if border is None or border.kind == "corner":
+    if border is None:
         return False
     if min(a.area_m2, b.area_m2) < fragment_m2:
         return True
+    if border.kind == "corner":
+        return False
     if border.length_m >= wide_border_share * min(a.width_m, b.width_m):
         return True
+    if not first_guesses:
+        return False
     room_type = room_type_of(semantic.labels.get(a.id, ""))
     return all(semantic.first_guess.get(s) is not None and room_type_of(semantic.first_guess[s]) == room_type
                for s in (a.id, b.id))
@@ -106,6 +111,8 @@ class AdjacencyMerger(Merger):
         wide_border_share: float = Field(1.0, ge=0, description="two room-sized segments join when their border "
                                          "is at least this share of the narrower one's width, or when each one's "
                                          "first guess names their type")
+        first_guesses: bool = Field(True, description="count each segment's first guess naming the shared type "
+                                                      "as evidence that two room-sized segments are one room")
 
     def merge(self, labels: np.ndarray, semantic: SemanticInfo,
               rooms: dict[int, RoomInfo]) -> tuple[np.ndarray, dict[int, int]]:
@@ -114,5 +121,5 @@ class AdjacencyMerger(Merger):
         if p.evidence:
             def joinable(a: int, b: int) -> bool:
                 return a in rooms and b in rooms and one_room_evidence(rooms[a], rooms[b], semantic, p.fragment_m2,
-                                                                       p.wide_border_share)
+                                                                       p.wide_border_share, p.first_guesses)
         return merge_segments(labels, semantic.labels, {i: r.adjacent for i, r in rooms.items()}, joinable)

@@ -80,9 +80,12 @@ def test_a_wide_border_joins_room_sized_pieces_and_a_corner_never_does():
     assert interpret_rooms(wide, 0.05)[1].boundaries[0].kind == "opening"
     assert _merged_pairs(wide, semantic) == 1
     assert _merged_pairs(wide, semantic, wide_border_share=1.5) == 2
-    corner = np.zeros((40, 40), np.int32)
-    corner[:20, :20] = 1
-    corner[20:, 20:] = 2
+    corner = np.zeros((120, 120), np.int32)
+    corner[:60, :60] = 1                     # two 9 m2 rooms touching at a corner
+    corner[60:, 60:] = 2
     assert interpret_rooms(corner, 0.05)[1].boundaries[0].kind == "corner"
-    tiny = SemanticInfo(labels={1: "Bathroom1", 2: "Bathroom1"}, first_guess={1: "Bathroom", 2: "Bathroom"})
-    assert _merged_pairs(corner, tiny) == 2 and _merged_pairs(corner, tiny, evidence=False) == 1
+    both = SemanticInfo(labels={1: "Bedroom1", 2: "Bedroom1"}, first_guess={1: "Bedroom", 2: "Bedroom"})
+    assert _merged_pairs(corner, both) == 2 and _merged_pairs(corner, both, evidence=False) == 1
+    corner[60:, 60:] = 0
+    corner[60:66, 60:66] = 2                 # a sliver at the corner is a fragment of the room
+    assert _merged_pairs(corner, both) == 1

@@ -53,17 +53,9 @@ class OfflineReasoner(LLMBackend):
             DEFAULTS.seen_elsewhere_weight, ge=0, le=1, description="weight factor of an object seen from a "
             "segment's viewpoint but standing in another segment (located detections): a piece of a room sees the "
             "rest of the room, and also, less usefully, the next room through a door")
-        home_idf_power: float = Field(
-            DEFAULTS.home_idf_power, ge=0, description="power of the home-level inverse document frequency "
-            "((N - n + 1) / N) that weighs a label reported by n of the home's N segments (0: off; an "
-            "open-vocabulary detector reports some labels from most segments)")
         area_scale_power: float = Field(
             DEFAULTS.area_scale_power, ge=0, description="typical and minimum room areas scale with (mapped home area "
             "/ expected home area) to this power (0: the areas as written; 1: in proportion)")
-        share_across_home: bool = Field(
-            DEFAULTS.share_across_home, description="share an object out among every segment of the home that "
-            "reports it, not only among neighbouring ones (a detector that sees far reports the objects of other "
-            "rooms)")
         own_labels_per_room: float = Field(
             DEFAULTS.own_labels_per_room, ge=0, description="labels with evidence that a room's own objects give; a "
             "list given without view counts holding n such labels is taken to be false in a share 1 - k/n of them "
@@ -80,8 +72,7 @@ class OfflineReasoner(LLMBackend):
                                          shared_with_neighbour=p.shared_with_neighbour,
                                          false_label_share=p.false_label_share, chance_evidence=p.chance_evidence,
                                          seen_elsewhere_weight=p.seen_elsewhere_weight,
-                                         home_idf_power=p.home_idf_power, area_scale_power=p.area_scale_power,
-                                         share_across_home=p.share_across_home,
+                                         area_scale_power=p.area_scale_power,
                                          own_labels_per_room=p.own_labels_per_room)
 
     def complete(self, request: CompletionRequest) -> Completion:

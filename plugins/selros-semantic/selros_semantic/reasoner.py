@@ -12,10 +12,14 @@ behind them, in log-probability units:
   when it is seen from most segments of the home, and shared out when a
   neighbouring segment saw it too (the detector looks through openings): first
   halved, then attributed in proportion to how well it fits each segment that saw
-  it; the sums are turned into probabilities with the type prior;
+  it; a list given without view counts (a detector's list per segment) holding
+  ``n`` labels with evidence is taken to be false in a share ``1 - k / n`` of them
+  (``own_labels_per_room`` ``k``: a room's own objects give only so many labels),
+  each doubted like a single report; the sums are turned into probabilities with the type prior;
 * a room (a connected group of segments) of type ``t`` and area ``A`` scores
   ``sum_s log q_s(t) + log N(ln A; ln m_t, sd)`` (typical areas ``m_t``), minus a
-  penalty when it is smaller than the smallest plausible room (a fragment);
+  penalty when it is smaller than the smallest plausible room (a fragment); typical
+  and minimum areas scale with the mapped area of the home (``area_scale_power``);
 * a home scores the sum of its rooms plus ``log P(count of rooms of type t)``
   for every type, plus the log-odds of the borders across which segments were
   joined (``knowledge/rooms.yaml``).
@@ -51,9 +55,7 @@ class ReasonerSettings:
     false_label_share: float = 0.1
     chance_evidence: float = 0.5
     seen_elsewhere_weight: float = 0.5
-    home_idf_power: float = 0.0
     area_scale_power: float = 0.0
-    share_across_home: bool = False
     own_labels_per_room: float = 0.0
 
 
@@ -65,36 +67,24 @@ class Evidence:
     support: dict[int, list[tuple[str, str, float]]] = field(default_factory=dict)
 
 
-def object_discounts(object_sets: list[set[str]], discount_from_share: float,
-                     home_idf_power: float = 0.0) -> dict[str, float]:
-    """Weight factor of each object: how little it says because many segments of the home report it.
+def object_discounts(object_sets: list[set[str]], discount_from_share: float) -> dict[str, float]:
+    """Weight factor of each object: 1, falling linearly to 0 as the share of segments seeing it goes to 1.
 
-    Two factors multiply:
-
-    * 1, falling linearly to 0 as the share of segments seeing it goes from
-      ``discount_from_share`` to 1. In a home of fewer than ``FEWEST_SEGMENTS_TO_DISCOUNT``
-      segments this factor is 1: there most segments neighbour each other, so a real
-      object seen through the openings from all of them is as likely as a detector's
-      label reported everywhere.
-    * the home-level inverse document frequency ``((N - n + 1) / N) ** home_idf_power``
-      of a label reported by ``n`` of the home's ``N`` segments: 1 for a label one segment
-      reports, ``(1 / N) ** power`` for one all report. An open-vocabulary detector reports
-      some labels (and objects of other rooms seen through openings) from most segments;
-      what one segment reports and the others do not tells most about that segment.
+    The fall starts above ``discount_from_share`` of the segments. In a home of
+    fewer than ``FEWEST_SEGMENTS_TO_DISCOUNT`` segments nothing is discounted: there
+    most segments neighbour each other, so a real object seen through the openings
+    from all of them is as likely as a detector's label reported everywhere (two
+    segments seeing the same bed may well be one bedroom; a fridge seen from all four
+    segments of an open-plan flat is still a fridge).
     """
     count = len(object_sets)
     seen: dict[str, int] = {}
     for objects in object_sets:
         for name in objects:
             seen[name] = seen.get(name, 0) + 1
-    share_discount = count >= FEWEST_SEGMENTS_TO_DISCOUNT and discount_from_share < 1
-    factors = {}
-    for name, n in seen.items():
-        factor = ((count - n + 1) / count) ** home_idf_power if home_idf_power else 1.0
-        if share_discount:
-            factor *= min(1.0, max(0.0, (1 - n / count) / (1 - discount_from_share)))
-        factors[name] = factor
-    return factors
+    if count < FEWEST_SEGMENTS_TO_DISCOUNT or discount_from_share >= 1:
+        return {name: 1.0 for name in seen}
+    return {name: min(1.0, max(0.0, (1 - n / count) / (1 - discount_from_share))) for name, n in seen.items()}
 
 
 def segment_evidence(segments: list[SegmentFacts], knowledge: Knowledge, settings: ReasonerSettings,
@@ -113,10 +103,9 @@ def segment_evidence(segments: list[SegmentFacts], knowledge: Knowledge, setting
     if not home_wide:
         return _evidence_pass(segments, object_sets, knowledge, settings, lambda seg, name: 1.0,
                               lambda seg, name: 0)
-    discounts = object_discounts(object_sets, settings.discount_from_share, settings.home_idf_power)
+    discounts = object_discounts(object_sets, settings.discount_from_share)
     seen_by = {s.info.id: o for s, o in zip(segments, object_sets)}
-    candidates = {s.info.id: (list(seen_by) if settings.share_across_home else s.info.adjacent) for s in segments}
-    sharers = {(s.info.id, name): [n for n in candidates[s.info.id] if n != s.info.id and name in seen_by.get(n, ())]
+    sharers = {(s.info.id, name): [n for n in s.info.adjacent if name in seen_by.get(n, ())]
                for s, objects in zip(segments, object_sets) for name in objects}
 
     def first(seg: int, name: str) -> float:

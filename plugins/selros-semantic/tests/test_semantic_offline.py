@@ -213,3 +213,43 @@ def test_a_named_knowledge_variant_is_laid_over_the_packaged_file():
     assert procthor.objects.objects == everyday.objects.objects
     with pytest.raises(SelrosError, match="no packaged rooms knowledge named 'mansion'; packaged variants: procthor"):
         load_knowledge("", "mansion")
+
+
+def _small_mapped_home(segment):
+    """16 m² of reachable floor: a 1.5 m² bathroom, a bedroom, a living room seeing the bed next door, a kitchen."""
+    segments = [segment(1, ["toilet", "toilet_tissue", "bed"], area_m2=1.5, neighbours=[(2, "passage", 0.6)],
+                        length_m=1.5, width_m=1.0),
+                segment(2, ["bed", "pillow", "toilet"], area_m2=5.0, neighbours=[(1, "passage", 0.6), (3, "passage", 0.8)]),
+                segment(3, ["sofa", "television_set", "bed"], area_m2=6.0,
+                        neighbours=[(2, "passage", 0.8), (4, "passage", 0.8)]),
+                segment(4, ["refrigerator", "stove", "sofa"], area_m2=3.5, neighbours=[(3, "passage", 0.8)])]
+    total = sum(s.info.area_m2 for s in segments)
+    for s in segments:
+        s.info.area_pct = 100 * s.info.area_m2 / total
+    return segments
+
+
+def test_room_areas_scale_with_a_small_mapped_home(segment):
+    def labels(power):
+        backend = OfflineReasoner(OfflineReasoner.Params(area_scale_power=power))
+        return HierarchicalLabeler().label(_small_mapped_home(segment), backend, Transcript()).labels
+
+    # with the everyday areas a 6 m² living room is too small and joins the bedroom it sees
+    assert labels(0.0) == {1: "Bathroom1", 2: "Bedroom1", 3: "Bedroom1", 4: "Kitchen1"}
+    assert labels(1.0) == {1: "Bathroom1", 2: "Bedroom1", 3: "LivingRoom1", 4: "Kitchen1"}
+    assert load_knowledge().expected_home_area_m2 == pytest.approx(64.1, abs=0.1)
+
+
+def test_long_given_lists_are_doubted_as_a_room_gives_only_so_many_labels(segment):
+    stray = ["bowl", "cup", "knife", "fork", "spoon", "plate", "kettle", "toaster", "pot", "frying_pan", "apple",
+             "banana", "sink", "towel"]
+    segments = [segment(1, ["bed", "pillow", "dresser", "lamp", *stray], area_m2=12.0, neighbours=[(2, "passage", 0.9)]),
+                segment(2, ["refrigerator", "stove", "microwave_oven", "dishwasher", "oven", *stray], area_m2=10.0,
+                        neighbours=[(1, "passage", 0.9)])]
+
+    def labels(k):
+        backend = OfflineReasoner(OfflineReasoner.Params(own_labels_per_room=k))
+        return HierarchicalLabeler().label(segments, backend, Transcript()).labels
+
+    assert labels(0.0) == {1: "Kitchen1", 2: "Kitchen1"}       # every stray kitchen label trusted
+    assert labels(10.0) == {1: "Bedroom1", 2: "Kitchen1"}
