@@ -1,14 +1,19 @@
 # SeLRoS on the authors' release layout: their VRF segmentations and Detic object
 # lists as input, the offline reasoner (no network) for the hierarchical query,
-# then the adjacency merger.
+# then the adjacency merger with its evidence rule.
 #   selros eval examples/selros_release.yaml --dataset selros-release:../shared/data/selros30-dev --out out/release
 # `selros eval` takes the homes from --dataset; each home already has S and O_s,
 # so segmentation and detection are skipped.
+# The backend's area_scale_power and own_labels_per_room and the merger's params
+# were chosen by leave-one-home-out cross-validation over the 15 homes of
+# selros30-dev (benchmarks/semantic_release.py; docs/semantic.md): these are the
+# values that score best over all 15, the figure to expect on other homes is the
+# cross-validated one.
 name: selros-release-offline
-description: release VRF segmentation + object lists -> room info -> hierarchical query (offline reasoner) -> merge
+description: release VRF segmentation + object lists -> room info -> hierarchical query (offline reasoner) -> evidence merge
 segmenter: null   # the release gives S
 detector: null    # and O_s
 interpreter: {name: room-info}
 labeler: {name: hierarchical, params: {mode: selros}}
-backend: {name: offline}
-merger: {name: adjacency}
+backend: {name: offline, params: {area_scale_power: 0.5, own_labels_per_room: 14}}
+merger: {name: adjacency, params: {fragment_m2: 1.0, wide_border_share: 1.0, first_guesses: true}}
