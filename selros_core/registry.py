@@ -105,7 +105,7 @@ def _distribution_name(distribution: importlib.metadata.Distribution | None) -> 
 def declared_api(plugin: object) -> tuple[int, ...]:
     """The plugin-API versions a hook module was written for (``SELROS_PLUGIN_API``; absent: 1)."""
     declared = getattr(plugin, "SELROS_PLUGIN_API", 1)
-    versions = (declared,) if isinstance(declared, int) else tuple(declared)
+    versions = tuple(declared) if isinstance(declared, (tuple, list)) else (declared,)
     if not versions or not all(isinstance(v, int) and not isinstance(v, bool) for v in versions):
         raise ValueError(f"SELROS_PLUGIN_API must be an integer or a tuple of integers, got {declared!r}")
     return versions
@@ -146,6 +146,7 @@ class Registry:
         """
         if self._manager.is_registered(plugin):
             return
+        distribution = canonical_distribution(distribution)
         where = where or getattr(plugin, "__name__", repr(plugin))
         try:
             versions = declared_api(plugin)

@@ -118,6 +118,7 @@ def test_plugin_written_for_another_api_version_is_listed_broken_not_registered(
     spec = PluginSpec("segmenter", "future", "core_fixtures:ComponentSegmenter")
     registry.register(hook_module("future_plugin", spec, api=PLUGIN_API_VERSION + 1), distribution="future-dist")
     registry.register(hook_module("bad_declaration", spec, api="one"), distribution="odd-dist")
+    registry.register(hook_module("float_declaration", spec, api=1.0), distribution="Float_Dist")
     registry.register(hook_module("current", PluginSpec("segmenter", "now", "core_fixtures:ComponentSegmenter"),
                                   api=(PLUGIN_API_VERSION, PLUGIN_API_VERSION + 1)), distribution="now-dist")
     assert registry.names("segmenter") == ["now"]
@@ -125,6 +126,7 @@ def test_plugin_written_for_another_api_version_is_listed_broken_not_registered(
     assert f"written for plugin API {PLUGIN_API_VERSION + 1}" in errors["future-dist"]
     assert f"provides plugin API {PLUGIN_API_VERSION}" in errors["future-dist"]
     assert "SELROS_PLUGIN_API must be an integer" in errors["odd-dist"]
+    assert "got 1.0" in errors["float-dist"]
     with pytest.raises(SelrosError, match="future_plugin from future-dist failed to load .*plugin API"):
         registry.spec("segmenter", "future")
 
