@@ -57,7 +57,8 @@ def read_objects(path: Path, ignored: list[str] | None = None) -> dict[int, list
     objects: dict[int, list[str]] = {}
     problems: list[str] = []
     for key, labels in data.items():
-        if not (key.strip().isdecimal() and len(key.strip()) <= 9 and int(key) > 0):
+        segment = int(key.strip()) if key.strip().isdecimal() and len(key.strip()) <= 9 else 0
+        if segment < 1:
             problems.append(f"key {_short(key)} (not a segment id)")
             continue
         if isinstance(labels, str):
@@ -69,7 +70,7 @@ def read_objects(path: Path, ignored: list[str] | None = None) -> dict[int, list
         kept = [object_label(label) for label in labels if isinstance(label, str) and object_label(label)]
         if len(kept) < len(labels):
             problems.append(f"segment {key}: {len(labels) - len(kept)} items that are not non-empty strings")
-        objects.setdefault(int(key), []).extend(kept)
+        objects.setdefault(segment, []).extend(kept)
     if problems and ignored is not None:
         ignored.append(f"{where}: ignored " + "; ".join(problems[:5]) + (" ..." if len(problems) > 5 else ""))
     return objects

@@ -151,7 +151,11 @@ def parse_recipe(data: Any, source: str = "recipe", overrides: list[str] | None 
     try:
         return Recipe.model_validate(data)
     except ValidationError as error:
-        raise SelrosError(f"{source} is invalid: {describe_validation_error(error, model=Recipe)}") from None
+        problems = describe_validation_error(error, model=Recipe).replace("\n", "\\n").replace("\r", "\\r")
+        if len(problems) > 600:
+            cut = problems.rfind("; ", 0, 600)
+            problems = problems[:cut if cut > 0 else 600] + "; ... (and more; fix these first)"
+        raise SelrosError(f"{source} is invalid: {problems}") from None
 
 
 def load_recipe(path: str | os.PathLike, overrides: list[str] | None = None) -> Recipe:

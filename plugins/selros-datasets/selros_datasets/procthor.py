@@ -34,6 +34,9 @@ def house_files(location: str | Path) -> list[Path]:
         if not path.name.endswith(HOUSE_SUFFIXES):
             raise SelrosError(f"{path} is not a ProcTHOR house file; expected .json, .jsonl or .jsonl.gz")
         return [path]
+    if not path.is_dir():
+        raise SelrosError(f"ProcTHOR dataset {path} is neither a file nor a folder (a pipe or device); give a "
+                          ".json, .jsonl or .jsonl.gz file or a folder of them")
     files = sorted(p for p in path.iterdir() if p.is_file() and p.name.endswith(HOUSE_SUFFIXES))
     if not files:
         raise SelrosError(f"{path} holds no .json, .jsonl or .jsonl.gz house file")
