@@ -98,10 +98,13 @@ def _plugins(args: argparse.Namespace) -> None:
     if args.json:
         print(json.dumps(report, indent=2))
         return
+    listed = [entry for entries in report["plugins"].values() for entry in entries]
+    name_width = max([16, *(len(entry["name"]) for entry in listed)])
+    distribution_width = max([22, *(len(entry["distribution"]) for entry in listed)])
     for kind, entries in report["plugins"].items():
         print(f"{kind}:")
         for entry in entries:
-            print(f"  {entry['name']:<16} {entry['distribution']:<22} {entry['summary']}")
+            print(f"  {entry['name']:<{name_width}} {entry['distribution']:<{distribution_width}} {entry['summary']}")
     for clash in report["clashes"]:
         outcome = f"{clash['winner']} keeps it" if clash["winner"] else "refused"
         print(f"name clash: {clash['kind']} {clash['name']!r}: {outcome} ({clash['rule']}); "
