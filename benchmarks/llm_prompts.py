@@ -73,6 +73,14 @@ def grouping(eval_dir: Path, data: Path) -> dict[str, dict[str, int]]:
     return result
 
 
+def subset_mean(metrics: dict, homes: list[str]) -> str:
+    """Mean S' IoU / MSIoU and the share of right types over some homes (segments pooled)."""
+    rows = [metrics["homes"][h] for h in homes if "iou" in metrics["homes"].get(h, {})]
+    right, total = (sum(m["accuracy_counts"][i] for m in rows) for i in (0, 1))
+    return (f"{100 * np.mean([m['iou'] for m in rows]):.1f} / {100 * np.mean([m['msiou'] for m in rows]):.1f}, "
+            f"{100 * right / max(total, 1):.1f} %")
+
+
 def report(metrics: dict, groups: dict[str, dict[str, int]]) -> str:
     rows = ["| home | S IoU / MSIoU | S' IoU / MSIoU | accuracy S | merges right / missed / wrong |",
             "|---|---:|---:|---:|---:|"]
@@ -89,6 +97,10 @@ def report(metrics: dict, groups: dict[str, dict[str, int]]) -> str:
     rows.append(f"| mean | {100 * mean['input_iou']:.1f} / {100 * mean['input_msiou']:.1f} | {100 * mean['iou']:.1f} / "
                 f"{100 * mean['msiou']:.1f} | {100 * mean['accuracy']:.1f} % | {total['right']} / {total['missed']} / "
                 f"{total['wrong']} |")
+    homes = sorted(metrics["homes"])
+    for name, subset in (("homes 01-10", [h for h in homes if h <= "20"]), ("homes 21-30", [h for h in homes if h > "20"])):
+        if subset:
+            rows.append(f"\n{name}: S' IoU / MSIoU, accuracy {subset_mean(metrics, subset)}")
     return "\n".join(rows)
 
 
@@ -101,7 +113,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--api-base", default="http://127.0.0.1:8765/v1", help="record: the OpenAI-compatible endpoint")
     parser.add_argument("--model", default="hosted_vllm/relay", help="record: litellm model name")
     parser.add_argument("--workers", type=int, default=1)
-    parser.add_argument("--merger", default="adjacency", help="merger plugin to score with")
+    parser.add_argument("--plain-merge", action="store_true",
+                        help="join every pair of neighbours with one label (the paper's rule), not only those "
+                             "whose border, size or objects show they are one room")
     parser.add_argument("--out", type=Path, default=ROOT / "out" / "llm_prompts")
     args = parser.parse_args(argv)
     dataset = f"selros-release:{args.data}"
@@ -112,8 +126,8 @@ def main(argv: list[str] | None = None) -> None:
                                           "temperature": 0.0}}}}
     else:
         backend = {"name": "replay", "params": {"path": str(args.cassette.resolve())}}
-    spec = recipe(args.prompt_version, backend, {"name": args.merger})
-    out = args.out / f"{args.command}-{args.prompt_version}"
+    spec = recipe(args.prompt_version, backend, {"name": "adjacency", "params": {"evidence": not args.plain_merge}})
+    out = args.out / f"{args.command}-{args.prompt_version}{'-plain' if args.plain_merge else ''}"
     metrics = run_eval(spec, out, dataset, args.workers)
     print(report(metrics, grouping(out / "eval", args.data)))
 

@@ -22,7 +22,7 @@ from selros_core import (
 
 from .answers import EnvironmentAnswer, RoomGuess, parse_environment_answer, parse_room_answer, response_schema, split_label
 from .knowledge import load_knowledge
-from .prompts import PromptSet, common_labels, room_name
+from .prompts import LabelSpread, PromptSet, room_name
 from .reasoner import ReasonerSettings, room_level_type
 
 Mode = Literal["selros", "obj_info", "obj_room_info"]
@@ -96,9 +96,9 @@ class HierarchicalLabeler(SemanticLabeler):
 
     # --- room level -----------------------------------------------------------------
     def _room_request(self, segment: SegmentFacts, prompts: PromptSet, structured: bool,
-                      common: frozenset[str] = frozenset()) -> CompletionRequest:
+                      spread: LabelSpread | None = None) -> CompletionRequest:
         schema = response_schema(RoomGuess)
-        text = prompts.fill("room_query", facts=prompts.segment(segment, with_room_info=True, common=common),
+        text = prompts.fill("room_query", facts=prompts.segment(segment, with_room_info=True, spread=spread),
                             room_name=room_name(segment.info.id), room_types=", ".join(ROOM_TYPES),
                             answer_format=prompts.answer_format("room", structured, schema, [segment.info.id]))
         return CompletionRequest(
@@ -108,8 +108,8 @@ class HierarchicalLabeler(SemanticLabeler):
 
     def _room_level(self, segments: list[SegmentFacts], backend: LLMBackend, transcript: Transcript,
                     prompts: PromptSet, structured: bool, warnings: list[str]) -> dict[int, str]:
-        common = common_labels(segments)
-        pending = {s.info.id: self._room_request(s, prompts, structured, common) for s in segments}
+        spread = LabelSpread.of(segments)
+        pending = {s.info.id: self._room_request(s, prompts, structured, spread) for s in segments}
         guesses: dict[int, str] = {}
         failures: dict[int, str] = {}
         for attempt in range(1, self.params.max_retries + 2):
@@ -147,9 +147,9 @@ class HierarchicalLabeler(SemanticLabeler):
         mode = self.params.mode
         ids = [s.info.id for s in segments]
         schema = response_schema(EnvironmentAnswer)
-        common = common_labels(segments)
+        spread = LabelSpread.of(segments)
         facts = "\n".join(prompts.segment(s, with_room_info=mode != "obj_info", guess=guesses.get(s.info.id),
-                                          show_guess=mode == "selros", common=common) for s in segments)
+                                          show_guess=mode == "selros", spread=spread) for s in segments)
         total_area = sum(s.info.area_m2 for s in segments)
         text = prompts.fill("environment_query" if mode == "selros" else "single_query", count=len(segments),
                             total_area_m2=f"{total_area:.1f}",

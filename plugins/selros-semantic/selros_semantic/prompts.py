@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import re
+from dataclasses import dataclass
 from importlib import resources
 from string import Template
 
@@ -68,8 +69,8 @@ class PromptSet:
         return "\n".join(lines[starts[-1] + 1:]) if starts else text
 
     def segment(self, segment: SegmentFacts, with_room_info: bool, guess: str | None = None,
-                show_guess: bool = False, common: frozenset[str] = frozenset()) -> str:
-        """One segment's facts; ``common`` are the labels reported from most segments of the home."""
+                show_guess: bool = False, spread: "LabelSpread | None" = None) -> str:
+        """One segment's facts; ``spread`` tells how many segments of the home report each label."""
         info = segment.info
         elsewhere = ""
         if segment.seen_elsewhere:
@@ -77,9 +78,8 @@ class PromptSet:
                 f"{room_name(holder)}: {', '.join(sorted(labels))}"
                 for holder, labels in sorted(segment.seen_elsewhere.items()))
         objects = (", ".join(segment.objects) if segment.objects else "none") + elsewhere
-        distinctive = ", ".join(o for o in segment.objects if o not in common) or "none"
-        values = dict(room_name=room_name(info.id), objects=objects, distinctive_objects=distinctive + elsewhere,
-                      common_objects=", ".join(o for o in segment.objects if o in common) or "none")
+        annotated = (", ".join(map((spread or LabelSpread.of([])).annotate, segment.objects)) or "none") + elsewhere
+        values = dict(room_name=room_name(info.id), objects=objects, annotated_objects=annotated)
         if not with_room_info:
             text = self.fill("segment_objects", **values)
         else:
@@ -106,13 +106,29 @@ class PromptSet:
                 "different_example": f"{room_name(a)}: Bedroom1, {room_name(b)}: Bedroom2"}
 
 
-def common_labels(segments: list[SegmentFacts]) -> frozenset[str]:
-    """Labels reported from more than half of a home's segments, and from at least three of them."""
-    counts: dict[str, int] = {}
-    for segment in segments:
-        for label in set(segment.objects):
-            counts[label] = counts.get(label, 0) + 1
-    return frozenset(label for label, n in counts.items() if n >= 3 and 2 * n > len(segments))
+@dataclass(frozen=True)
+class LabelSpread:
+    """How many segments of one home report each label: a label reported from most of them says little."""
+
+    counts: dict[str, int]
+    segments: int
+
+    @classmethod
+    def of(cls, segments: list[SegmentFacts]) -> "LabelSpread":
+        counts: dict[str, int] = {}
+        for segment in segments:
+            for label in set(segment.objects):
+                counts[label] = counts.get(label, 0) + 1
+        return cls(counts, len(segments))
+
+    def widespread(self, label: str) -> bool:
+        """Reported from more than half of the segments, and from at least three."""
+        count = self.counts.get(label, 0)
+        return count >= 3 and 2 * count > self.segments
+
+    def annotate(self, label: str) -> str:
+        """``chair (5 of 6 segments)`` for a widespread label, the label alone otherwise."""
+        return f"{label} ({self.counts[label]} of {self.segments} segments)" if self.widespread(label) else label
 
 
 def describe_borders(segment: SegmentFacts) -> str:

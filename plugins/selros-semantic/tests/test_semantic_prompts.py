@@ -63,16 +63,16 @@ def test_objects_seen_in_other_rooms_are_named_apart(segment):
     assert "chair; seen from here but standing in other rooms: Room 005: Bed, Pillow; Room 007: Lamp" in text
 
 
-def test_v2_sets_apart_objects_reported_from_most_segments(home):
-    from selros_semantic.prompts import common_labels
+def test_v2_marks_objects_reported_from_most_segments(home):
+    from selros_semantic.prompts import LabelSpread
 
-    common = common_labels(home)
-    assert common == {"chair"}  # in all four segments; "bed" is in two of four, not more than half
-    text = PromptSet("v2").segment(home[1], with_room_info=True, common=common)
-    assert "objects {bed, pillow, lamp}; also reported from most segments of the home {chair}" in text
+    spread = LabelSpread.of(home)
+    assert spread.widespread("chair") and not spread.widespread("bed")  # four of four; two of four is not most
+    text = PromptSet("v2").segment(home[1], with_room_info=True, spread=spread)
+    assert "objects {bed, pillow, lamp, chair (4 of 4 segments)}" in text
     assert "borders Room 001 (0.9 m), Room 003 (2.4 m), Room 004 (1.0 m)" in text
     assert "passage" not in text and "opening" not in text
-    assert common_labels(home[:2]) == frozenset()  # fewer than three segments: nothing counts as common
+    assert not LabelSpread.of(home[:2]).widespread("chair")  # fewer than three segments: nothing is widespread
 
 
 def test_v2_environment_query_shows_the_floor_area_and_asks_for_rooms_before_the_answer(home):
