@@ -37,7 +37,7 @@ from selros_core.pipeline import Pipeline
 from selros_core.recipe import load_recipe
 from selros_core.registry import default_registry
 from selros_datasets.release import read_release_home, release_home_ids
-from selros_semantic.crossval import cross_validate, stratified_folds
+from selros_semantic.crossval import best_candidate, cross_validate, stratified_folds
 from selros_semantic.labeler import HierarchicalLabeler
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -73,19 +73,31 @@ def home_kind(data: Path, home_id: str) -> str:
     return "double-bracket centres" if "[[" in text else "single-bracket centres"
 
 
-def load_homes(data: Path, pipeline: Pipeline) -> list[Home]:
-    """Read, interpret and observe every home the way ``selros eval`` does."""
+def load_homes(scenes, pipeline: Pipeline, kind_of) -> list[Home]:
+    """Interpret and observe every scene the way ``selros eval`` does."""
     homes = []
-    for home_id in release_home_ids(data):
-        scene = read_release_home(data, home_id)
+    for scene in scenes:
         labels = pipeline.segment(scene)
         rooms = pipeline.interpreter.interpret(labels, scene.map.resolution)
         viewpoints, observations = pipeline.observe(scene, labels)
         facts = [SegmentFacts(info=rooms[s], objects=observations[s].objects, viewpoint=viewpoints[s])
                  for s in rooms]
         authors = read_label_image(scene.meta["selros_output"], 50) if "selros_output" in scene.meta else None
-        homes.append(Home(home_id, home_kind(data, home_id), labels, rooms, facts, scene.ground_truth, authors))
+        homes.append(Home(scene.id, kind_of(scene.id), labels, rooms, facts, scene.ground_truth, authors))
     return homes
+
+
+def release_homes(data: Path, pipeline: Pipeline) -> list[Home]:
+    return load_homes((read_release_home(data, h) for h in release_home_ids(data)), pipeline,
+                      lambda home_id: home_kind(data, home_id))
+
+
+def corpus_homes(count: int, pipeline: Pipeline) -> list[Home]:
+    """The first ``count`` homes of the release-like synthetic corpus (``release-like:COUNT``, seed 0)."""
+    reader = default_registry().create("dataset", "release-like", {})
+    location = str(count)
+    return load_homes((reader.load(location, h) for h in reader.home_ids(location)), pipeline,
+                      lambda home_id: home_id.split("-")[0])
 
 
 def oracle_merge(labels: np.ndarray, gt: np.ndarray) -> np.ndarray:
@@ -133,11 +145,22 @@ def objective(row: dict, base: dict) -> float:
     return gain + (row["msiou"] - base["msiou"]) + row["acc_s"]["accuracy"] - max(0.0, -gain - ALLOWED_DROP)
 
 
-def evaluate(data: Path, recipe_path: Path, cassette: Path | None) -> dict:
+def score_table(homes: list[Home], grid: list[dict], recipe, labeler) -> dict[int, dict[str, dict]]:
+    """Scores of every candidate on every home."""
+    registry = default_registry()
+    table: dict[int, dict[str, dict]] = {}
+    for index, params in enumerate(grid):
+        backend = registry.create("backend", recipe.backend.name, params["backend"])
+        merger = registry.create("merger", recipe.merger.name, params["merger"])
+        table[index] = {home.id: run_home(home, labeler, backend, merger) for home in homes}
+    return table
+
+
+def evaluate(data: Path, recipe_path: Path, cassette: Path | None, corpus: int = 0) -> dict:
     recipe = load_recipe(recipe_path)
     recipe_dict = recipe.model_dump(mode="json")
     pipeline = Pipeline.from_recipe(recipe)
-    homes = load_homes(data, pipeline)
+    homes = release_homes(data, pipeline)
     registry = default_registry()
     labeler = pipeline.labeler
     rows: dict[str, dict[str, dict]] = {h.id: {} for h in homes}
@@ -149,11 +172,7 @@ def evaluate(data: Path, recipe_path: Path, cassette: Path | None) -> dict:
         rows[home.id]["recipe"] = run_home(home, labeler, pipeline.backend, pipeline.merger)
 
     grid = candidates(recipe_dict)
-    table: dict[int, dict[str, dict]] = {}
-    for index, params in enumerate(grid):
-        backend = registry.create("backend", recipe.backend.name, params["backend"])
-        merger = registry.create("merger", recipe.merger.name, params["merger"])
-        table[index] = {home.id: run_home(home, labeler, backend, merger) for home in homes}
+    table = score_table(homes, grid, recipe, labeler)
     ids = [h.id for h in homes]
     folds = stratified_folds({h.id: h.kind for h in homes})
     cv = cross_validate(ids, len(grid), lambda c, h: objective(table[c][h], rows[h]["input"]), folds)
@@ -161,14 +180,31 @@ def evaluate(data: Path, recipe_path: Path, cassette: Path | None) -> dict:
         rows[home_id]["cv"] = row
         rows[home_id]["in_sample"] = table[cv.in_sample][home_id]
 
+    corpus_fit = None
+    if corpus:
+        synthetic = corpus_homes(corpus, pipeline)
+        corpus_table = score_table(synthetic, grid, recipe, labeler)
+        corpus_base = {h.id: segmentation_metrics(h.gt.labels, h.labels) for h in synthetic}
+        corpus_scores = np.array([[objective(corpus_table[c][h.id], corpus_base[h.id]) for h in synthetic]
+                                  for c in range(len(grid))])
+        pick = best_candidate(corpus_scores, range(len(synthetic)))
+        corpus_fit = {"pick": pick, "homes": len(synthetic),
+                      "kinds": sorted({h.kind for h in synthetic}),
+                      "corpus_rows": {h.id: {"input": corpus_base[h.id], "fit": corpus_table[pick][h.id],
+                                             "in_sample": corpus_table[cv.in_sample][h.id]} for h in synthetic}}
+        for home_id in rows:
+            rows[home_id]["corpus"] = table[pick][home_id]
+
     if cassette is not None:
         replay = registry.create("backend", "replay", {"path": str(cassette)})
         v1 = HierarchicalLabeler(HierarchicalLabeler.Params(mode="selros", prompt_version="v1", max_retries=2))
-        for name, merger_params in (("llm_paper_merge", {"evidence": False}), ("llm", grid[cv.in_sample]["merger"])):
-            merger = registry.create("merger", recipe.merger.name, merger_params)
-            for home in homes:
-                rows[home.id][name] = run_home(home, v1, replay, merger)
-    return {"rows": rows, "grid": grid, "cv": cv, "kinds": {h.id: h.kind for h in homes}, "folds": folds}
+        paper_merge = registry.create("merger", recipe.merger.name, {"evidence": False})
+        for home in homes:
+            rows[home.id]["llm_paper_merge"] = run_home(home, v1, replay, paper_merge)
+            fitted = registry.create("merger", recipe.merger.name, grid[cv.chosen[home.id]]["merger"])
+            rows[home.id]["llm"] = run_home(home, v1, replay, fitted)
+    return {"rows": rows, "grid": grid, "cv": cv, "kinds": {h.id: h.kind for h in homes}, "folds": folds,
+            "corpus": corpus_fit}
 
 
 def summarise(rows: dict[str, dict], homes: list[str]) -> dict:
@@ -200,14 +236,18 @@ def signed(value: float) -> str:
 NAMES = {"input": "VRF input S (authors' segmentation)", "authors": "authors' SeLRoS output (their LLM)",
          "cv": "**offline reasoner, knobs fitted leave-one-home-out (the result)**",
          "in_sample": "offline reasoner, knobs fitted on all these homes (in-sample)",
+         "corpus": "offline reasoner, knobs fitted on the synthetic corpus (every dev home held out)",
          "recipe": "offline reasoner, `examples/selros_release.yaml` as it is",
          "llm_paper_merge": "recorded LLM, prompts v1, paper's merge (equal labels)",
-         "llm": "recorded LLM, prompts v1, evidence merge (in-sample merger knobs)",
+         "llm": "recorded LLM, prompts v1, evidence merge (merger knobs fitted leave-one-home-out)",
          "oracle": "oracle merge of S (upper bound of merging)"}
 
 
-def knob_text(params: dict[str, dict[str, Any]]) -> str:
-    return ", ".join(f"{stage}.{name}={params[stage][name]}" for stage, knobs in KNOBS.items() for name in knobs)
+def knob_text(params: dict[str, dict[str, Any]], reference: dict[str, dict[str, Any]] | None = None) -> str:
+    """The knobs of a candidate, or only those that differ from ``reference``."""
+    shown = [f"{stage}.{name}={params[stage][name]}" for stage, knobs in KNOBS.items() for name in knobs
+             if reference is None or params[stage][name] != reference[stage][name]]
+    return ", ".join(shown) if shown or reference is None else "as in-sample"
 
 
 def tables(result: dict, data: Path) -> str:
@@ -223,7 +263,7 @@ def tables(result: dict, data: Path) -> str:
         out += [f"{title}:", "",
                 "| method | IoU | MSIoU | accuracy of S labels | accuracy of S' labels | ms per home "
                 "| largest IoU drop below S | homes below S |", "|---|---:|---:|---:|---:|---:|---:|---|"]
-        for method in ["input", "authors", "cv", "in_sample", "recipe", "llm_paper_merge", "llm", "oracle"]:
+        for method in ["input", "authors", "cv", "in_sample", "corpus", "recipe", "llm_paper_merge", "llm", "oracle"]:
             if method not in summary:
                 continue
             s = summary[method]
@@ -234,10 +274,21 @@ def tables(result: dict, data: Path) -> str:
             else:
                 out.append(f"| {NAMES[method]} | {pct(s['iou'])} | {pct(s['msiou'])} | — | — | — | — | — |")
         out.append("")
-    out += [f"In-sample knobs: {knob_text(grid[cv.in_sample])}.", "",
+    out += [f"In-sample knobs: {knob_text(grid[cv.in_sample])}.", ""]
+    corpus = result["corpus"]
+    if corpus:
+        summary = summarise(corpus["corpus_rows"], sorted(corpus["corpus_rows"]))
+        out += [f"Knobs fitted on {corpus['homes']} homes of the synthetic corpus (`release-like:{corpus['homes']}`, "
+                f"kinds {', '.join(corpus['kinds'])}): {knob_text(grid[corpus['pick']])}. On the corpus: S "
+                f"{pct(summary['input']['iou'])} / {pct(summary['input']['msiou'])}, S' with those knobs "
+                f"{pct(summary['fit']['iou'])} / {pct(summary['fit']['msiou'])} ({pct(summary['fit']['acc_s'])} %), "
+                f"S' with the dev homes' in-sample knobs {pct(summary['in_sample']['iou'])} / "
+                f"{pct(summary['in_sample']['msiou'])} ({pct(summary['in_sample']['acc_s'])} %).", ""]
+    out += [
             "Per home: IoU / MSIoU (%) of S, the change of IoU from S to S' (cross-validated, in-sample, "
             "recorded LLM with each merge), accuracy of the S labels (correct / judged segments, "
-            "cross-validated) and the knobs the home was scored with (fitted without it):", "",
+            "cross-validated) and the knobs the home was scored with (fitted without it; only those that differ "
+            "from the in-sample ones):", "",
             "| home | S | S' (cross-validated) | ΔIoU cv | ΔIoU in-sample | ΔIoU LLM, paper merge "
             "| ΔIoU LLM, evidence merge | oracle | authors | accuracy S (cv) | knobs fitted without the home |",
             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
@@ -250,7 +301,7 @@ def tables(result: dict, data: Path) -> str:
         extra = [f"{pct(row[m]['iou'])} / {pct(row[m]['msiou'])}" if m in row else "—" for m in ("oracle", "authors")]
         acc = row["cv"]["acc_s"]
         out.append(f"| {home_id} | {' | '.join(cells)} | {' | '.join(delta)} | {' | '.join(extra)} "
-                   f"| {acc['correct']}/{acc['judged']} | {knob_text(grid[cv.chosen[home_id]])} |")
+                   f"| {acc['correct']}/{acc['judged']} | {knob_text(grid[cv.chosen[home_id]], grid[cv.in_sample])} |")
     return "\n".join(out)
 
 
@@ -268,12 +319,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--data", type=Path, default=DEFAULT_DATA, help="release directory (default: %(default)s)")
     parser.add_argument("--recipe", type=Path, default=RECIPE, help="recipe whose stages are run (default: %(default)s)")
     parser.add_argument("--cassette", type=Path, default=None, help="replay cassette of an LLM's answers to prompts v1")
+    parser.add_argument("--corpus", type=int, default=0, help="also fit the knobs on this many homes of the "
+                        "release-like synthetic corpus and score the dev homes with them")
     parser.add_argument("--doc", type=Path, default=None, help="Markdown file to update (e.g. docs/semantic.md)")
     args = parser.parse_args(argv)
     if not args.data.is_dir():
         print(f"release directory {args.data} does not exist; pass --data DIR", file=sys.stderr)
         return 2
-    result = evaluate(args.data, args.recipe, args.cassette)
+    result = evaluate(args.data, args.recipe, args.cassette, args.corpus)
     text = tables(result, args.data)
     print(text)
     if args.doc:

@@ -7,9 +7,11 @@ segments with the same label needs evidence that they are pieces of one room:
 * one of them is a fragment (smaller than ``fragment_m2``, too small to be a room: a
   sliver left by the segmenter joins its room whatever the contact);
 * or, for two room-sized segments, their border is more than a corner contact (two
-  rooms touching at a corner are two rooms) and wide for their size (at least ``wide_border_share`` of the
-  narrower segment's width: one room cut by furniture), or (with ``first_guesses``)
-  each segment's own objects point to the shared type (its first, room-level guess names it).
+  rooms touching at a corner are two rooms) and either wide for their size (at least
+  ``wide_border_share`` of the narrower segment's width: one room cut by furniture)
+  or, with ``first_guesses``, each segment's own objects point to the shared type (its
+  first, room-level guess names it; a labeler that makes no first guesses, a single
+  query, gives only its labels, and they are taken as that evidence).
 """
 
 from __future__ import annotations
@@ -93,9 +95,10 @@ def one_room_evidence(a: RoomInfo, b: RoomInfo, semantic: SemanticInfo, fragment
         return True
     if not first_guesses:
         return False
+    if a.id not in semantic.first_guess or b.id not in semantic.first_guess:
+        return True   # a single-query labeler: its label is all the object evidence there is
     room_type = room_type_of(semantic.labels.get(a.id, ""))
-    return all(semantic.first_guess.get(s) is not None and room_type_of(semantic.first_guess[s]) == room_type
-               for s in (a.id, b.id))
+    return all(room_type_of(semantic.first_guess[s]) == room_type for s in (a.id, b.id))
 
 
 class AdjacencyMerger(Merger):

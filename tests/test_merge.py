@@ -89,3 +89,10 @@ def test_a_wide_border_joins_room_sized_pieces_and_a_corner_never_does():
     corner[60:, 60:] = 0
     corner[60:66, 60:66] = 2                 # a sliver at the corner is a fragment of the room
     assert _merged_pairs(corner, both) == 1
+
+
+def test_without_first_guesses_the_label_is_the_object_evidence():
+    labels = _two_rooms_and_a_door()
+    single_query = SemanticInfo(labels={1: "Bedroom1", 2: "Bedroom1"})
+    assert _merged_pairs(labels, single_query) == 1
+    assert _merged_pairs(labels, single_query, first_guesses=False) == 2
