@@ -141,7 +141,7 @@ def doorway_cuts(vrf: VRFGraph, doorway: np.ndarray, min_spacing_px: float) -> l
 
 
 def segment_vrf(free: np.ndarray, resolution: float, model: VRFModel | None = None, *,
-                doorway_threshold: float = 0.1, min_room_area_m2: float = 1.0, max_merge_area_m2: float = 10.0,
+                doorway_threshold: float = 0.1, min_room_area_m2: float = 0.5, max_merge_area_m2: float = 10.0,
                 merge_border_fraction: float = 0.2, node_spacing_m: float = 0.3, min_cut_spacing_m: float = 0.6,
                 spur_length_m: float = 0.3, small_obstacle_m: float = SMALL_OBSTACLE_M, working_resolution_m: float = 0.05,
                 bp_iterations: int = 30) -> np.ndarray:
@@ -244,7 +244,7 @@ class VRFSegmenter(Segmenter):
     """Voronoi random field: learned room / hallway / doorway labels of Voronoi graph nodes cut the map."""
 
     class Params(RoomAreaParams):
-        min_room_area_m2: float = Field(1.0, gt=0, description="pieces smaller than this merge into a neighbour, m²")
+        min_room_area_m2: float = Field(0.5, gt=0, description="pieces smaller than this merge into a neighbour, m²")
         max_room_area_m2: float = Field(1000.0, gt=0, description="not used for splitting: VRF has no upper area limit, m²")
         min_free_area_m2: float = Field(0.1, ge=0, description="free-space specks smaller than this are dropped, m²")
         weights: str | None = Field(None, description="path of a VRF weights JSON file; the shipped weights when unset")

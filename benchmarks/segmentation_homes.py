@@ -1,0 +1,310 @@
+"""`vrf` on release homes and AI2-THOR-like maps, its parameters chosen by cross-validation (issue 12).
+
+The maps, grouped by source:
+
+* the dev homes of ``../shared/data/selros30-dev`` (01-10 and the small blocky homes
+  21-25; free = non-black pixels of ``vrf/NN_segmented.png``), 0.02 m/px;
+* the five Bormann floor plans of ``../shared/data/ipa-maps``, plain and furnished, 0.05 m/px,
+  and ten generated Bormann-like plans (``selros_segmenters.floorplans``, seeds of
+  ``benchmarks/segmentation.py``'s corpus), plain and furnished;
+* the 40 ProcTHOR houses of ``../shared/data/procthor`` drawn as AI2-THOR's reachable
+  positions (0.25 m lattice, agent radius 0.2 m, no walls), with and without furniture;
+* homes of the embedded simulator (seeds 9000-9019, never used for training) drawn the
+  same way, with and without furniture.
+
+Every combination of ``GRID`` is run on every map. A combination is *chosen* on a set
+of maps by the mean over the five sources (dev homes, Bormann plans, generated
+plans, ProcTHOR houses, simulated homes) of each source's mean IoU. The
+cross-validated figure of a map is its score under the combination chosen without
+it: each dev home and each Bormann plan (plain and furnished together) is one fold,
+the generated plans, ProcTHOR houses and simulated homes fall into five folds each
+(a map with and without furniture in the same fold). The in-sample figure is the score under the
+combination chosen on all maps. The VRF weights never saw any of these maps: they are
+trained on generated offices and simulator homes of other seeds
+(``python -m selros_segmenters.vrf_train``).
+
+Run (from the repository root)::
+
+    nice .venv/bin/python benchmarks/segmentation_homes.py            # print, and rewrite the section of docs/segmentation.md
+    nice .venv/bin/python benchmarks/segmentation_homes.py --no-docs  # print only
+    nice .venv/bin/python benchmarks/segmentation_homes.py --set weights=/tmp/w.json --set small_obstacle_m=1.5
+
+``benchmarks/segmentation.py`` includes the same section (:func:`home_tables`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import statistics
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import cv2
+import numpy as np
+import yaml
+from selros_core.errors import SelrosError, collect_segmentation_warnings
+from selros_core.metrics import segmentation_metrics
+from selros_core.registry import default_registry
+from selros_core.types import OccupancyMap
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from segmentation import DATA, REPO, corpus_cases, home_cases, ipa_cases  # noqa: E402
+
+SECTION = "## vrf on release homes"
+GRID = {"doorway_threshold": (0.05, 0.1, 0.2, 0.35), "min_room_area_m2": (0.5, 1.0, 1.5)}
+SIMULATOR_SEEDS = range(9000, 9020)
+OFFICE_PLANS = 10  # generated Bormann-like plans (selros_segmenters.floorplans), plain and furnished
+GENERATED_FOLDS = 5
+# The authors' VRF output on the release homes (``../shared/data/README.md``; IoU, same metric).
+AUTHORS_VRF = {"dev homes 01-10": 60.2, "dev homes 21-25": 54.7}
+GROUPS = ("dev homes 01-10", "dev homes 21-25", "Bormann plain", "Bormann furnished", "generated offices, plain",
+          "generated offices, furnished", "ProcTHOR reachable, furnished", "ProcTHOR reachable, empty",
+          "simulator reachable, furnished", "simulator reachable, empty")
+SOURCE = {"dev homes 01-10": "dev homes", "dev homes 21-25": "dev homes", "Bormann plain": "Bormann",
+          "Bormann furnished": "Bormann", "generated offices, plain": "offices",
+          "generated offices, furnished": "offices", "ProcTHOR reachable, furnished": "ProcTHOR",
+          "ProcTHOR reachable, empty": "ProcTHOR", "simulator reachable, furnished": "simulator",
+          "simulator reachable, empty": "simulator"}
+
+
+@dataclass
+class Map:
+    group: str
+    name: str
+    fold: str
+    free: np.ndarray
+    rooms: np.ndarray
+    resolution: float
+
+
+def reachable_maps() -> tuple[list[Map], list[str]]:
+    """The ProcTHOR houses and simulated homes as reachable-position maps, with and without furniture."""
+    from selros_environments.reachable import ReachableGrid
+    from selros_environments.simulator import generate_home
+
+    def scene_map(scene, group: str, name: str, fold: str) -> Map:
+        free = scene.map.free
+        return Map(group, name, fold, free, np.where(free, scene.ground_truth.labels, 0), scene.map.resolution)
+
+    maps, notes = [], []
+    for index, seed in enumerate(SIMULATOR_SEEDS):
+        for furnished in (True, False):
+            scene = generate_home(seed, reachable=ReachableGrid(), furniture_in_map=furnished)
+            group = f"simulator reachable, {'furnished' if furnished else 'empty'}"
+            maps.append(scene_map(scene, group, str(seed), f"simulator {index % GENERATED_FOLDS}"))
+    try:
+        from selros_environments.procthor import house_to_scene, iter_houses
+
+        index = 0
+        for split in ("train", "val"):
+            for house_id, house in iter_houses(DATA / "procthor" / f"tiny-{split}.jsonl.gz"):
+                for furnished in (True, False):
+                    scene = house_to_scene(house, house_id=house_id, reachable=ReachableGrid(),
+                                           furniture_in_map=furnished)
+                    group = f"ProcTHOR reachable, {'furnished' if furnished else 'empty'}"
+                    maps.append(scene_map(scene, group, f"{split}-{house_id}", f"ProcTHOR {index % GENERATED_FOLDS}"))
+                index += 1
+    except SelrosError as error:
+        notes.append(f"ProcTHOR houses left out: {error}")
+    return maps, notes
+
+
+def all_maps() -> tuple[list[Map], list[str]]:
+    maps = []
+    for case in home_cases(DATA / "selros30-dev"):
+        group = "dev homes 21-25" if int(case.name) > 20 else "dev homes 01-10"
+        maps.append(Map(group, case.name, f"home {case.name}", case.free, case.gt, case.resolution))
+    for case in ipa_cases(DATA / "ipa-maps"):
+        group = "Bormann plain" if case.group == "empty" else "Bormann furnished"
+        maps.append(Map(group, case.name, f"Bormann {case.name}", case.free, case.gt, case.resolution))
+    offices = corpus_cases(OFFICE_PLANS)
+    names = sorted({case.name for case in offices})
+    for case in offices:
+        group = "generated offices, plain" if case.group == "generated plain" else "generated offices, furnished"
+        fold = f"offices {names.index(case.name) % GENERATED_FOLDS}"
+        maps.append(Map(group, case.name, fold, case.free, case.gt, case.resolution))
+    generated, notes = reachable_maps()
+    return maps + generated, notes
+
+
+def combinations() -> list[dict]:
+    return [dict(zip(GRID, values)) for values in itertools.product(*GRID.values())]
+
+
+def run_grid(maps: list[Map], combos: list[dict], fixed: dict | None = None) -> dict[str, np.ndarray]:
+    """IoU, segment counts, room counts, warned flags and CPU seconds: arrays of (maps, combinations).
+
+    ``fixed`` holds further non-default parameters of every run (e.g. other weights).
+    """
+    registry = default_registry()
+    shape = (len(maps), len(combos))
+    out = {key: np.zeros(shape) for key in ("iou", "segments", "rooms", "warned", "cpu")}
+    for j, params in enumerate(combos):
+        segmenter = registry.create("segmenter", "vrf", {**(fixed or {}), **params})
+        for i, item in enumerate(maps):
+            start = time.process_time()
+            labels, notes = collect_segmentation_warnings(segmenter.segment,
+                                                          OccupancyMap.from_free(item.free, item.resolution))
+            out["cpu"][i, j] = time.process_time() - start
+            scores = segmentation_metrics(item.rooms, labels, mask=item.free)
+            out["iou"][i, j] = scores["iou"]
+            out["segments"][i, j] = scores["segments"]
+            out["rooms"][i, j] = scores["gt_rooms"]
+            out["warned"][i, j] = bool(notes)
+    return out
+
+
+def objective(iou: np.ndarray, maps: list[Map], keep: np.ndarray) -> np.ndarray:
+    """Per combination: the mean over sources of the mean IoU of the kept maps of each source."""
+    sources = sorted({SOURCE[m.group] for m in maps})
+    means = []
+    for source in sources:
+        rows = keep & np.array([SOURCE[m.group] == source for m in maps])
+        if rows.any():
+            means.append(iou[rows].mean(axis=0))
+    return np.mean(means, axis=0)
+
+
+def choose(iou: np.ndarray, maps: list[Map], keep: np.ndarray) -> int:
+    return int(np.argmax(objective(iou, maps, keep)))
+
+
+def cross_validated(iou: np.ndarray, maps: list[Map]) -> tuple[np.ndarray, dict[str, int]]:
+    """Each map's IoU under the combination chosen without its fold, and that choice per fold."""
+    folds = np.array([m.fold for m in maps])
+    scores = np.zeros(len(maps))
+    chosen = {}
+    for fold in sorted(set(folds)):
+        held_out = folds == fold
+        chosen[fold] = choose(iou, maps, ~held_out)
+        scores[held_out] = iou[held_out, chosen[fold]]
+    return scores, chosen
+
+
+def default_index(combos: list[dict]) -> int | None:
+    from selros_segmenters.vrf import VRFSegmenter
+
+    defaults = VRFSegmenter.Params()
+    for j, params in enumerate(combos):
+        if all(getattr(defaults, key) == value for key, value in params.items()):
+            return j
+    return None
+
+
+def home_tables(fixed: dict | None = None) -> list[str]:
+    """Run the grid and cross-validation on :func:`all_maps`; print the figures and return the markdown section.
+
+    ``fixed``: further non-default vrf parameters of every run (the section then says so).
+    """
+    maps, notes = all_maps()
+    combos = combinations()
+    started = time.time()
+    grid = run_grid(maps, combos, fixed)
+    elapsed = time.time() - started
+    everything = np.ones(len(maps), dtype=bool)
+    best = choose(grid["iou"], maps, everything)
+    cv_scores, chosen = cross_validated(grid["iou"], maps)
+    default = None if fixed else default_index(combos)
+    groups = np.array([m.group for m in maps])
+    describe = lambda j: ", ".join(f"{key} {value}" for key, value in combos[j].items())  # noqa: E731
+
+    lines = [SECTION, "",
+             "Generated by `nice .venv/bin/python benchmarks/segmentation_homes.py` (also part of",
+             "`benchmarks/segmentation.py`). Mean IoU (%) over free pixels. The parameter grid",
+             f"({'; '.join(f'`{k}` {list(v)}' for k, v in GRID.items())}) is run on every map; a",
+             "combination is chosen by the mean over five sources (dev homes, Bormann plans, generated",
+             "Bormann-like plans, ProcTHOR houses, simulated homes) of each source's mean IoU.",
+             "*Cross-validated*: each map scored with the combination chosen without it",
+             "(leave-one-home-out over the 15 dev homes, leave-one-plan-out over the Bormann plans, five",
+             "folds over each generated source, a map with and without furniture in the same fold); this is the",
+             "result. *In-sample*: every map scored with the combination chosen on all maps",
+             f"({describe(best)}). *Shipped defaults*: "
+             + (f"{describe(default)}." if default is not None else
+                f"not run (further parameters: {fixed}); that column repeats in-sample." if fixed else
+                "not in the grid; that column repeats in-sample."),
+             "The VRF weights were trained on generated maps only (offices and simulator homes of",
+             "other seeds, `python -m selros_segmenters.vrf_train`); ProcTHOR houses are drawn as",
+             "AI2-THOR reachable positions on a 0.25 m lattice (agent radius 0.2 m) by",
+             "`selros_environments.reachable`. *One segment* counts maps of three or more rooms",
+             "returned as one segment; *warned* counts maps whose result carried a `SegmentationWarning`.",
+             "Before issue 12 (weights and defaults of commit a6dc008) `vrf` scored 67.1 on dev homes 01-10",
+             "and 23.9 on dev homes 21-25, four of those five in one segment; 81.4 / 80.5 on the Bormann plans.",
+             "",
+             "| maps | n | cross-validated | in-sample | shipped defaults | authors' VRF | one segment (>= 3 rooms) "
+             "| warned | segments / rooms | median CPU time |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    shipped = default if default is not None else best
+    for group in GROUPS:
+        rows = groups == group
+        if not rows.any():
+            continue
+        collapsed = int(((grid["segments"][rows, shipped] == 1) & (grid["rooms"][rows, shipped] >= 3)).sum())
+        ratio = grid["segments"][rows, shipped].sum() / max(grid["rooms"][rows, shipped].sum(), 1)
+        line = (f"| {group} | {int(rows.sum())} | {100 * cv_scores[rows].mean():.1f} "
+                f"| {100 * grid['iou'][rows, best].mean():.1f} | {100 * grid['iou'][rows, shipped].mean():.1f} "
+                f"| {AUTHORS_VRF.get(group, '-')} | {collapsed} | {int(grid['warned'][rows, shipped].sum())} "
+                f"| {ratio:.2f} | {statistics.median(grid['cpu'][rows, shipped]):.3f} s |")
+        lines.append(line)
+    lines += ["", "Furniture: IoU of the furnished maps minus the same maps without furniture "
+              "(shipped defaults, cross-validated in brackets):", ""]
+    for furnished, empty in (("Bormann furnished", "Bormann plain"),
+                             ("generated offices, furnished", "generated offices, plain"),
+                             ("ProcTHOR reachable, furnished", "ProcTHOR reachable, empty"),
+                             ("simulator reachable, furnished", "simulator reachable, empty")):
+        if (groups == furnished).any() and (groups == empty).any():
+            loss = 100 * (grid["iou"][groups == furnished, shipped].mean() - grid["iou"][groups == empty, shipped].mean())
+            cv_loss = 100 * (cv_scores[groups == furnished].mean() - cv_scores[groups == empty].mean())
+            lines.append(f"- {furnished.replace(', furnished', '').replace(' furnished', '')}: {loss:+.1f} "
+                         f"({cv_loss:+.1f}) points")
+    counts: dict[int, int] = {}
+    for j in chosen.values():
+        counts[j] = counts.get(j, 0) + 1
+    lines += ["", f"Choices over the {len(chosen)} folds: "
+              + "; ".join(f"{describe(j)}: {n}" for j, n in sorted(counts.items(), key=lambda kv: -kv[1])) + ".",
+              "", f"{len(maps)} maps x {len(combos)} combinations in {elapsed:.0f} s wall time on a shared machine."]
+    for note in notes or []:
+        lines += ["", f"Note: {note}"]
+    lines.append("")
+    print("\n".join(lines))
+    return lines
+
+
+def write_section(lines: list[str], path: Path = REPO / "docs" / "segmentation.md") -> None:
+    """Replace the section of ``path`` (from its heading to the next ``## `` heading) by ``lines``, or append it."""
+    text = path.read_text() if path.exists() else ""
+    start = text.find(SECTION)
+    if start < 0:
+        text = text.rstrip("\n") + "\n\n" + "\n".join(lines)
+    else:
+        end = text.find("\n## ", start + len(SECTION))
+        text = text[:start] + "\n".join(lines) + (text[end + 1:] if end >= 0 else "")
+    path.write_text(text)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--no-docs", action="store_true", help="print only, do not rewrite the docs section")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="a further non-default vrf parameter of every run, e.g. weights=/tmp/w.json "
+                             "(implies --no-docs)")
+    args = parser.parse_args()
+    fixed = {}
+    for setting in args.set:
+        key, _, value = setting.partition("=")
+        if not value:
+            sys.exit(f"--set {setting}: expected KEY=VALUE")
+        fixed[key] = yaml.safe_load(value)
+    cv2.setNumThreads(1)
+    if not (DATA / "selros30-dev").is_dir():
+        sys.exit(f"benchmark data not found in {DATA}; see ../shared/data/README.md")
+    lines = home_tables(fixed)
+    if not (args.no_docs or fixed):
+        write_section(lines)
+        print(f"wrote the section {SECTION!r} of docs/segmentation.md")
+
+
+if __name__ == "__main__":
+    main()
