@@ -57,6 +57,10 @@ class ReleaseLikeHomes(DatasetReader):
             "mixed: every third home 025m")
         resolution: float = Field(0.02, gt=0, description="metres per pixel of the maps (the release: 0.02)")
         furniture_in_map: bool = Field(True, description="furniture blocks the reachable positions")
+        source: Literal["simulator", "procthor", "mixed"] = Field(
+            "simulator", description="homes of the simulator, ProcTHOR houses of `houses` (mirrored, turned, scaled), "
+            "or both in turn")
+        houses: str = Field("", description="ProcTHOR houses for source procthor / mixed: a .jsonl.gz file or a folder")
         segmenter: str = Field("vrf", description="registered segmenter that gives S")
         segmenter_params: dict[str, Any] | None = Field(
             None, description="its params (default for vrf: the kind's, chosen to match the authors' VRF)")
@@ -79,4 +83,4 @@ class ReleaseLikeHomes(DatasetReader):
         detector = fitted_model(kind, p.models or None, p.overrides)
         return corpus.corpus_home(int(index), kind, seed=p.seed, resolution=p.resolution, segmenter=p.segmenter,
                                   segmenter_params=p.segmenter_params, detector=detector,
-                                  furniture_in_map=p.furniture_in_map)
+                                  furniture_in_map=p.furniture_in_map, source=p.source, houses=p.houses)

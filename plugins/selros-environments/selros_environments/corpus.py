@@ -14,15 +14,19 @@ IoU and MSIoU of S).
 
 from __future__ import annotations
 
+import copy
 import warnings
 import zlib
 from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 from selros_core import FREE, Scene, SelrosError
 
 from .detic_like import DeticLikeModel, model_of_kind, segment_lists
+from .procthor import house_to_scene, iter_houses
 from .reachable import ReachableGrid
 from .simulator import generate_home
 
@@ -38,6 +42,7 @@ class HomeKind:
     extra_other: tuple[str | None, ...]  # one further room, drawn uniformly
     room_scale: tuple[float, float]
     clutter: tuple[int, int]  # range of further small objects per room
+    house_scale: tuple[float, float]  # range of the scale of a ProcTHOR house's floor plan (not its objects)
     vrf_params: dict[str, float]  # the vrf segmenter's params when the corpus uses it
 
 
@@ -45,11 +50,11 @@ class HomeKind:
 HOME_KINDS: dict[str, HomeKind] = {
     "02m": HomeKind(programs=((0.6, (), ()), (0.2, (), ("Bedroom", "Bathroom")), (0.2, ("Bedroom",), ()),
                               (0.1, (), ("Bathroom",))),
-                    extra_living=(0,), extra_other=(None,), room_scale=(0.55, 1.1), clutter=(0, 4),
+                    extra_living=(0,), extra_other=(None,), room_scale=(0.55, 1.1), clutter=(0, 4), house_scale=(0.8, 1.0),
                     vrf_params={"min_room_area_m2": 0.5, "max_merge_area_m2": 2.0, "doorway_threshold": 0.05,
                                 "min_cut_spacing_m": 0.4}),
     "025m": HomeKind(programs=((1.0, (), ()),), extra_living=(0, 1, 2, 2), extra_other=(None, "Bathroom", "Kitchen"),
-                     room_scale=(0.3, 0.5), clutter=(4, 10),
+                     room_scale=(0.3, 0.5), clutter=(4, 10), house_scale=(0.7, 0.85),
                      vrf_params={"min_room_area_m2": 0.4, "max_merge_area_m2": 1.5, "doorway_threshold": 0.04,
                                  "min_cut_spacing_m": 0.35, "merge_border_fraction": 0.35}),
 }
@@ -77,10 +82,87 @@ def room_types(kind: HomeKind, rng: np.random.Generator) -> list[str]:
     return rooms + ([other] if other else [])
 
 
+SOURCES = ("simulator", "procthor", "mixed")
+MIN_HOUSE_ROOMS = 2
+
+
+@lru_cache(maxsize=4)
+def house_pool(location: str) -> tuple[tuple[str, dict], ...]:
+    """The ProcTHOR houses of a .json / .jsonl / .jsonl.gz file or a folder of them that have two rooms or more."""
+    path = Path(location)
+    if not path.exists():
+        raise SelrosError(f"ProcTHOR houses {path} do not exist; give a .jsonl.gz file or a folder of house files")
+    files = sorted(p for p in path.iterdir() if p.name.endswith((".json", ".jsonl", ".jsonl.gz"))) \
+        if path.is_dir() else [path]
+    pool = tuple((house_id, house) for file in files for house_id, house in iter_houses(file, on_bad_line=lambda *_: None)
+                 if len(house.get("rooms") or []) >= MIN_HOUSE_ROOMS)
+    if not pool:
+        raise SelrosError(f"{path} holds no ProcTHOR house of {MIN_HOUSE_ROOMS} rooms or more")
+    return pool
+
+
+def transform_house(house: dict, swap: bool, flip_x: bool, flip_z: bool, scale: float,
+                    shift: tuple[float, float]) -> dict:
+    """A ProcTHOR house mirrored / turned (one of the eight symmetries of the square), its floor plan scaled
+    and shifted; objects keep their sizes, doorways their widths.
+
+    A point (x, z) becomes (z, x) with ``swap``, then is negated along x / z with
+    ``flip_x`` / ``flip_z``, scaled by ``scale`` and shifted; object yaws follow.
+    """
+    def point(p: dict) -> None:
+        x, z = (float(p["z"]), float(p["x"])) if swap else (float(p["x"]), float(p["z"]))
+        x, z = -x if flip_x else x, -z if flip_z else z
+        p["x"], p["z"] = x * scale + shift[0], z * scale + shift[1]
+
+    def place(obj: dict) -> None:
+        position, rotation = obj.get("position"), obj.get("rotation")
+        if isinstance(position, dict) and "x" in position and "z" in position:
+            point(position)
+        if isinstance(rotation, dict) and "y" in rotation:
+            yaw = 90.0 - float(rotation["y"]) if swap else float(rotation["y"])
+            rotation["y"] = (-yaw if flip_x != flip_z else yaw) % 360.0
+        for child in obj.get("children") or []:
+            place(child)
+
+    result = copy.deepcopy(house)
+    for room in result.get("rooms") or []:
+        for p in room.get("floorPolygon") or []:
+            point(p)
+    for wall in result.get("walls") or []:
+        for p in wall.get("polygon") or []:
+            point(p)
+    for hole in (result.get("doors") or []) + (result.get("windows") or []):
+        polygon = hole.get("holePolygon") or []
+        if len(polygon) >= 2:  # along the wall from its first point: the centre scales, the width stays
+            start, end = float(polygon[0]["x"]), float(polygon[1]["x"])
+            offset = (start + end) / 2 * (scale - 1)
+            polygon[0]["x"], polygon[1]["x"] = start + offset, end + offset
+    for obj in result.get("objects") or []:
+        place(obj)
+    return result
+
+
+def procthor_scene(index: int, kind: str, seed: int, location: str, resolution: float, grid: ReachableGrid,
+                   furniture_in_map: bool) -> Scene:
+    """Home ``index`` from a ProcTHOR house: the houses in turn, each time under another symmetry, scale and
+    lattice offset."""
+    pool = house_pool(location)
+    house_id, house = pool[index % len(pool)]
+    rng = np.random.default_rng(home_seed(seed, kind, index))
+    symmetry = int(rng.integers(8))
+    scale = float(rng.uniform(*kind_of(kind).house_scale))
+    shift = tuple(float(v) for v in rng.integers(0, 2, 2) * grid.grid_size / 2)
+    moved = transform_house(house, bool(symmetry & 1), bool(symmetry & 2), bool(symmetry & 4), scale, shift)
+    scene = house_to_scene(moved, resolution=resolution, house_id=house_id, reachable=grid,
+                           furniture_in_map=furniture_in_map)
+    scene.meta["corpus_house"] = {"house": house_id, "symmetry": symmetry, "scale": round(scale, 3), "shift": shift}
+    return scene
+
+
 def corpus_home(index: int, kind: str = "025m", seed: int = 0, resolution: float = 0.02,
                 segmenter: str = "vrf", segmenter_params: dict[str, Any] | None = None,
                 detector: DeticLikeModel | None = None, furniture_in_map: bool = True,
-                grid: ReachableGrid = ReachableGrid()) -> Scene:
+                grid: ReachableGrid = ReachableGrid(), source: str = "simulator", houses: str = "") -> Scene:
     """Home ``index`` of a release-like corpus, with its segmentation S and a Detic-like list per segment.
 
     Parameters
@@ -102,6 +184,11 @@ def corpus_home(index: int, kind: str = "025m", seed: int = 0, resolution: float
         Whether furniture blocks the reachable positions.
     grid : ReachableGrid
         Lattice and agent of the reachable-position map.
+    source : str
+        ``simulator``: a home of the simulator; ``procthor``: a house of ``houses`` (a
+        ProcTHOR .jsonl.gz file or a folder of house files) under one of the eight
+        symmetries, a scale of its floor plan and a lattice offset; ``mixed``: odd
+        indices from ``houses``, even ones from the simulator.
 
     Returns
     -------
@@ -113,12 +200,21 @@ def corpus_home(index: int, kind: str = "025m", seed: int = 0, resolution: float
     from selros_core import default_registry
 
     home_kind = kind_of(kind)
+    if source not in SOURCES:
+        raise SelrosError(f"release-like source {source!r} is unknown; use one of {', '.join(SOURCES)}")
     simulator_seed = home_seed(seed, kind, index)
-    rng = np.random.default_rng(simulator_seed)
-    scale = float(rng.uniform(*home_kind.room_scale))
-    clutter = int(rng.integers(home_kind.clutter[0], home_kind.clutter[1] + 1))
-    scene = generate_home(simulator_seed, rooms=room_types(home_kind, rng), resolution=resolution,
-                          reachable=grid, furniture_in_map=furniture_in_map, room_scale=scale, clutter=clutter)
+    if source == "procthor" or (source == "mixed" and index % 2):
+        if not houses:
+            raise SelrosError(f"release-like source {source} needs the ProcTHOR houses: a .jsonl.gz file or a folder")
+        scene = procthor_scene(index, kind, seed, houses, resolution, grid, furniture_in_map)
+        origin = dict(scene.meta["corpus_house"])
+    else:
+        rng = np.random.default_rng(simulator_seed)
+        scale = float(rng.uniform(*home_kind.room_scale))
+        clutter = int(rng.integers(home_kind.clutter[0], home_kind.clutter[1] + 1))
+        scene = generate_home(simulator_seed, rooms=room_types(home_kind, rng), resolution=resolution,
+                              reachable=grid, furniture_in_map=furniture_in_map, room_scale=scale, clutter=clutter)
+        origin = {"simulator_seed": simulator_seed, "room_scale": round(scale, 3), "clutter": clutter}
     scene.id = f"{kind}-{index:05d}"
     if segmenter_params is None:
         segmenter_params = dict(home_kind.vrf_params) if segmenter == "vrf" else {}
@@ -130,6 +226,5 @@ def corpus_home(index: int, kind: str = "025m", seed: int = 0, resolution: float
     labels[scene.map.cells != FREE] = 0
     scene.segmentation = labels
     scene.objects = segment_lists(scene, labels, detector or model_of_kind(kind), seed)
-    scene.meta["corpus"] = {"kind": kind, "seed": seed, "index": index, "simulator_seed": simulator_seed,
-                            "room_scale": round(scale, 3), "clutter": clutter}
+    scene.meta["corpus"] = {"kind": kind, "seed": seed, "index": index, "source": origin}
     return scene

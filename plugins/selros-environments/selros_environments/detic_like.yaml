@@ -1,4 +1,5 @@
-command: python -m selros_environments.fit_detector ../shared/data/selros30-dev
+command: python -m selros_environments.fit_detector ../shared/data/selros30-dev --source
+  mixed --houses ../shared/data/procthor
 fitted_on:
   025m:
   - '21'
@@ -43,40 +44,40 @@ dev:
 generated:
   025m:
     homes: 120.0
-    segments_per_home: 5.6167
-    labels_per_segment: 20.3858
-    own_share: 0.2945
-    neighbour_share: 0.0996
-    elsewhere_share: 0.0381
-    anywhere_share: 0.4074
-    nowhere_share: 0.1603
-    home_wide_share: 0.2644
-    home_wide_per_home: 7.7889
+    segments_per_home: 7.6667
+    labels_per_segment: 20.9641
+    own_share: 0.307
+    neighbour_share: 0.1077
+    elsewhere_share: 0.0447
+    anywhere_share: 0.3868
+    nowhere_share: 0.1537
+    home_wide_share: 0.2445
+    home_wide_per_home: 7.0288
   02m:
     homes: 120.0
-    segments_per_home: 5.7083
-    labels_per_segment: 17.9241
-    own_share: 0.2518
-    neighbour_share: 0.1296
-    elsewhere_share: 0.0228
-    anywhere_share: 0.3443
-    nowhere_share: 0.2515
-    home_wide_share: 0.3261
-    home_wide_per_home: 7.4184
+    segments_per_home: 6.975
+    labels_per_segment: 17.9833
+    own_share: 0.2512
+    neighbour_share: 0.127
+    elsewhere_share: 0.0341
+    anywhere_share: 0.3372
+    nowhere_share: 0.2505
+    home_wide_share: 0.3262
+    home_wide_per_home: 7.5243
 models:
   025m:
-    own_rate: 0.6562
-    neighbour_rate: 0.1266
-    far_rate: 0.09
-    home_wide_labels: 0.0
-    home_wide_rate: 0.75
-    fixtures: 5.3125
-    hallucinations: 3.2188
+    own_rate: 0.6219
+    neighbour_rate: 0.147
+    far_rate: 0.0419
+    home_wide_labels: 2.4375
+    home_wide_rate: 0.8187
+    fixtures: 4.125
+    hallucinations: 3.0
   02m:
-    own_rate: 0.4438
-    neighbour_rate: 0.1484
-    far_rate: 0.0406
-    home_wide_labels: 5.875
-    home_wide_rate: 0.8531
-    fixtures: 0.5938
-    hallucinations: 3.875
+    own_rate: 0.3594
+    neighbour_rate: 0.1517
+    far_rate: 0.0
+    home_wide_labels: 7.0
+    home_wide_rate: 0.8
+    fixtures: 1.0626
+    hallucinations: 3.8125

@@ -1,7 +1,7 @@
 """Fit the detic-like detector model to the object lists of SeLRoS release homes.
 
     python -m selros_environments.fit_detector ../shared/data/selros30-dev [--homes 01,02,...] [--count 120]
-        [--out PATH]
+        [--source simulator|procthor|mixed] [--houses ../shared/data/procthor] [--out PATH]
 
 For each kind of home (``02m``: release ids up to 20, ``025m``: ids above 20) the
 statistics of :mod:`.list_statistics` are measured on the release homes' lists
@@ -73,13 +73,14 @@ class GeneratedHome:
     contexts: dict[int, SegmentContext]
 
 
-def generated_homes(kind: str, count: int, seed: int = 0) -> list[GeneratedHome]:
+def generated_homes(kind: str, count: int, seed: int = 0, source: str = "simulator",
+                    houses: str = "") -> list[GeneratedHome]:
     """``count`` release-like homes of a kind, reduced to what the lists need."""
     from .corpus import corpus_home
 
     homes = []
     for index in range(count):
-        scene = corpus_home(index, kind, seed=seed, detector=DeticLikeModel())
+        scene = corpus_home(index, kind, seed=seed, detector=DeticLikeModel(), source=source, houses=houses)
         gt, types = scene.ground_truth.labels, scene.ground_truth.types
         contexts = segment_contexts(scene.segmentation, gt, types, scene.map.resolution)
         rooms = {}
@@ -138,6 +139,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("release", help="a SeLRoS release directory (e.g. ../shared/data/selros30-dev)")
     parser.add_argument("--homes", default="", help="comma-separated home ids to fit on (default: all)")
     parser.add_argument("--count", type=int, default=120, help="generated homes per kind (default 120)")
+    parser.add_argument("--source", default="simulator", choices=("simulator", "procthor", "mixed"),
+                        help="where the generated homes come from (see selros_environments.corpus)")
+    parser.add_argument("--houses", default="", help="ProcTHOR houses for --source procthor / mixed")
     parser.add_argument("--out", default=str(Path(__file__).with_name(MODELS_FILE)), help="models file to write")
     args = parser.parse_args(argv)
     homes = [h.strip() for h in args.homes.split(",") if h.strip()] or None
@@ -147,7 +151,7 @@ def main(argv: list[str] | None = None) -> int:
                           "fitted_on": {}, "dev": {}, "generated": {}, "models": {}}
         for kind, statistics in sorted(dev.items()):
             target = summarise(list(statistics.values()))
-            generated = generated_homes(kind, args.count)
+            generated = generated_homes(kind, args.count, source=args.source, houses=args.houses)
             model = fit_model(generated, target)
             fitted = generated_summary(generated, model)
             document["fitted_on"][kind] = sorted(statistics)

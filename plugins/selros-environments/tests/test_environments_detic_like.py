@@ -111,3 +111,41 @@ def test_corpus_homes_are_reproducible_and_release_like():
     assert not (first.segmentation[~first.map.free]).any()
     other = corpus_home(3, "025m", seed=3, resolution=0.05)
     assert other.objects != first.objects
+
+
+@pytest.mark.parametrize("symmetry", range(8))
+def test_transformed_house_keeps_rooms_objects_and_doorways(symmetry):
+    from selros_environments.corpus import transform_house
+    from selros_environments.reachable import ReachableGrid
+
+    swap, flip_x, flip_z = bool(symmetry & 1), bool(symmetry & 2), bool(symmetry & 4)
+    original = house_to_scene(house(), resolution=0.05, assets=ASSETS)
+    moved_house = transform_house(house(), swap, flip_x, flip_z, 0.9, (0.125, 0.0))
+    moved = house_to_scene(moved_house, resolution=0.05, assets=ASSETS)
+    areas = sorted((original.ground_truth.labels == r).sum() for r in original.ground_truth.types)
+    moved_areas = sorted((moved.ground_truth.labels == r).sum() for r in moved.ground_truth.types)
+    assert moved_areas == pytest.approx([a * 0.81 for a in areas], rel=0.06)
+    assert object_types_by_room(moved) == object_types_by_room(original)
+    fridge = next(o for o in moved.world_objects if o.type == "Fridge")
+    x, z = (2.5, 0.5) if swap else (0.5, 2.5)
+    assert (fridge.x, fridge.y) == pytest.approx(((-x if flip_x else x) * 0.9 + 0.125, (-z if flip_z else z) * 0.9))
+    # the 1 m doorway keeps its width: both rooms stay one reachable piece
+    reachable = house_to_scene(moved_house, resolution=0.05, assets=ASSETS, reachable=ReachableGrid())
+    assert len(reachable.ground_truth.types) == 2
+
+
+@pytest.mark.parametrize("symmetry", range(8))
+def test_transformed_footprints_are_the_transformed_original_ones(symmetry):
+    from selros_environments.corpus import transform_house
+
+    swap, flip_x, flip_z = bool(symmetry & 1), bool(symmetry & 2), bool(symmetry & 4)
+    one = house()
+    one["objects"] = [{"id": "bed", "assetId": "Bed_1", "position": point(1.5, 1.2, 0.3),
+                       "rotation": {"x": 0, "y": 30.0, "z": 0}}]
+    assets = AssetDatabase({"Bed_1": Asset("Bed", (2.0, 0.5, 0.9))})
+    before = np.array(house_to_scene(one, resolution=0.05, assets=assets).world_objects[0].footprint)
+    after = np.array(house_to_scene(transform_house(one, swap, flip_x, flip_z, 1.0, (0.0, 0.0)), resolution=0.05,
+                                    assets=assets).world_objects[0].footprint)
+    expected = before[:, ::-1] if swap else before.copy()
+    expected *= [-1 if flip_x else 1, -1 if flip_z else 1]
+    assert np.allclose(sorted(map(tuple, after.round(3))), sorted(map(tuple, expected.round(3))), atol=2e-3)
