@@ -269,6 +269,10 @@ def test_clashes_and_api_versions_of_installed_distributions(tmp_path):
     assert [b["distribution"] for b in report["broken"]] == ["future-tools"]
     assert "written for plugin API 99" in report["broken"][0]["error"]
 
+    refused_params = selros(site, "plugins", "--params", "halves")
+    assert refused_params.returncode == 2 and "acme-tools:halves or zeta-tools:halves" in refused_params.stderr
+    assert "split: float, default 0.5, > 0 and < 1" in selros(site, "plugins", "--params", "acme-tools:halves").stdout
+
     table = selros(site, "plugins").stdout
     assert "name clash: backend 'offline': selros-semantic:offline keeps it" in table
     assert "name clash: segmenter 'halves': refused" in table and "broken: future_tools (future-tools)" in table
