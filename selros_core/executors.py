@@ -22,9 +22,10 @@ def run_in_process(jobs: list[dict[str, Any]], workers: int, address: str | None
 
 
 def plugin_modules(recipes: list[dict[str, Any]], dataset_kind: str) -> list[str]:
-    """Modules of the pipeline, of every plugin the recipes use and of the dataset reader."""
+    """Modules of the pipeline and its outputs, of every plugin the recipes use and of the dataset reader."""
     registry = default_registry()
-    modules = {"selros_core.evaluate", "selros_core.pipeline", "selros_core.outputs", registry.spec("dataset", dataset_kind).target.partition(":")[0]}
+    modules = {"selros_core.evaluate", "selros_core.pipeline", "selros_core.overview",
+               registry.spec("dataset", dataset_kind).target.partition(":")[0]}
     for recipe in recipes:
         for kind in ("segmenter", "detector", "interpreter", "labeler", "backend", "merger"):
             config = recipe.get(kind)
