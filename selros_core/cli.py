@@ -12,6 +12,7 @@ from . import __version__
 from .errors import SelrosError
 
 EXIT_BAD_INPUT = 2
+VERBOSE_FLAGS = ("-v", "--verbose")
 EXPORT_PREFIX = "export:"
 
 
@@ -69,7 +70,7 @@ def _add_global_options(parser: argparse.ArgumentParser, after_command: bool = F
     """``--version`` and ``--verbose``, accepted before the sub-command and after it."""
     unset = {"default": argparse.SUPPRESS} if after_command else {}  # after: only when given, never a reset
     parser.add_argument("--version", action="version", version=f"selros {__version__}")
-    parser.add_argument("-v", "--verbose", action="store_true", help="log every stage (and tracebacks) to stderr",
+    parser.add_argument(*VERBOSE_FLAGS, action="store_true", help="log every stage (and tracebacks) to stderr",
                         **unset)
 
 
@@ -244,6 +245,9 @@ def main(argv: list[str] | None = None) -> int:
     args, plugin_argv = parser.parse_known_args(argv)
     if args.command in COMMANDS and plugin_argv:
         parser.error(f"unrecognized arguments: {' '.join(plugin_argv)}")
+    if any(arg in VERBOSE_FLAGS for arg in plugin_argv):  # after a plugin command too: the core's option
+        args.verbose = True
+        plugin_argv = [arg for arg in plugin_argv if arg not in VERBOSE_FLAGS]
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
                         format="%(levelname)s %(name)s: %(message)s")
     try:

@@ -4,8 +4,9 @@ import json
 
 import pytest
 
-from selros_core import __version__
+from selros_core import Command, __version__
 from selros_core.cli import _build_parser, main
+from selros_core.registry import default_registry
 
 
 def test_params_of_a_plugin_show_types_defaults_bounds_and_descriptions(test_plugins, capsys):
@@ -45,3 +46,29 @@ def test_version_after_the_sub_command(capsys):
         main(["plugins", "--version"])
     assert exit_status.value.code == 0
     assert capsys.readouterr().out.strip() == f"selros {__version__}"
+
+
+class FailingCommand(Command):
+    """A plugin sub-command that fails with an internal error, and says what it was given."""
+
+    def add_arguments(self, parser):
+        parser.add_argument("--times", type=int, default=1)
+
+    def run(self, args):
+        print(f"times {args.times}")
+        raise RuntimeError("a bug in the plugin")
+
+
+@pytest.fixture
+def failing_command():
+    registry = default_registry()
+    registry.add("command", "test-failing", FailingCommand)
+    return registry
+
+
+def test_verbose_after_a_plugin_command_is_the_core_option(failing_command, capsys):
+    assert main(["test-failing", "--times", "2"]) == 1  # internal error, no traceback
+    assert "times 2" in capsys.readouterr().out
+    with pytest.raises(RuntimeError, match="a bug in the plugin"):  # --verbose: the traceback
+        main(["test-failing", "--times", "3", "--verbose"])
+    assert "times 3" in capsys.readouterr().out  # the plugin's parser never saw --verbose
