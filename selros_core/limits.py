@@ -29,7 +29,7 @@ class Limit:
 LIMITS = {
     "map_pixels": Limit("SELROS_MAX_MAP_PIXELS", 40_000_000, "pixels (width x height) of a map or label image, "
                         "checked in the image header before decoding"),
-    "segments": Limit("SELROS_MAX_SEGMENTS", 1_000, "segments of a segmentation (a segmenter's output, a given "
+    "segments": Limit("SELROS_MAX_SEGMENTS", 500, "segments of a segmentation (a segmenter's output, a given "
                       "segmentation or a merger's output)"),
     "file_bytes": Limit("SELROS_MAX_FILE_BYTES", 64 * 1024 * 1024, "bytes of a map, label image, recipe, map "
                         "YAML, object list or replay cassette"),

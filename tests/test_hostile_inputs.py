@@ -195,7 +195,7 @@ def test_a_given_segmentation_with_too_many_segments(folder, capsys):
     cv2.imwrite("seg.png", (np.arange(100 * 200).reshape(100, 200) % 5796 + 1).astype(np.uint16))
     recipe = write_recipe(segmenter=None, input={"map": {"path": "map.png", "resolution": 0.05},
                                                  "segmentation": "seg.png"})
-    refused(["run", recipe, "--out", "out"], capsys, "segment ids up to 5,796, more than the limit of 1,000", folder)
+    refused(["run", recipe, "--out", "out"], capsys, "segment ids up to 5,796, more than the limit of 500", folder)
 
 
 def test_a_broken_cassette(folder, capsys):

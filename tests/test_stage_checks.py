@@ -41,7 +41,7 @@ BAD_SEGMENTERS = {
     "check-list": (lambda shape: np.ones(shape, np.int32).tolist(), "gave list, not a label image"),
     "check-negative": (lambda shape: -np.ones(shape, np.int32), "negative segment ids"),
     "check-many": (lambda shape: np.arange(shape[0] * shape[1], dtype=np.int32).reshape(shape) + 1,
-                   "more than the limit of 1,000; raise it with the environment variable SELROS_MAX_SEGMENTS"),
+                   "more than the limit of 500; raise it with the environment variable SELROS_MAX_SEGMENTS"),
 }
 
 
