@@ -256,7 +256,7 @@ def main(argv: list[str] | None = None) -> int:
         else:
             _plugin_command(args.command, plugin_argv)
     except SelrosError as error:
-        print(f"selros: error: {error}", file=sys.stderr)
+        print(f"selros: error: {' '.join(str(error).splitlines())}", file=sys.stderr)  # one line, always
         return EXIT_BAD_INPUT
     except BrokenPipeError:
         sys.stderr.close()  # output piped into a reader that stopped early (e.g. head)
