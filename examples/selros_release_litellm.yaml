@@ -11,7 +11,7 @@ description: release VRF segmentation + object lists -> room info -> hierarchica
 segmenter: null   # the release gives S
 detector: null    # and O_s
 interpreter: {name: room-info}
-labeler: {name: hierarchical, params: {mode: selros, max_retries: 2}}
+labeler: {name: hierarchical, params: {mode: selros, prompt_version: v2, max_retries: 2}}  # v1: the first release's prompts (docs/llm.md)
 backend:
   name: litellm
   params:
