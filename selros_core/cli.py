@@ -226,6 +226,9 @@ def _metrics(args: argparse.Namespace) -> None:
     from .mapio import read_label_image
     from .metrics import segmentation_metrics
 
+    for option, value in (("--gt-min-pixels", args.gt_min_pixels), ("--pred-min-pixels", args.pred_min_pixels)):
+        if value < 0:
+            raise SelrosError(f"{option} is a number of pixels, at least 0; got {value}")
     gt = read_label_image(args.ground_truth, min_pixels=args.gt_min_pixels)
     pred = read_label_image(args.prediction, min_pixels=args.pred_min_pixels)
     result = segmentation_metrics(gt, pred)

@@ -218,7 +218,7 @@ def test_metrics_reads_a_drawn_ground_truth_as_eval_does(folder, capsys):
     assert main(["metrics", "gt.png", "pred.png", "--gt-min-pixels", "10", "--json"]) == 0
     result = json.loads(capsys.readouterr().out)
     assert result["gt_rooms"] == 2 and result["iou"] == pytest.approx(1.0)
-    refused(["metrics", "gt.png", "pred.png", "--gt-min-pixels", "-5"], capsys, "at least 0, got -5", folder)
+    refused(["metrics", "gt.png", "pred.png", "--gt-min-pixels", "-5"], capsys, "--gt-min-pixels is a number of pixels, at least 0; got -5", folder)
 
 
 def test_a_full_disk_leaves_nothing_half_written(folder, capsys, monkeypatch):
