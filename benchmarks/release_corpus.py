@@ -136,9 +136,14 @@ def parse_variant(text: str, recipe: Path) -> tuple[str, Path, list[str]]:
 def run_recipe(name: str, recipe: Path, overrides: list[str], scenes: dict[str, list[Scene]]) -> dict[str, dict]:
     """Mean S / S' figures of a recipe per group of scenes."""
     pipeline = Pipeline.from_recipe(load_recipe(recipe, overrides))
+    by_group = {group: [home_summary(pipeline.run(scene), labelled=True) for scene in members]
+                for group, members in scenes.items()}
+    for prefix in ("dev", "corpus"):
+        members = [home for group, homes in by_group.items() if group.startswith(prefix) for home in homes]
+        if members:
+            by_group[f"{prefix} all"] = members
     results = {}
-    for group, members in scenes.items():
-        homes = [home_summary(pipeline.run(scene), labelled=True) for scene in members]
+    for group, homes in by_group.items():
         judged = [sum(h[f"{k}_counts"][1] for h in homes) for k in ("accuracy", "accuracy_improved")]
         correct = [sum(h[f"{k}_counts"][0] for h in homes) for k in ("accuracy", "accuracy_improved")]
         s_iou = float(np.mean([h["input_iou"] for h in homes]))

@@ -36,10 +36,15 @@ def room_neighbours(gt_labels: np.ndarray, resolution: float) -> dict[int, set[i
     reach = max(1, int(round(NEIGHBOUR_REACH_M / resolution)))
     kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * reach + 1, 2 * reach + 1))
     neighbours = {}
+    height, width = gt_labels.shape
     for room in np.unique(gt_labels).tolist():
         if room:
-            grown = cv2.dilate((gt_labels == room).astype(np.uint8), kernel) > 0
-            neighbours[room] = set(np.unique(gt_labels[grown]).tolist()) - {0, room}
+            rows, cols = np.nonzero(gt_labels == room)
+            r0, r1 = max(rows.min() - reach, 0), min(rows.max() + reach + 1, height)
+            c0, c1 = max(cols.min() - reach, 0), min(cols.max() + reach + 1, width)
+            window = gt_labels[r0:r1, c0:c1]
+            grown = cv2.dilate((window == room).astype(np.uint8), kernel) > 0
+            neighbours[room] = set(np.unique(window[grown]).tolist()) - {0, room}
     return neighbours
 
 
