@@ -301,20 +301,21 @@ def run_eval(recipes: list[Path], dataset: str, out_dir: Path, overrides: list[s
                 homes[home] = outcome["summary"]
         methods[recipe.name] = {"recipe": recipe.name, "description": recipe.description, "dataset": dataset,
                                 "mean": mean_scores(homes), "homes": homes, "failed": failed}
-    if len(loaded) == 1:
-        document = next(iter(methods.values()))
-    else:
-        for name, method in methods.items():
-            write_json(out_dir / name / "metrics.json", method)
-        document = {"dataset": dataset, "methods": methods}
+    document = next(iter(methods.values())) if len(loaded) == 1 else {"dataset": dataset, "methods": methods}
     document["elapsed_s"] = round(elapsed, 3)
     document["reused_homes"] = len(reused)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    write_json(out_dir / "metrics.json", document)
     table = markdown_table(methods, dataset)
-    (out_dir / "results.md").write_text(table)
-    plotting.join()
-    write_plots(methods, out_dir)
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        for name, method in methods.items() if len(loaded) > 1 else ():
+            write_json(out_dir / name / "metrics.json", method)
+        write_json(out_dir / "metrics.json", document)
+        (out_dir / "results.md").write_text(table)
+        plotting.join()
+        write_plots(methods, out_dir)
+    except OSError as error:  # a full disk: the homes written so far are complete and kept
+        raise SelrosError(f"could not write the evaluation report to {out_dir}: {error.strerror or error}; "
+                          "the homes' folders written before are complete (rerun with --resume)") from None
 
     print(table)
     scored = sum(len(m["homes"]) for m in methods.values())
