@@ -112,7 +112,7 @@ def test_procthor_bad_locations(tmp_path, procthor_reader):
     assert procthor_reader.home_ids(bad) == ["bad-0", "bad-1", "bad-2", "bad-3"]  # a corrupt line keeps its id
     with pytest.raises(SelrosError, match="line 2 is not valid JSON"):
         procthor_reader.load(bad, "bad-1")
-    with pytest.raises(SelrosError, match="line 3 is a JSON list"):
+    with pytest.raises(SelrosError, match="house 'bad-2' is a list, not a ProcTHOR house object"):
         procthor_reader.load(bad, "bad-2")
     assert procthor_reader.load(bad, "bad-3").ground_truth is not None  # the houses after it are still read
     (tmp_path / "good.jsonl").write_text(json.dumps(tiny_house(3.0)) + "\n")

@@ -357,12 +357,9 @@ def iter_houses(path: str | os.PathLike,
 
 def _parse(text: str, where: str) -> dict:
     try:
-        house = json.loads(text)
+        return json.loads(text)
     except (ValueError, RecursionError) as error:
         raise SelrosError(f"{where} is not valid JSON ({error}); expected one ProcTHOR house object") from None
-    if not isinstance(house, dict):
-        raise SelrosError(f"{where} is a JSON {type(house).__name__}; expected one ProcTHOR house object")
-    return house
 
 
 def load_house(path: str | os.PathLike, index: int = 0, **options: Any) -> Scene:
