@@ -208,3 +208,30 @@ def test_any_command_line_ends_in_a_status_not_an_internal_error(argv):
         finally:
             os.chdir(cwd)
         assert status == 2 and not (where / "s.png").exists()
+
+
+RUN_OUTPUTS = {"segmentation.png", "segmentation_preview.png", "improved.png", "improved_preview.png",
+               "overview.png", "semantic.json", "transcript.jsonl", "recipe.yaml"}
+
+
+@settings(SETTINGS, max_examples=15)
+@given(st.one_of(values, st.dictionaries(st.integers(-2, 4).map(str), st.lists(st.text(max_size=20), max_size=3),
+                                         max_size=4)), st.sampled_from(["distance", "morphological"]))
+def test_a_run_writes_every_output_or_nothing(objects, segmenter):
+    with folder() as where:
+        free = np.zeros((40, 80), np.uint8)
+        free[2:38, 2:38] = free[2:38, 42:78] = free[18:22, 38:42] = 254
+        cv2.imwrite(str(where / "map.png"), free)
+        (where / "objects.json").write_text(json.dumps(objects))
+        (where / "r.yaml").write_text(yaml.safe_dump({
+            "name": "prop", "segmenter": {"name": segmenter}, "detector": None,
+            "input": {"map": {"path": str(where / "map.png"), "resolution": 0.05},
+                      "objects": str(where / "objects.json")}}))
+        status = main(["run", str(where / "r.yaml"), "--out", str(where / "out")])
+        assert status in (0, 2)
+        written = {p.name for p in (where / "out").iterdir()} if (where / "out").exists() else set()
+        assert written == (RUN_OUTPUTS if status == 0 else set())
+        assert {p.name for p in where.iterdir()} == {"map.png", "objects.json", "r.yaml", *(["out"] if written else [])}
+        if status == 0:
+            semantic = json.loads((where / "out" / "semantic.json").read_text())
+            assert all("\n" not in o for s in semantic["segments"] for o in s["objects"])
