@@ -188,35 +188,75 @@ def segment_vrf(free: np.ndarray, resolution: float, model: VRFModel | None = No
         the resolution is not positive or so coarse that the smallest room is less
         than one pixel.
     """
+    doorways = vrf_doorways(free, resolution, model, node_spacing_m=node_spacing_m, spur_length_m=spur_length_m,
+                            small_obstacle_m=small_obstacle_m, working_resolution_m=working_resolution_m,
+                            bp_iterations=bp_iterations)
+    return cut_at_doorways(doorways, doorway_threshold=doorway_threshold, min_room_area_m2=min_room_area_m2,
+                           max_merge_area_m2=max_merge_area_m2, merge_border_fraction=merge_border_fraction,
+                           min_cut_spacing_m=min_cut_spacing_m)
+
+
+@dataclass
+class VRFDoorways:
+    """What :func:`segment_vrf` finds before it cuts: the map, its working grid, the graph and doorway marginals.
+
+    :func:`cut_at_doorways` turns it into segments, so the cut parameters can be
+    tried without building the graph again.
+    """
+
+    free: np.ndarray
+    window: tuple[slice, slice]
+    factor: int
+    step: float
+    vrf: VRFGraph | None
+    doorway: np.ndarray
+
+
+def vrf_doorways(free: np.ndarray, resolution: float, model: VRFModel | None = None, *, node_spacing_m: float = 0.3,
+                 spur_length_m: float = 0.3, small_obstacle_m: float = SMALL_OBSTACLE_M,
+                 working_resolution_m: float = 0.05, bp_iterations: int = 30) -> VRFDoorways:
+    """The graph of a free-space mask and every node's doorway marginal (parameters as :func:`segment_vrf`)."""
     free = free_space(free, resolution, min_area_m2=0.0)  # checks shape, resolution and that something is free
     model = model if model is not None else load_model()
     window = bounding_slices(free, margin=1)
-    crop = free[window]
-    factor = working_factor(resolution, working_resolution_m, crop.shape)
-    coarse = coarse_free(crop, factor)
+    factor = working_factor(resolution, working_resolution_m, free[window].shape)
+    coarse = coarse_free(free[window], factor)
     step = resolution * factor
-    min_area_px, max_merge_px = area_limits_px(min_room_area_m2, max(max_merge_area_m2, min_room_area_m2 * 1.001),
-                                               step)
-    labels = np.zeros(free.shape, dtype=np.int32)
     if not coarse.any():
-        labels[window] = complete_segmentation(np.zeros(crop.shape, np.int32), crop)
-        return labels
+        return VRFDoorways(free, window, factor, step, None, np.zeros(0))
     vrf = build_vrf_graph(coarse, step, node_spacing_m, spur_length_m, small_obstacle_m)
     doorway = (model.marginals(vrf.features, vrf.nodes.edges, iterations=bp_iterations)[:, DOORWAY]
                if vrf.nodes.size else np.zeros(0))
+    return VRFDoorways(free, window, factor, step, vrf, doorway)
+
+
+def cut_at_doorways(doorways: VRFDoorways, *, doorway_threshold: float = 0.1, min_room_area_m2: float = 0.5,
+                    max_merge_area_m2: float = 10.0, merge_border_fraction: float = 0.2,
+                    min_cut_spacing_m: float = 0.6) -> np.ndarray:
+    """Segments of :func:`vrf_doorways`'s result: cut, merge, grow (parameters as :func:`segment_vrf`)."""
+    step, vrf, doorway = doorways.step, doorways.vrf, doorways.doorway
+    min_area_px, max_merge_px = area_limits_px(min_room_area_m2, max(max_merge_area_m2, min_room_area_m2 * 1.001),
+                                               step)
+    crop = doorways.free[doorways.window]
+    labels = np.zeros(doorways.free.shape, dtype=np.int32)
+    if vrf is None:
+        labels[doorways.window] = complete_segmentation(np.zeros(crop.shape, np.int32), crop)
+        return labels
 
     def split(threshold: float, max_merge_px: float = max_merge_px) -> np.ndarray:
         pieces = cut_at_critical_points(vrf.skeleton, doorway_cuts(vrf, doorway >= threshold, min_cut_spacing_m / step))
         return merge_pieces(pieces, min_area_px, max_merge_px, merge_border_fraction)
 
     pieces = split(doorway_threshold)
-    if pieces.max(initial=0) == 1 and coarse.sum() >= 2 * min_area_px:
+    free_cells = int(vrf.skeleton.free.sum())
+    if pieces.max(initial=0) == 1 and free_cells >= 2 * min_area_px:
         pieces = _split_at_strongest_doorways(split, doorway[~vrf.nodes.is_junction], doorway_threshold, pieces)
         if pieces.max(initial=0) == 1:
-            warnings.warn(f"vrf returns the map as one segment ({coarse.sum() * step ** 2:.1f} m² of free space): "
+            warnings.warn(f"vrf returns the map as one segment ({free_cells * step ** 2:.1f} m² of free space): "
                           f"no doorway separates pieces of at least {min_room_area_m2} m² that the merge rules keep "
-                          "apart", SegmentationWarning, stacklevel=2)
-    labels[window] = complete_segmentation(np.where(crop, fine_labels(pieces, factor, crop.shape), 0), crop)
+                          "apart", SegmentationWarning, stacklevel=3)
+    labels[doorways.window] = complete_segmentation(
+        np.where(crop, fine_labels(pieces, doorways.factor, crop.shape), 0), crop)
     return labels
 
 
@@ -263,11 +303,19 @@ class VRFSegmenter(Segmenter):
         self.model = load_model(self.params.weights)
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
+        return self.cut(self.doorways(occupancy))
+
+    def doorways(self, occupancy: OccupancyMap) -> VRFDoorways:
+        """The graph and doorway marginals of a map (the part of :meth:`segment` the cut parameters do not change)."""
         p = self.params
         free = free_space(occupancy.cells, occupancy.resolution, p.min_free_area_m2)
-        return segment_vrf(
-            free, occupancy.resolution, self.model, doorway_threshold=p.doorway_threshold,
-            min_room_area_m2=p.min_room_area_m2, max_merge_area_m2=p.max_merge_area_m2,
-            merge_border_fraction=p.merge_border_fraction, node_spacing_m=p.node_spacing_m,
-            min_cut_spacing_m=p.min_cut_spacing_m, spur_length_m=p.spur_length_m, small_obstacle_m=p.small_obstacle_m,
-            working_resolution_m=p.working_resolution_m, bp_iterations=p.bp_iterations)
+        return vrf_doorways(free, occupancy.resolution, self.model, node_spacing_m=p.node_spacing_m,
+                            spur_length_m=p.spur_length_m, small_obstacle_m=p.small_obstacle_m,
+                            working_resolution_m=p.working_resolution_m, bp_iterations=p.bp_iterations)
+
+    def cut(self, doorways: VRFDoorways) -> np.ndarray:
+        """Segments of :meth:`doorways`'s result with this segmenter's cut parameters."""
+        p = self.params
+        return cut_at_doorways(doorways, doorway_threshold=p.doorway_threshold, min_room_area_m2=p.min_room_area_m2,
+                               max_merge_area_m2=p.max_merge_area_m2, merge_border_fraction=p.merge_border_fraction,
+                               min_cut_spacing_m=p.min_cut_spacing_m)
