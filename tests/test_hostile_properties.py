@@ -28,7 +28,7 @@ from selros_core.inputs import read_objects
 from selros_core.mapio import load_map, read_label_image
 from selros_core.recipe import Recipe, load_recipe, parse_recipe
 
-SETTINGS = settings(max_examples=40, deadline=timedelta(seconds=3), derandomize=True,
+SETTINGS = settings(max_examples=100, deadline=timedelta(seconds=3), derandomize=True,
                     suppress_health_check=[HealthCheck.too_slow])
 
 scalars = st.one_of(st.none(), st.booleans(), st.integers(-10**6, 10**6), st.floats(allow_nan=True),
