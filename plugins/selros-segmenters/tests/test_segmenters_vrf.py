@@ -165,3 +165,12 @@ def test_plain_function_rejects_masks_without_free_space_or_pixels():
         segment_vrf(np.zeros((30, 30), dtype=bool), 0.05)
     with pytest.raises(SelrosError, match="empty"):
         segment_vrf(np.zeros((30, 0), dtype=bool), 0.05)
+
+
+def test_one_graph_serves_every_set_of_cut_parameters():
+    cells, _ = corridor_with_rooms(0.05)
+    occupancy = OccupancyMap(cells=cells, resolution=0.05)
+    doorways = VRFSegmenter().doorways(occupancy)
+    for params in ({}, {"doorway_threshold": 0.6, "min_room_area_m2": 2.0}, {"min_cut_spacing_m": 0.35}):
+        segmenter = VRFSegmenter(VRFSegmenter.Params(**params))
+        assert (segmenter.cut(doorways) == segmenter.segment(occupancy)).all()
