@@ -54,7 +54,12 @@ def _jpeg_size(data: bytes) -> tuple[int, int] | None:
     return None
 
 
-def _read_image(path: Path, flags: int = cv2.IMREAD_UNCHANGED, what: str = "map file") -> np.ndarray:
+def read_image(path: str | os.PathLike, flags: int = cv2.IMREAD_UNCHANGED, what: str = "map file") -> np.ndarray:
+    """Decode an image file within the limits: a regular file, its size checked in its header first.
+
+    ``flags`` are OpenCV's ``IMREAD_*``; ``what`` names the file in errors ("map file", "label image").
+    """
+    path = Path(path)
     data = read_input_bytes(path, what)
     if not data:
         raise SelrosError(f"{path} is empty; expected an image file ({IMAGE_FORMATS})")
@@ -160,7 +165,7 @@ def load_map(path: str | os.PathLike, resolution: float | None = None,
         raise SelrosError(f"{path} is an image without a resolution; pass --resolution METRES_PER_PIXEL "
                           "or give a ROS map_server YAML")
     resolution = check_resolution(resolution, str(path))
-    grey = _to_grey(_read_image(path))
+    grey = _to_grey(read_image(path))
     return _checked(OccupancyMap(cells=cells_from_grey(grey), resolution=resolution), path)
 
 
@@ -202,7 +207,7 @@ def _load_map_yaml(path: Path, resolution_override: float | None) -> OccupancyMa
     image_path = Path(meta["image"])
     if not image_path.is_absolute():
         image_path = path.parent / image_path
-    grey = _to_grey(_read_image(image_path, what=f"map image of {path}"))
+    grey = _to_grey(read_image(image_path, what=f"map image of {path}"))
     cells = cells_from_grey(grey, negate=bool(negate), occupied_thresh=occupied, free_thresh=free)
     occupancy = OccupancyMap(cells=cells, resolution=resolution, origin=tuple(float(v) for v in origin))
     return _checked(occupancy, image_path)
@@ -295,7 +300,7 @@ def read_label_image(path: str | os.PathLike, min_pixels: int = 50) -> np.ndarra
     if isinstance(min_pixels, bool) or not isinstance(min_pixels, int) or min_pixels < 0:
         raise SelrosError(f"the minimum pixel count of a segment must be a whole number of at least 0, "
                           f"got {min_pixels!r}")
-    image = _read_image(Path(path), what="label image")
+    image = read_image(Path(path), what="label image")
     if image.ndim == 3:
         bgr = image[..., :3].astype(np.int32)
         if not ((bgr[..., 0] == bgr[..., 1]).all() and (bgr[..., 1] == bgr[..., 2]).all()):

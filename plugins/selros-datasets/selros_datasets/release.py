@@ -28,6 +28,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from scipy import ndimage
 
 from selros_core import DatasetReader, GroundTruth, OccupancyMap, Scene, SelrosError
+from selros_core import mapio
 from selros_core.mapio import color_of_labels, labels_from_colors
 
 CENTRE_DOT_BGR = (255, 0, 0)
@@ -168,12 +169,7 @@ def _key(bgr: tuple[int, int, int]) -> int:
 
 def read_image(path: Path, what: str, colour: bool = True) -> np.ndarray:
     """Read a dataset image (BGR, or grey when ``colour`` is false); a clear error names what is missing."""
-    if not path.is_file():
-        raise SelrosError(f"{what} {path} does not exist")
-    image = cv2.imread(str(path), cv2.IMREAD_COLOR if colour else cv2.IMREAD_GRAYSCALE)
-    if image is None:
-        raise SelrosError(f"{what} {path} is not a readable image; expected a {'colour ' if colour else ''}PNG")
-    return image
+    return mapio.read_image(path, cv2.IMREAD_COLOR if colour else cv2.IMREAD_GRAYSCALE, what)
 
 
 def release_segmentation(bgr: np.ndarray, centres: list[Centre], min_segment_pixels: int = 50,
