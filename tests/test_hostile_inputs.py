@@ -242,3 +242,16 @@ def test_a_failed_preview_removes_its_label_image(folder, capsys, monkeypatch):
     monkeypatch.setattr(Path, "write_bytes", preview_fails)
     refused(["segment", "map.png", "--resolution", "0.05", "--algorithm", "vrf", "--out", "s.png"], capsys,
             "could not write s_preview.png", folder)
+
+
+def test_image_sizes_come_from_headers_of_every_supported_format(folder):
+    from selros_core.mapio import image_size, load_map
+
+    grey = cv2.imread("map.png", cv2.IMREAD_GRAYSCALE)
+    for suffix in (".png", ".pgm", ".bmp", ".jpg"):
+        cv2.imwrite(f"m{suffix}", grey)
+        assert image_size(Path(f"m{suffix}").read_bytes()[:65536]) == (200, 100), suffix
+    header = b"P5\n# CREATOR: map_saver.cpp 0.050 m/pix\n200 100\n255\n"  # as ROS map_saver writes it
+    Path("saved.pgm").write_bytes(header + grey.tobytes())
+    assert load_map("saved.pgm", resolution=0.05).shape == (100, 200)
+    assert image_size(b"GIF89a") is None and image_size(b"P5\n# only a comment") is None
