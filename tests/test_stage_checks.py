@@ -86,6 +86,16 @@ class HalfBrokenBackend(LLMBackend):
         return Completion(text="\n".join(f"Room {s.info.id:03d}: Kitchen{s.info.id}" for s in request.query.segments))
 
 
+class ConflictingBackend(LLMBackend):
+    """Labels segment 1 twice, differently, in every environment-level answer."""
+
+    def complete(self, request):
+        if request.query.level == "room":
+            return Completion(text="Kitchen")
+        lines = [f"Room {s.info.id:03d}: Kitchen{s.info.id}" for s in request.query.segments]
+        return Completion(text="\n".join([*lines, "Room 001: Bedroom1"]))
+
+
 PLUGINS = {
     **{("segmenter", name): _segmenter_returning(make) for name, (make, _) in BAD_SEGMENTERS.items()},
     ("segmenter", "check-components"): ComponentSegmenter,
@@ -96,6 +106,7 @@ PLUGINS = {
     ("merger", "check-forgetful"): ForgetfulMerger,
     ("backend", "check-broken"): BrokenBackend,
     ("backend", "check-half-broken"): HalfBrokenBackend,
+    ("backend", "check-conflicting"): ConflictingBackend,
 }
 
 
@@ -213,3 +224,11 @@ def test_checks_are_plain_functions():
     assert check_labels(labels, (2, 2), "x").dtype == np.int32
     with pytest.raises(SelrosError, match="rooms \\[1\\] are not the rooms of its mapping \\[1, 2\\]"):
         check_merge(np.array([[1, 1], [0, 1]]), {1: 1, 2: 2}, [1, 2], (2, 2), "merger 'm'")
+
+
+def test_conflicting_labels_for_one_segment_are_warned_about(tmp_path, map_png, capsys):
+    recipe = _recipe(tmp_path, map_png, backend={"name": "check-conflicting"})
+    assert main(["run", str(recipe), "--out", str(tmp_path / "run")]) == 0
+    assert "answer kept the first label given: Room 001 is labelled more than once with different labels" \
+        in capsys.readouterr().err
+    assert json.loads((tmp_path / "run" / "semantic.json").read_text())["segments"][0]["label"] == "Kitchen1"
