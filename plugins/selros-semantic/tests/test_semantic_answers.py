@@ -48,3 +48,14 @@ def test_check_finds_missing_unknown_and_conflicting_rooms():
     assert any("Room 003 is labelled more than once" in p for p in check.problems)
     assert any(p == "no label for Room 004" for p in check.problems)
     assert not check_labels([(1, "Kitchen1"), (2, "Bathroom1")], [1, 2]).problems
+
+
+def test_padded_and_hostile_answers_are_read_without_backtracking():
+    """Lines that made the old pattern backtrack for hours: each is now read in one pass."""
+    padded = "Room 001: Kitchen" + " " * 100_000 + "!"
+    assert parse_environment_answer(padded) == [] and parse_room_answer(padded, 1) == "Kitchen"
+    rows = "\n".join(f"| Room {i:03d} {' ' * 2000}| Bedroom{i} {' ' * 2000}|" for i in range(1, 40))
+    assert parse_environment_answer(rows) == [(i, f"Bedroom{i}") for i in range(1, 40)]
+    assert parse_environment_answer("Room " + "0" * 50_000 + "1: Kitchen1") == []
+    assert parse_environment_answer("[" * 100_000) == []
+    assert split_label("Kitchen" + " " * 100_000 + "!") == ("Kitchen", None)
