@@ -18,9 +18,9 @@ Regenerate the document (from the repository root)::
 
     nice .venv/bin/python benchmarks/segmentation.py
 
-Issue 12: the thresholds of ``CV_GRIDS`` are cross-validated over the dev maps and generated
-Bormann-like plans (``selros_segmenters.floorplans``); the cross-validated figures are
-printed beside the in-sample ones.
+Issue 12: the thresholds of ``CV_GRIDS`` are cross-validated over the dev maps, generated
+Bormann-like plans (``selros_segmenters.floorplans``) and homes (release and simulated);
+the cross-validated figures are printed beside the in-sample ones.
 
 Options: ``--only NAME`` (repeatable) runs a subset; ``--no-docs`` only prints;
 ``--no-cv`` skips the cross-validation; ``--set NAME.KEY=VALUE`` (repeatable) tries a
@@ -78,17 +78,20 @@ GT_MIN_PIXELS = 50
 TIMING_REPEATS = 3  # the fastest of three calls per map: the least disturbed by other work on shared cores
 REPEAT_BELOW_S = 1.0  # slower calls are timed once
 # Issue 12: the thresholds that furniture and room sizes act on are chosen by cross-validation over the
-# dev maps and generated Bormann-like plans (selros_segmenters.floorplans), plain and furnished. Each
-# fold holds out one dev map (both versions) and a fifth of the generated plans; a candidate's score is
-# the mean of the dev-map mean IoU and the generated-plan mean IoU over the training part.
+# dev maps, generated Bormann-like plans (selros_segmenters.floorplans), plain and furnished, and homes.
+# Each fold holds out a fifth of the maps of every part (dev maps, generated plans, homes); a candidate's
+# score is the mean over the parts of its mean IoU on the training folds.
 CV_GRIDS = {
-    "morphological": {"max_room_area_m2": [10.0, 20.0, 30.0, 45.0, 60.0], "clutter_area_m2": [0.1, 0.25, 0.5]},
-    "distance": {"clutter_area_m2": [0.1, 0.25, 0.5], "max_room_area_m2": [100.0, 163.0]},
-    "voronoi": {"clutter_area_m2": [0.0, 0.1, 0.25, 0.5], "max_passage_width_m": [2.0, 2.6]},
+    "morphological": {"max_room_area_m2": [6.0, 10.0, 15.0, 20.0, 30.0], "clutter_area_m2": [0.1, 0.25, 0.5]},
+    "distance": {"clutter_area_m2": [0.1, 0.25, 0.5], "min_room_area_m2": [0.5, 1.0, 2.0]},
+    "voronoi": {"clutter_area_m2": [0.0, 0.25, 0.5], "min_critical_spacing_m": [0.3, 0.8],
+                "rise_window_m": [2.5, 3.5, 5.0]},
 }
 CV_FOLDS = 5
 CORPUS_PLANS = 30
 CORPUS_SEED = 1
+SIMULATED_HOMES = 20
+VRF_OFFICES = 10
 
 
 @dataclass
@@ -135,6 +138,14 @@ def corpus_cases(count: int = CORPUS_PLANS, seed: int = CORPUS_SEED) -> list[Cas
         cases.append(Case("generated plain", plan.name, plan.free, plan.rooms, plan.resolution))
         cases.append(Case("generated furnished", plan.name, plan.furnished, plan.rooms, plan.resolution))
     return cases
+
+
+def office_cases(count: int = VRF_OFFICES, seed: int = CORPUS_SEED) -> list[Case]:
+    """The office plans of ``selros_segmenters.vrf_train`` (solid tables and round chairs), every second furnished."""
+    from selros_segmenters.vrf_train import generate_office
+
+    offices = [generate_office(seed * 1000 + index, furnished=index % 2 == 1) for index in range(count)]
+    return [Case("vrf_train offices", office.name, office.free, office.rooms, office.resolution) for office in offices]
 
 
 def home_cases(root: Path) -> list[Case]:
@@ -242,57 +253,90 @@ class CrossValidation:
     chosen_on_all: int
 
 
-def objective(scores: np.ndarray, cases: list[Case], mask: np.ndarray) -> np.ndarray:
-    """Per candidate: the mean of its dev-map mean IoU and its generated-plan mean IoU over ``mask``."""
-    generated = np.array([case.group.startswith("generated") for case in cases])
-    return (scores[:, mask & ~generated].mean(axis=1) + scores[:, mask & generated].mean(axis=1)) / 2
+def objective(scores: np.ndarray, parts: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """Per candidate: the mean over the parts of the corpus of its mean IoU on the part's cases in ``mask``."""
+    return np.mean([scores[:, mask & (parts == part)].mean(axis=1) for part in np.unique(parts[mask])], axis=0)
 
 
-def cross_validate(name: str, dev: list[Case], generated: list[Case]) -> CrossValidation:
-    """Choose the thresholds of ``CV_GRIDS[name]`` by ``CV_FOLDS``-fold cross-validation over dev maps and plans."""
+def cross_validate(name: str, parts: dict[str, list[Case]]) -> CrossValidation:
+    """Choose the thresholds of ``CV_GRIDS[name]`` by ``CV_FOLDS``-fold cross-validation over the parts.
+
+    Every map of a part (both versions of a plan) falls into one fold, in turn by name.
+    """
     grid = CV_GRIDS[name]
     candidates = [dict(zip(grid, values)) for values in itertools.product(*grid.values())]
     defaults = default_registry().load_class("segmenter", name).Params().model_dump()
     current = {key: defaults[key] for key in grid}
     if current not in candidates:
         candidates.append(current)
-    cases = dev + generated
-    dev_names = sorted({case.name for case in dev})
-    plan_names = sorted({case.name for case in generated})
-    fold_of = np.array([dev_names.index(case.name) % CV_FOLDS if not case.group.startswith("generated")
-                        else plan_names.index(case.name) % CV_FOLDS for case in cases])
+    cases, part_of, fold_of = [], [], []
+    for part, members in parts.items():
+        names = sorted({case.name for case in members})
+        cases += members
+        part_of += [part] * len(members)
+        fold_of += [names.index(case.name) % CV_FOLDS for case in members]
+    part_of, fold_of = np.array(part_of), np.array(fold_of)
     scores = np.stack([case_scores(name, candidate, cases) for candidate in candidates])
     chosen, held_out = [], np.zeros(len(cases))
     for fold in range(CV_FOLDS):
-        best = int(np.argmax(objective(scores, cases, fold_of != fold)))
+        best = int(np.argmax(objective(scores, part_of, fold_of != fold)))
         chosen.append(best)
         held_out[fold_of == fold] = scores[best, fold_of == fold]
     every = np.ones(len(cases), dtype=bool)
     return CrossValidation(name, candidates, cases, scores, fold_of, chosen, held_out,
-                           candidates.index(current), int(np.argmax(objective(scores, cases, every))))
+                           candidates.index(current), int(np.argmax(objective(scores, part_of, every))))
 
 
-CV_GROUPS = ("empty", "furnished", "generated plain", "generated furnished")
+def simulated_home_cases(count: int = SIMULATED_HOMES, seed: int = CORPUS_SEED) -> list[Case]:
+    """Homes of the home simulator (``selros-environments``): fine maps and 0.25 m reachable-position maps,
+    with and without furniture in the map, at the release's 0.02 m/px; none without the simulator."""
+    try:
+        from selros_environments.reachable import ReachableGrid
+        from selros_environments.simulator import generate_home
+    except ImportError:
+        return []
+    cases = []
+    for index in range(count):
+        scene = generate_home(seed * 1000 + index, furniture_in_map=index % 2 == 1,
+                              reachable=ReachableGrid(0.25, 0.2) if index % 4 >= 2 else None)
+        free = scene.map.free
+        cases.append(Case("simulated homes", f"home-{seed * 1000 + index}", free,
+                          np.where(free, scene.ground_truth.labels, 0), scene.map.resolution))
+    return cases
+
+
+CV_GROUPS = ("empty", "furnished", "generated plain", "generated furnished", "vrf_train offices", "homes",
+             "simulated homes")
 
 
 def cv_lines(validations: list[CrossValidation]) -> list[str]:
     """Markdown: cross-validated beside in-sample IoU per group, furnished loss, and the choices per fold."""
     lines = ["", "## Cross-validated thresholds (issue 12)", "",
              f"Thresholds that furniture and room sizes act on are chosen by {CV_FOLDS}-fold cross-validation",
-             f"over the five dev maps and {CORPUS_PLANS} generated Bormann-like plans (`selros_segmenters.floorplans`,",
-             f"seed {CORPUS_SEED}: offices, labs, scan-like labs), each plain and furnished. A fold holds out one dev map",
-             "(both versions) and a fifth of the plans; a candidate's score is the mean of its dev-map and its",
-             "generated-plan mean IoU on the other folds. *Cross-validated* is the IoU of the candidate chosen",
-             "without the map's fold; *in-sample* the IoU of the shipped defaults (chosen on all folds).",
-             "Furnished loss: plain minus furnished IoU of the same maps (defaults).", "",
+             "over three parts: the five Bormann dev maps (empty and furnished); "
+             f"{CORPUS_PLANS} generated Bormann-like plans",
+             f"(`selros_segmenters.floorplans.floorplan_corpus({CORPUS_PLANS}, seed={CORPUS_SEED})`: offices, labs, "
+             "scan-like labs),",
+             f"each plain and furnished, with {VRF_OFFICES} office plans of `selros_segmenters.vrf_train` "
+             "(solid tables, every second furnished); homes: the release homes of `selros30-dev` and "
+             f"{SIMULATED_HOMES} homes of the home",
+             "simulator (fine and 0.25 m reachable-position maps, with and without furniture in the map). A fold",
+             "holds out a fifth of the maps of every part (both versions of a map together); a candidate's score",
+             "is the mean over the parts of its mean IoU on the other folds. *Cross-validated*: the IoU of the",
+             "candidate chosen without the map's fold; *in-sample*: the IoU of the shipped defaults (the choice",
+             "on all folds). Furnished loss: plain minus furnished IoU of the same maps (defaults).", "",
              "| segmenter | IoU cross-validated / in-sample: dev empty | dev furnished | generated plain "
-             "| generated furnished | furnished loss dev / generated | candidates | defaults | chosen per fold |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "| generated furnished | vrf_train offices | dev homes | simulated homes "
+             "| furnished loss dev / generated | candidates | defaults | chosen per fold |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for cv in validations:
         groups = np.array([case.group for case in cv.cases])
         cells = []
         for group in CV_GROUPS:
             mask = groups == group
+            if not mask.any():
+                cells.append("-")
+                continue
             cells.append(f"{100 * cv.held_out[mask].mean():.1f} / {100 * cv.scores[cv.default, mask].mean():.1f}")
         default_scores = cv.scores[cv.default]
         loss = [100 * (default_scores[groups == plain].mean() - default_scores[groups == furnished].mean())
@@ -303,7 +347,7 @@ def cv_lines(validations: list[CrossValidation]) -> list[str]:
         lines.append(f"| `{cv.name}` | " + " | ".join(cells) + f" | {loss[0]:.1f} / {loss[1]:.1f} | {grid} "
                      f"| {default} | {folds} |")
         if cv.chosen_on_all != cv.default:
-            lines.append(f"| | all folds would choose {cv.candidates[cv.chosen_on_all]} | | | | | | | |")
+            lines.append(f"| | all folds would choose {cv.candidates[cv.chosen_on_all]} | | | | | | | | | | |")
     return lines
 
 
@@ -381,7 +425,7 @@ def render(results: dict[str, dict], memory: dict[str, tuple], missing: list[str
     lines = [
         "# Geometric segmentation benchmark",
         "",
-        "Generated by `nice .venv/bin/python benchmarks/segmentation.py` (issue 4). Scores are",
+        "Generated by `nice .venv/bin/python benchmarks/segmentation.py` (issues 4 and 12). Scores are",
         "mean IoU / MSIoU in % over free pixels (`selros_core.metrics.segmentation_metrics`",
         "with `mask=free`); times are the median over maps of the `segment()` call alone",
         "(one warm-up call first; per map the fastest of three calls, or one call when it takes",
@@ -453,7 +497,24 @@ def render(results: dict[str, dict], memory: dict[str, tuple], missing: list[str
         lines.append("")
     if missing:
         lines += ["## Not benchmarked", ""] + [f"- {note}" for note in missing] + [""]
-    return "\n".join(lines)
+    return "\n".join(lines + kept_sections(REPO / "docs" / "segmentation.md", lines))
+
+
+KEPT_SECTIONS = ("## vrf on release homes",)  # benchmarks/segmentation_homes.py's, kept when it is not rerun
+
+
+def kept_sections(path: Path, new_lines: list[str]) -> list[str]:
+    """The lines of the ``KEPT_SECTIONS`` of the current document that ``new_lines`` lack, each up to the next
+    ``## `` heading."""
+    if not path.exists():
+        return []
+    kept, keeping = [], False
+    for line in path.read_text().splitlines():
+        if line.startswith("## "):
+            keeping = line.strip() in KEPT_SECTIONS and line not in new_lines
+        if keeping:
+            kept.append(line)
+    return [""] + kept if kept else []
 
 
 def parse_overrides(settings: list[str]) -> dict[str, dict]:
@@ -502,16 +563,18 @@ def main() -> None:
               f"(+{memory[name][1]:.0f} MiB during the call), CPU {memory[name][2]:.2f} s")
     extra: list[str] = []
     if not args.no_cv:
-        generated = corpus_cases()
-        dev = [case for case in cases if case.group in ("empty", "furnished")]
+        parts = {"Bormann dev maps": [case for case in cases if case.group in ("empty", "furnished")],
+                 "generated plans": corpus_cases() + office_cases(),
+                 "homes": [case for case in cases if case.group == "homes"] + simulated_home_cases()}
         validations = []
         for name in names:
             if name in CV_GRIDS:
                 start = time.perf_counter()
-                validations.append(cross_validate(name, dev, generated))
+                validations.append(cross_validate(name, parts))
                 print(f"{name:14s} cross-validated in {time.perf_counter() - start:.0f} s")
         extra += cv_lines(validations)
-        extra += home_tables()
+        if "vrf" in names:
+            extra += home_tables()
         print("\n".join(extra))
     if not (args.no_docs or overrides):
         (REPO / "docs" / "segmentation.md").write_text(render(results, memory, missing, extra))

@@ -212,7 +212,7 @@ def merge_pieces(labels: np.ndarray, min_area_px: float, max_merge_area_px: floa
 
 def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: float = 1.5,
                     max_merge_area_m2: float = 12.0, max_passage_width_m: float = 2.6,
-                    rise_window_m: float = 2.5, rise_ratio: float = 1.5, min_critical_spacing_m: float = 0.8,
+                    rise_window_m: float = 3.5, rise_ratio: float = 1.5, min_critical_spacing_m: float = 0.3,
                     merge_border_fraction: float = 0.2, clearance_tolerance_m: float = 0.05, spur_length_m: float = 0.3,
                     working_resolution_m: float = 0.05, clutter_area_m2: float = 0.25) -> np.ndarray:
     """Voronoi room segmentation of a free-space mask.
@@ -314,9 +314,9 @@ class VoronoiSegmenter(Segmenter):
         min_free_area_m2: float = Field(0.1, ge=0, description="free-space specks smaller than this are dropped, m²")
         max_merge_area_m2: float = Field(12.0, gt=0, description="only pieces up to this area merge for sharing much border, m²")
         max_passage_width_m: float = Field(2.6, gt=0, description="passages wider than this are never cut, m")
-        rise_window_m: float = Field(2.5, gt=0, description="along the skeleton, nothing within this distance of a critical point is narrower, and the space widens within it on one side at least, m")
+        rise_window_m: float = Field(3.5, gt=0, description="along the skeleton, nothing within this distance of a critical point is narrower, and the space widens within it on one side at least, m")
         rise_ratio: float = Field(1.5, gt=1, description="factor by which the clearance must grow on one side of a critical point at least")
-        min_critical_spacing_m: float = Field(0.8, gt=0, description="of critical points closer than this only the narrowest is kept, m")
+        min_critical_spacing_m: float = Field(0.3, gt=0, description="of critical points closer than this only the narrowest is kept, m")
         merge_border_fraction: float = Field(0.2, gt=0, le=1, description="a piece sharing more than this fraction of its perimeter with one neighbour merges into it")
         clearance_tolerance_m: float = Field(0.05, ge=0, description="a point is a clearance minimum when nothing within the window is narrower by more than this, m")
         spur_length_m: float = Field(0.3, ge=0, description="skeleton side branches shorter than this plus the local clearance are pruned, m")

@@ -62,6 +62,6 @@ def test_furnished_office_segments_nearly_like_its_plain_version(office, name):
     plain_iou = segmentation_metrics(office.rooms, plain, mask=office.free)["iou"]
     furnished_iou = segmentation_metrics(office.rooms, furnished, mask=office.furnished)["iou"]
     assert plain_iou >= 0.85
-    assert furnished_iou >= plain_iou - 0.08
+    assert furnished_iou >= plain_iou - 0.05
     # Where both have pixels, the two segmentations are nearly the same partition.
     assert segmentation_metrics(plain, furnished, mask=office.furnished)["iou"] >= 0.9
