@@ -420,6 +420,36 @@ def target_lines(results: dict[str, dict], memory: dict[str, tuple]) -> list[str
     return lines
 
 
+FURNITURE_NOTES = [
+    "",
+    "## Furniture (issue 12)",
+    "",
+    "Bormann's furnished maps draw furniture as small dark blobs: legs of tables and chairs (1-40 pixels),",
+    "round pillars and plants (about 0.6 m across), cabinets against walls. `voronoi` now computes its",
+    "skeleton on free space with every obstacle blob under `clutter_area_m2` (0.25 m², as `morphological`",
+    "and `distance` already did) counted as free; segments still cover only free pixels. Without it each",
+    "chair leg puts a loop into the skeleton, and every loop adds clearance minima that cut rooms apart.",
+    "Critical points are now kept down to 0.3 m apart (`min_critical_spacing_m`, was 0.8) with a 3.5 m",
+    "rise window (`rise_window_m`, was 2.5): a cabinet beside a door no longer hides the door's own",
+    "minimum, and two doors side by side both cut. All three were chosen by the cross-validation above",
+    "(every fold chose them); `morphological` and `distance` keep their defaults, which every fold chose.",
+    "",
+    "Tried and not kept (worse across the data; the code is not kept, figures from one-off runs of the",
+    "same scoring on the dev maps, 12-30 generated plans and the homes): dropping critical lines that",
+    "end on an isolated obstacle of up to 1-3 m² (generated plans plain 86.9 -> 60-76 IoU: wall pieces",
+    "between two doors are isolated too), or only on such obstacles at least 0.4 m thick (dev empty",
+    "86.7 -> 83.6-84.9); counting isolated blobs of 0.5-2 m² at least 0.4 m thick as clutter (dev empty",
+    "86.7 -> 84.9 at 1 m²); merging a piece into the neighbour it opens onto across its whole width,",
+    "meant for corridor networks (dev empty 87.1 -> 72-78, homes 62.6 -> 50-62); a 3x3 median filter",
+    "of free space (opens the one-pixel walls of `lab_ipa`: 91 -> 42). Left: wall-attached cabinets",
+    "that stand like a partition still split a room (`lab_ipa` and `lab_b_scan` lose 9 and 5 points",
+    "furnished), and solid tables standing in narrow rooms (the `vrf_train` offices) still cut them.",
+    "",
+    "Tests: `plugins/selros-segmenters/tests/test_segmenters_floorplans.py` generates a furnished office",
+    "and checks that `voronoi`, `morphological` and `distance` segment it nearly as its plain version.",
+]
+
+
 def render(results: dict[str, dict], memory: dict[str, tuple], missing: list[str],
            extra: list[str] | None = None) -> str:
     lines = [
@@ -465,6 +495,7 @@ def render(results: dict[str, dict], memory: dict[str, tuple], missing: list[str
             f"| {median_s(empty['seconds'])} / {median_s(furnished['seconds'])} | {ref[0]} / {ref[1]} | {ref[2]} "
             f"| {mean_pct(empty['unfiltered_iou'])} / {mean_pct(furnished['unfiltered_iou'])} |")
     lines += extra or []
+    lines += FURNITURE_NOTES
     if any("homes" in groups for groups in results.values()):
         lines += ["", "## SeLRoS release homes", "",
                   "| segmenter | IoU / MSIoU | median CPU time | median wall time "
