@@ -11,40 +11,15 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Literal
 
-import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
-from scipy import ndimage
 
 from selros_core import DatasetReader, GroundTruth, OccupancyMap, Scene, SelrosError
+from selros_core.mapio import rooms_from_white
 
 from .release import read_image
 
 GT_SUFFIX = "_gt_segmentation"
 FURNISHED_SUFFIX = "_furnitures"
-
-
-def rooms_from_ground_truth(grey: np.ndarray, free_grey: int = 250, min_room_pixels: int = 1) -> np.ndarray:
-    """Label the rooms of a Bormann-style ground-truth image.
-
-    Parameters
-    ----------
-    grey : (H, W) uint8 ground-truth image
-    free_grey : int
-        Pixels brighter than this are room pixels; the black lines separate rooms.
-    min_room_pixels : int
-        4-connected white components with fewer pixels are drawing noise (label 0).
-
-    Returns
-    -------
-    (H, W) int32 labels, rooms numbered 1..N in row-major order of first appearance.
-    """
-    components, count = ndimage.label(grey > free_grey)
-    sizes = np.bincount(components.ravel(), minlength=count + 1)
-    keep = sizes >= min_room_pixels
-    keep[0] = False
-    new_ids = np.zeros(count + 1, dtype=np.int32)
-    new_ids[keep] = np.arange(1, int(keep.sum()) + 1)
-    return new_ids[components]
 
 
 def _map_names(directory: Path) -> list[str]:
@@ -107,7 +82,7 @@ def read_map_folder_home(directory: str | Path, home_id: str, resolution: float 
         raise SelrosError(f"ground truth {gt_path} is {gt_grey.shape[1]}x{gt_grey.shape[0]} pixels but the map "
                           f"{map_path} is {grey.shape[1]}x{grey.shape[0]}; they must have the same size")
     min_pixels = max(1, int(round(min_room_area_m2 / resolution ** 2)))
-    labels = rooms_from_ground_truth(gt_grey, free_grey, min_pixels)
+    labels = rooms_from_white(gt_grey, free_grey, min_pixels)
     skipped = []
     ground_truth = None
     if labels.any():

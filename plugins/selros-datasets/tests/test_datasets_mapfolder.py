@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from selros_core import SelrosError, default_registry
-from selros_datasets.mapfolder import map_folder_home_ids, read_map_folder_home, rooms_from_ground_truth
+from selros_core.mapio import rooms_from_white
+from selros_datasets.mapfolder import map_folder_home_ids, read_map_folder_home
 
 
 def write_pair(root: Path, name: str, furnished: bool = False) -> None:
@@ -60,10 +61,10 @@ def test_rooms_split_only_by_the_lines_and_small_regions_dropped():
     grey[1:9, 5:9] = 255
     grey[4, 4] = 255                # a 1-px bridge joins the two rooms 4-connected
     grey[0, 9] = 255
-    labels = rooms_from_ground_truth(grey, min_room_pixels=2)
+    labels = rooms_from_white(grey, min_pixels=2)
     assert labels.max() == 1 and labels[0, 9] == 0
     grey[4, 4] = 0
-    labels = rooms_from_ground_truth(grey, min_room_pixels=2)
+    labels = rooms_from_white(grey, min_pixels=2)
     assert labels.max() == 2 and labels[2, 2] != labels[2, 6]
 
 
