@@ -22,7 +22,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from .interfaces import Merger
-from .types import RoomInfo, SemanticInfo
+from .types import RoomInfo, SemanticInfo, room_type_of
 
 
 def merge_segments(labels: np.ndarray, segment_labels: dict[int, str], adjacency: dict[int, list[int]],
@@ -71,11 +71,6 @@ def merge_segments(labels: np.ndarray, segment_labels: dict[int, str], adjacency
     for seg, room in mapping.items():
         lookup[seg] = room
     return lookup[labels], mapping
-
-
-def room_type_of(label: str) -> str:
-    """``'Bedroom2'`` -> ``'Bedroom'``: the type part of a ``<Type><n>`` label."""
-    return label.rstrip("0123456789")
 
 
 def one_room_evidence(a: RoomInfo, b: RoomInfo, semantic: SemanticInfo, fragment_m2: float,
