@@ -54,7 +54,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from segmentation import DATA, REPO, corpus_cases, home_cases, ipa_cases  # noqa: E402
 
 SECTION = "## vrf on release homes"
-GRID = {"doorway_threshold": (0.05, 0.1, 0.2, 0.35), "min_room_area_m2": (0.5, 1.0, 1.5)}
+# Cut parameters only (the graph is built once per map); 0.35 as threshold and 1.5 m² as
+# smallest room were never chosen in an earlier grid.
+GRID = {"doorway_threshold": (0.05, 0.1, 0.2), "min_room_area_m2": (0.5, 1.0), "min_cut_spacing_m": (0.35, 0.6),
+        "merge_border_fraction": (0.2, 0.3)}
 SIMULATOR_SEEDS = range(9000, 9020)
 OFFICE_PLANS = 10  # generated Bormann-like plans (selros_segmenters.floorplans), plain and furnished
 GENERATED_FOLDS = 5
@@ -137,18 +140,24 @@ def combinations() -> list[dict]:
 def run_grid(maps: list[Map], combos: list[dict], fixed: dict | None = None) -> dict[str, np.ndarray]:
     """IoU, segment counts, room counts, warned flags and CPU seconds: arrays of (maps, combinations).
 
-    ``fixed`` holds further non-default parameters of every run (e.g. other weights).
+    The graph and doorway marginals of a map are computed once (``VRFSegmenter.doorways``;
+    ``GRID`` holds cut parameters only) and cut with every combination; a run's CPU
+    time is both parts. ``fixed`` holds further non-default parameters of every run
+    (e.g. other weights).
     """
     registry = default_registry()
+    base = registry.create("segmenter", "vrf", fixed or {})
+    segmenters = [registry.create("segmenter", "vrf", {**(fixed or {}), **params}) for params in combos]
     shape = (len(maps), len(combos))
     out = {key: np.zeros(shape) for key in ("iou", "segments", "rooms", "warned", "cpu")}
-    for j, params in enumerate(combos):
-        segmenter = registry.create("segmenter", "vrf", {**(fixed or {}), **params})
-        for i, item in enumerate(maps):
+    for i, item in enumerate(maps):
+        start = time.process_time()
+        doorways = base.doorways(OccupancyMap.from_free(item.free, item.resolution))
+        graph_seconds = time.process_time() - start
+        for j, segmenter in enumerate(segmenters):
             start = time.process_time()
-            labels, notes = collect_segmentation_warnings(segmenter.segment,
-                                                          OccupancyMap.from_free(item.free, item.resolution))
-            out["cpu"][i, j] = time.process_time() - start
+            labels, notes = collect_segmentation_warnings(segmenter.cut, doorways)
+            out["cpu"][i, j] = graph_seconds + time.process_time() - start
             scores = segmentation_metrics(item.rooms, labels, mask=item.free)
             out["iou"][i, j] = scores["iou"]
             out["segments"][i, j] = scores["segments"]

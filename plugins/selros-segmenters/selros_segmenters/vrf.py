@@ -141,8 +141,8 @@ def doorway_cuts(vrf: VRFGraph, doorway: np.ndarray, min_spacing_px: float) -> l
 
 
 def segment_vrf(free: np.ndarray, resolution: float, model: VRFModel | None = None, *,
-                doorway_threshold: float = 0.1, min_room_area_m2: float = 0.5, max_merge_area_m2: float = 10.0,
-                merge_border_fraction: float = 0.2, node_spacing_m: float = 0.3, min_cut_spacing_m: float = 0.6,
+                doorway_threshold: float = 0.1, min_room_area_m2: float = 1.0, max_merge_area_m2: float = 10.0,
+                merge_border_fraction: float = 0.2, node_spacing_m: float = 0.3, min_cut_spacing_m: float = 0.35,
                 spur_length_m: float = 0.3, small_obstacle_m: float = SMALL_OBSTACLE_M, working_resolution_m: float = 0.05,
                 bp_iterations: int = 30) -> np.ndarray:
     """VRF room segmentation of a free-space mask.
@@ -230,9 +230,9 @@ def vrf_doorways(free: np.ndarray, resolution: float, model: VRFModel | None = N
     return VRFDoorways(free, window, factor, step, vrf, doorway)
 
 
-def cut_at_doorways(doorways: VRFDoorways, *, doorway_threshold: float = 0.1, min_room_area_m2: float = 0.5,
+def cut_at_doorways(doorways: VRFDoorways, *, doorway_threshold: float = 0.1, min_room_area_m2: float = 1.0,
                     max_merge_area_m2: float = 10.0, merge_border_fraction: float = 0.2,
-                    min_cut_spacing_m: float = 0.6) -> np.ndarray:
+                    min_cut_spacing_m: float = 0.35) -> np.ndarray:
     """Segments of :func:`vrf_doorways`'s result: cut, merge, grow (parameters as :func:`segment_vrf`)."""
     step, vrf, doorway = doorways.step, doorways.vrf, doorways.doorway
     min_area_px, max_merge_px = area_limits_px(min_room_area_m2, max(max_merge_area_m2, min_room_area_m2 * 1.001),
@@ -284,7 +284,7 @@ class VRFSegmenter(Segmenter):
     """Voronoi random field: learned room / hallway / doorway labels of Voronoi graph nodes cut the map."""
 
     class Params(RoomAreaParams):
-        min_room_area_m2: float = Field(0.5, gt=0, description="pieces smaller than this merge into a neighbour, m²")
+        min_room_area_m2: float = Field(1.0, gt=0, description="pieces smaller than this merge into a neighbour, m²")
         max_room_area_m2: float = Field(1000.0, gt=0, description="not used for splitting: VRF has no upper area limit, m²")
         min_free_area_m2: float = Field(0.1, ge=0, description="free-space specks smaller than this are dropped, m²")
         weights: str | None = Field(None, description="path of a VRF weights JSON file; the shipped weights when unset")
@@ -292,7 +292,7 @@ class VRFSegmenter(Segmenter):
         max_merge_area_m2: float = Field(10.0, gt=0, description="only pieces up to this area merge for sharing much border, m²")
         merge_border_fraction: float = Field(0.2, gt=0, le=1, description="a piece sharing more than this fraction of its perimeter with one neighbour merges into it")
         node_spacing_m: float = Field(0.3, gt=0, description="distance between Voronoi graph nodes along the skeleton, m")
-        min_cut_spacing_m: float = Field(0.6, gt=0, description="of two doorway cuts closer than this only the narrower is kept, m")
+        min_cut_spacing_m: float = Field(0.35, gt=0, description="of two doorway cuts closer than this only the narrower is kept, m")
         spur_length_m: float = Field(0.3, ge=0, description="skeleton side branches shorter than this plus the local clearance are pruned, m")
         small_obstacle_m: float = Field(SMALL_OBSTACLE_M, ge=0, description="isolated obstacles fitting in a square of this side (chairs) are ignored when building the graph, m")
         working_resolution_m: float = Field(0.05, gt=0, description="the graph is built on a grid downsampled to about this resolution, m/px")
