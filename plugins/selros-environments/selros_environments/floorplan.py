@@ -193,7 +193,8 @@ def plan_to_scene(plan: FloorPlan, scene_id: str, resolution: float = 0.02, wall
     reachable : ReachableGrid, optional
         Draw the map the way AI2-THOR's reachable positions give it instead: FREE on
         the cells of the lattice points an agent reaches (:mod:`.reachable`), OCCUPIED
-        everywhere else, no walls drawn.
+        everywhere else, no walls drawn; ``meta["sight_cells"]`` keeps the fine map's cells
+        (walls, furniture) for line-of-sight.
     furniture_in_map : bool
         Whether obstacle footprints block the map (false: the map of the empty home;
         the objects stay in ``world_objects``).
@@ -243,6 +244,11 @@ def plan_to_scene(plan: FloorPlan, scene_id: str, resolution: float = 0.02, wall
         lattice = reachable_lattice(floor & ~blocked, step, origin, reachable.grid_size, reachable.agent_radius)
         free = lattice_cells(lattice, (height, width), resolution, origin)
         cells = np.where(free, FREE, OCCUPIED).astype(np.uint8)
+        # what a camera sees past does not end where the agent cannot stand: walls and furniture as drawn
+        floor, blocked = _plan_masks(plan, frame, (height, width), wall_thickness, True)
+        sight = np.full((height, width), UNKNOWN, np.uint8)
+        sight[floor] = FREE
+        sight[blocked] = OCCUPIED
 
     labels = np.zeros((height, width), np.int32)
     types: dict[int, str] = {}
@@ -280,6 +286,7 @@ def plan_to_scene(plan: FloorPlan, scene_id: str, resolution: float = 0.02, wall
     if reachable is not None:
         scene_meta["raster"] = {"kind": "reachable", "grid_size_m": reachable.grid_size,
                                 "agent_radius_m": reachable.agent_radius}
+        scene_meta["sight_cells"] = sight
     scene_meta.update(meta or {})
     return Scene(id=scene_id, map=occupancy, ground_truth=GroundTruth(labels=labels, types=types),
                  world_objects=objects, skipped=skipped, meta=scene_meta)

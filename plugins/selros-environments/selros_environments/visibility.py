@@ -49,13 +49,16 @@ def occluder_owners(scene: Scene, occluding_height: float) -> np.ndarray:
     Returns
     -------
     (H, W) int32 array: 0 where the view passes, -1 for walls and cells outside the
-    home (occupied or unknown cells no object covers, and the wall bands along the
+    home (occupied or unknown cells no object covers — of ``meta["sight_cells"]`` when
+    the scene has them, as a reachable-position map does, and the wall bands along the
     ``meta["room_polygons"]`` of the scene when it has them), ``i + 1`` where the
     footprint of ``scene.world_objects[i]``, an obstacle at least ``occluding_height``
     tall, lies. Low obstacles' footprints are see-through.
     """
     occupancy = scene.map
-    owners = np.where(occupancy.cells == FREE, SEE_THROUGH, WALL).astype(np.int32)
+    cells = scene.meta.get("sight_cells")  # a reachable-position map's walls and furniture as drawn
+    cells = occupancy.cells if cells is None else np.asarray(cells)
+    owners = np.where(cells == FREE, SEE_THROUGH, WALL).astype(np.int32)
     footprint_owner = np.zeros(occupancy.shape, np.float32)  # object index + 1 (exact in float32)
     frame = PixelFrame.of_map(occupancy)
     tall = np.zeros(len(scene.world_objects) + 1, bool)

@@ -99,3 +99,14 @@ def test_environment_params_select_the_reachable_raster():
     procthor = registry.load_class("environment", "procthor")
     assert procthor.Params(path="x.json", raster="reachable", furniture_in_map=False).reachable_grid() == GRID
     assert procthor.Params(path="x.json").reachable_grid() is None
+
+
+def test_visibility_on_a_reachable_map_sees_past_cells_the_agent_cannot_stand_in():
+    from selros_core import View
+    from selros_environments.visibility import visible_objects
+
+    fine = house_to_scene(two_room_house(), resolution=0.05, assets=ASSETS)
+    blocky = house_to_scene(two_room_house(), resolution=0.05, assets=ASSETS, reachable=GRID)
+    view = View(x=2.0, y=1.5, heading=0.0)  # in the kitchen, looking through the door at the box
+    assert visible_objects(fine, view) == visible_objects(blocky, view) == [0]
+    assert visible_objects(blocky, View(x=2.0, y=1.5, heading=180.0)) == []
