@@ -10,5 +10,6 @@ def selros_plugins() -> list[PluginSpec]:
         PluginSpec("interpreter", "room-info", "selros_core.interpret:RoomInfoInterpreter",
                    "area, min-area rectangle, adjacency and boundary kinds (paper's R_s)"),
         PluginSpec("merger", "adjacency", "selros_core.merge:AdjacencyMerger",
-                   "union of same-label neighbours whose border, size or first guesses show they are one room (evidence: false = the paper's merge)"),
+                   "union of same-label neighbours whose border, size or first guesses show they are one room "
+                   "(evidence: false = the paper's merge)"),
     ]
