@@ -54,10 +54,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from segmentation import DATA, REPO, corpus_cases, home_cases, ipa_cases  # noqa: E402
 
 SECTION = "## vrf on release homes"
-# Cut parameters only (the graph is built once per map); 0.35 as threshold and 1.5 m² as
-# smallest room were never chosen in an earlier grid.
-GRID = {"doorway_threshold": (0.05, 0.1, 0.2), "min_room_area_m2": (0.5, 1.0), "min_cut_spacing_m": (0.35, 0.6),
-        "merge_border_fraction": (0.2, 0.3)}
+# Cut parameters only (the graph is built once per map). An earlier grid also tried
+# doorway_threshold 0.05 and 0.35, min_room_area_m2 1.5 and min_cut_spacing_m 0.6 (now
+# 0.35): no fold chose them.
+GRID = {"doorway_threshold": (0.1, 0.2), "min_room_area_m2": (0.5, 1.0), "merge_border_fraction": (0.2, 0.3),
+        "max_merge_area_m2": (10.0, 20.0, 40.0)}
 SIMULATOR_SEEDS = range(9000, 9020)
 OFFICE_PLANS = 10  # generated Bormann-like plans (selros_segmenters.floorplans), plain and furnished
 GENERATED_FOLDS = 5

@@ -141,7 +141,7 @@ def doorway_cuts(vrf: VRFGraph, doorway: np.ndarray, min_spacing_px: float) -> l
 
 
 def segment_vrf(free: np.ndarray, resolution: float, model: VRFModel | None = None, *,
-                doorway_threshold: float = 0.1, min_room_area_m2: float = 1.0, max_merge_area_m2: float = 10.0,
+                doorway_threshold: float = 0.1, min_room_area_m2: float = 1.0, max_merge_area_m2: float = 20.0,
                 merge_border_fraction: float = 0.2, node_spacing_m: float = 0.3, min_cut_spacing_m: float = 0.35,
                 spur_length_m: float = 0.3, small_obstacle_m: float = SMALL_OBSTACLE_M, working_resolution_m: float = 0.05,
                 bp_iterations: int = 30) -> np.ndarray:
@@ -231,7 +231,7 @@ def vrf_doorways(free: np.ndarray, resolution: float, model: VRFModel | None = N
 
 
 def cut_at_doorways(doorways: VRFDoorways, *, doorway_threshold: float = 0.1, min_room_area_m2: float = 1.0,
-                    max_merge_area_m2: float = 10.0, merge_border_fraction: float = 0.2,
+                    max_merge_area_m2: float = 20.0, merge_border_fraction: float = 0.2,
                     min_cut_spacing_m: float = 0.35) -> np.ndarray:
     """Segments of :func:`vrf_doorways`'s result: cut, merge, grow (parameters as :func:`segment_vrf`)."""
     step, vrf, doorway = doorways.step, doorways.vrf, doorways.doorway
@@ -289,7 +289,7 @@ class VRFSegmenter(Segmenter):
         min_free_area_m2: float = Field(0.1, ge=0, description="free-space specks smaller than this are dropped, m²")
         weights: str | None = Field(None, description="path of a VRF weights JSON file; the shipped weights when unset")
         doorway_threshold: float = Field(0.1, gt=0, lt=1, description="a node is a doorway when its doorway marginal is at least this (low: cut generously, over-segment a little)")
-        max_merge_area_m2: float = Field(10.0, gt=0, description="only pieces up to this area merge for sharing much border, m²")
+        max_merge_area_m2: float = Field(20.0, gt=0, description="only pieces up to this area merge for sharing much border, m²")
         merge_border_fraction: float = Field(0.2, gt=0, le=1, description="a piece sharing more than this fraction of its perimeter with one neighbour merges into it")
         node_spacing_m: float = Field(0.3, gt=0, description="distance between Voronoi graph nodes along the skeleton, m")
         min_cut_spacing_m: float = Field(0.35, gt=0, description="of two doorway cuts closer than this only the narrower is kept, m")
