@@ -73,6 +73,7 @@ TARGETS = {
     "vrf": {"median_s": (3.3, 11.2), "max_wall_s": 5.0, "homes_iou": 60.2},
 }
 MEMORY_LIMIT_MIB = 1024
+MAX_FURNISHED_LOSS = 3.0
 MEMORY_MAP_SIZE = 2000
 GT_MIN_PIXELS = 50
 TIMING_REPEATS = 3  # the fastest of three calls per map: the least disturbed by other work on shared cores
@@ -383,7 +384,7 @@ def median_s(values: list[float]) -> str:
 
 def target_lines(results: dict[str, dict], memory: dict[str, tuple]) -> list[str]:
     """The issue's targets, each marked met or not met from the measured figures."""
-    lines = ["", "## Targets of issue 4", "", "| segmenter | target | measured | met |", "|---|---|---|---|"]
+    lines = ["", "## Targets of issues 4 and 12 (dev maps)", "", "| segmenter | target | measured | met |", "|---|---|---|---|"]
 
     def row(name: str, target: str, measured: str, met: bool) -> None:
         lines.append(f"| `{name}` | {target} | {measured} | {'yes' if met else '**no**'} |")
@@ -408,6 +409,9 @@ def target_lines(results: dict[str, dict], memory: dict[str, tuple]) -> list[str
             iou = 100 * statistics.fmean(groups["homes"]["iou"])
             row(name, f"homes 01-10 IoU >= {target['homes_iou']} (authors' VRF)", f"{iou:.1f}",
                 iou >= target["homes_iou"])
+        loss = 100 * (statistics.fmean(groups["empty"]["iou"]) - statistics.fmean(groups["furnished"]["iou"]))
+        row(name, f"furnished loses at most {MAX_FURNISHED_LOSS} IoU points (issue 12, dev maps)", f"{loss:.1f}",
+            loss <= MAX_FURNISHED_LOSS)
         if name in memory:
             row(name, f"peak memory on a {MEMORY_MAP_SIZE}² map < {MEMORY_LIMIT_MIB} MiB",
                 f"{memory[name][0]:.0f} MiB", memory[name][0] < MEMORY_LIMIT_MIB)
@@ -605,7 +609,7 @@ def main() -> None:
                 print(f"{name:14s} cross-validated in {time.perf_counter() - start:.0f} s")
         extra += cv_lines(validations)
         if "vrf" in names:
-            extra += home_tables()
+            extra += [""] + home_tables()
         print("\n".join(extra))
     if not (args.no_docs or overrides):
         (REPO / "docs" / "segmentation.md").write_text(render(results, memory, missing, extra))
