@@ -8,7 +8,10 @@
 # were chosen by leave-one-home-out cross-validation over the 15 homes of
 # selros30-dev (benchmarks/semantic_release.py; docs/semantic.md): these are the
 # values that score best over all 15, the figure to expect on other homes is the
-# cross-validated one.
+# cross-validated one. One exception: first_guesses is false (the cross-validation
+# picks true). On 300 release-like corpus homes true gains +0.5 IoU and leaves 66
+# homes more than 5 points below S, false gains +2.0 and leaves 16; on the dev homes
+# false keeps every home within 0.8 points of S (true: one home 9.3 below).
 name: selros-release-offline
 description: release VRF segmentation + object lists -> room info -> hierarchical query (offline reasoner) -> evidence merge
 segmenter: null   # the release gives S
@@ -16,4 +19,4 @@ detector: null    # and O_s
 interpreter: {name: room-info}
 labeler: {name: hierarchical, params: {mode: selros}}
 backend: {name: offline, params: {area_scale_power: 0.5, own_labels_per_room: 14}}
-merger: {name: adjacency, params: {fragment_m2: 1.0, wide_border_share: 1.0, first_guesses: true}}
+merger: {name: adjacency, params: {fragment_m2: 1.0, wide_border_share: 1.0, first_guesses: false}}
