@@ -499,7 +499,6 @@ def render(results: dict[str, dict], memory: dict[str, tuple], missing: list[str
             f"| {median_s(empty['seconds'])} / {median_s(furnished['seconds'])} | {ref[0]} / {ref[1]} | {ref[2]} "
             f"| {mean_pct(empty['unfiltered_iou'])} / {mean_pct(furnished['unfiltered_iou'])} |")
     lines += extra or []
-    lines += FURNITURE_NOTES
     if any("homes" in groups for groups in results.values()):
         lines += ["", "## SeLRoS release homes", "",
                   "| segmenter | IoU / MSIoU | median CPU time | median wall time "
@@ -607,7 +606,7 @@ def main() -> None:
                 start = time.perf_counter()
                 validations.append(cross_validate(name, parts))
                 print(f"{name:14s} cross-validated in {time.perf_counter() - start:.0f} s")
-        extra += cv_lines(validations)
+        extra += cv_lines(validations) + FURNITURE_NOTES
         if "vrf" in names:
             extra += [""] + home_tables()
         print("\n".join(extra))
