@@ -15,7 +15,6 @@ IoU and MSIoU of S).
 from __future__ import annotations
 
 import copy
-import warnings
 import zlib
 from dataclasses import dataclass
 from functools import lru_cache
@@ -24,6 +23,7 @@ from typing import Any
 
 import numpy as np
 from selros_core import FREE, Scene, SelrosError
+from selros_core.errors import collect_segmentation_warnings
 
 from .detic_like import DeticLikeModel, model_of_kind, segment_lists
 from .procthor import house_to_scene, iter_houses
@@ -219,10 +219,9 @@ def corpus_home(index: int, kind: str = "025m", seed: int = 0, resolution: float
     if segmenter_params is None:
         segmenter_params = dict(home_kind.vrf_params) if segmenter == "vrf" else {}
     plugin = default_registry().create("segmenter", segmenter, segmenter_params)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        labels = np.asarray(plugin.segment(scene.map), dtype=np.int32)
-    scene.skipped.extend(f"{segmenter}: {warning.message}" for warning in caught)
+    labels, notes = collect_segmentation_warnings(plugin.segment, scene.map)
+    labels = np.asarray(labels, dtype=np.int32)
+    scene.skipped.extend(f"{segmenter}: {note}" for note in notes)
     labels[scene.map.cells != FREE] = 0
     scene.segmentation = labels
     scene.objects = segment_lists(scene, labels, detector or model_of_kind(kind), seed)

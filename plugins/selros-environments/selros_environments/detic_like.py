@@ -24,7 +24,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from selros_core import DetectedObject, ObjectDetector, Scene, SelrosError, View
 
-from .list_statistics import room_neighbours
+from .list_statistics import room_neighbours, segment_rooms
 from .lvis import FIXTURES, HALLUCINATIONS, OBJECT_NAMES
 
 MODELS_FILE = "detic_like.yaml"
@@ -172,21 +172,25 @@ def segment_lists(scene: Scene, segmentation: np.ndarray, model: DeticLikeModel,
     SelrosError
         If the scene has no ground truth.
     """
+    types_by_room, neighbours, home_wide = home_state(scene, model, seed)
+    return {segment: room_labels(room, types_by_room, neighbours, home_wide, model,
+                                 scene_rng(seed, scene.id, "segment", segment))
+            for segment, room in segment_rooms(segmentation, scene.ground_truth.labels).items()}
+
+
+def home_state(scene: Scene, model: DeticLikeModel, seed: int) -> tuple[dict, dict, list[str]]:
+    """What every list of a home draws from: object types per room, room neighbours, the home-wide labels.
+
+    Raises
+    ------
+    SelrosError
+        If the scene has no ground truth.
+    """
     if scene.ground_truth is None:
         raise SelrosError(f"scene {scene.id!r} has no ground truth; the detic-like model needs its rooms")
-    gt = scene.ground_truth.labels
     types_by_room = object_types_by_room(scene)
-    neighbours = room_neighbours(gt, scene.map.resolution)
-    home_wide = draw_home_wide(types_by_room, model, scene_rng(seed, scene.id, "home"))
-    lists = {}
-    for segment in np.unique(segmentation).tolist():
-        if segment == 0:
-            continue
-        rooms, counts = np.unique(gt[(segmentation == segment) & (gt > 0)], return_counts=True)
-        room = int(rooms[np.argmax(counts)]) if len(rooms) else 0
-        lists[segment] = room_labels(room, types_by_room, neighbours, home_wide, model,
-                                     scene_rng(seed, scene.id, "segment", segment))
-    return lists
+    neighbours = room_neighbours(scene.ground_truth.labels, scene.map.resolution)
+    return types_by_room, neighbours, draw_home_wide(types_by_room, model, scene_rng(seed, scene.id, "home"))
 
 
 class DeticLikeDetector(ObjectDetector):
@@ -208,12 +212,7 @@ class DeticLikeDetector(ObjectDetector):
 
     def _home_state(self, scene: Scene) -> tuple[dict, dict, list[str]]:
         if self._home is None or self._home[0] is not scene:
-            if scene.ground_truth is None:
-                raise SelrosError(f"scene {scene.id!r} has no ground truth; the detic-like detector needs its rooms")
-            types_by_room = object_types_by_room(scene)
-            neighbours = room_neighbours(scene.ground_truth.labels, scene.map.resolution)
-            home_wide = draw_home_wide(types_by_room, self.model, scene_rng(self.params.seed, scene.id, "home"))
-            self._home = (scene, types_by_room, neighbours, home_wide)
+            self._home = (scene, *home_state(scene, self.model, self.params.seed))
         return self._home[1], self._home[2], self._home[3]
 
     def detect(self, scene: Scene, views: list[View]) -> list[list[DetectedObject]]:

@@ -25,7 +25,8 @@ import yaml
 from selros_core import SelrosError
 
 from .detic_like import MODELS_FILE, DeticLikeModel, draw_home_wide, object_types_by_room, room_labels, scene_rng
-from .list_statistics import SegmentContext, home_statistics, room_neighbours, segment_contexts, summarise
+from .list_statistics import (SegmentContext, home_statistics, room_neighbours, segment_contexts, segment_rooms,
+                              summarise)
 
 TARGETS = ("labels_per_segment", "own_share", "neighbour_share", "elsewhere_share", "nowhere_share",
            "home_wide_share")
@@ -83,10 +84,7 @@ def generated_homes(kind: str, count: int, seed: int = 0, source: str = "simulat
         scene = corpus_home(index, kind, seed=seed, detector=DeticLikeModel(), source=source, houses=houses)
         gt, types = scene.ground_truth.labels, scene.ground_truth.types
         contexts = segment_contexts(scene.segmentation, gt, types, scene.map.resolution)
-        rooms = {}
-        for segment in contexts:
-            ids, counts = np.unique(gt[(scene.segmentation == segment) & (gt > 0)], return_counts=True)
-            rooms[segment] = int(ids[np.argmax(counts)]) if len(ids) else 0
+        rooms = segment_rooms(scene.segmentation, gt)
         homes.append(GeneratedHome(scene.id, object_types_by_room(scene), room_neighbours(gt, scene.map.resolution),
                                    rooms, contexts))
     return homes

@@ -48,6 +48,27 @@ def room_neighbours(gt_labels: np.ndarray, resolution: float) -> dict[int, set[i
     return neighbours
 
 
+def segment_rooms(segmentation: np.ndarray, gt_labels: np.ndarray) -> dict[int, int]:
+    """The ground-truth room each segment overlaps most.
+
+    Parameters
+    ----------
+    segmentation : (H, W) int segment ids, 0 = none
+    gt_labels : (H, W) int ground-truth room ids, 0 = none
+
+    Returns
+    -------
+    dict segment id -> room id (0 when the segment overlaps no room), for every segment present.
+    """
+    rooms = {}
+    for segment in np.unique(segmentation).tolist():
+        if segment == 0:
+            continue
+        ids, counts = np.unique(gt_labels[(segmentation == segment) & (gt_labels > 0)], return_counts=True)
+        rooms[segment] = int(ids[np.argmax(counts)]) if len(ids) else 0
+    return rooms
+
+
 def segment_contexts(segmentation: np.ndarray, gt_labels: np.ndarray, gt_types: dict[int, str],
                      resolution: float) -> dict[int, SegmentContext]:
     """The :class:`SegmentContext` of every segment of a label image.
@@ -66,11 +87,7 @@ def segment_contexts(segmentation: np.ndarray, gt_labels: np.ndarray, gt_types: 
     near = room_neighbours(gt_labels, resolution)
     neighbours = {room: {gt_types[r] for r in near.get(room, set()) if r in gt_types} for room in gt_types}
     contexts = {}
-    for segment in np.unique(segmentation).tolist():
-        if segment == 0:
-            continue
-        rooms, counts = np.unique(gt_labels[(segmentation == segment) & (gt_labels > 0)], return_counts=True)
-        room = int(rooms[np.argmax(counts)]) if len(rooms) else 0
+    for segment, room in segment_rooms(segmentation, gt_labels).items():
         own = gt_types.get(room)
         contexts[segment] = SegmentContext(own, frozenset(neighbours.get(room, set()) - ({own} if own else set())))
     return contexts
