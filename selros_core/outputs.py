@@ -118,14 +118,15 @@ def write_json(path: Path, data: Any) -> None:
     """Write JSON through a temporary file, so a reader never sees half a file."""
     partial = path.with_name(f".{path.name}.partial")
     try:
-        partial.write_text(json.dumps(data, indent=2, default=_json_default) + "\n")
+        partial.write_text(json.dumps(data, indent=2, default=json_default) + "\n")
         partial.replace(path)
     except OSError:
         partial.unlink(missing_ok=True)
         raise
 
 
-def _json_default(value: Any) -> Any:
+def json_default(value: Any) -> Any:
+    """``json.dumps`` default for the documents SeLRoS writes: numpy scalars and paths."""
     if hasattr(value, "item"):  # numpy scalars
         return value.item()
     if isinstance(value, Path):

@@ -15,11 +15,12 @@ from typing import TYPE_CHECKING, Any
 
 import cv2
 import numpy as np
+from scipy import ndimage
 from pydantic import BaseModel, ConfigDict, Field
 
 from selros_core import OCCUPIED, UNKNOWN, OccupancyMap, SelrosError
 from selros_core.mapio import check_resolution, from_ros_occupancy_grid, label_colors
-from selros_core.outputs import semantic_document
+from selros_core.outputs import json_default, semantic_document
 
 if TYPE_CHECKING:
     from selros_core.pipeline import RunResult
@@ -213,8 +214,15 @@ def outlines_message(result: RunResult, frame: dict[str, Any]) -> dict[str, Any]
     labels = result.improved.labels
     colors = label_colors(int(labels.max(initial=0)))
     markers = [_delete_all(frame, "selros_room_outlines")]
+    windows = ndimage.find_objects(labels)
     for room in sorted(result.improved.rooms):
-        contours, _ = cv2.findContours((labels == room).astype(np.uint8), cv2.RETR_CCOMP, cv2.CHAIN_APPROX_SIMPLE)
+        window = windows[room - 1] if 0 < room <= len(windows) else None
+        contours = ()
+        if window is not None:  # compare one room's window, not the whole map
+            r0, c0 = max(window[0].start - 1, 0), max(window[1].start - 1, 0)
+            crop = labels[r0:window[0].stop + 1, c0:window[1].stop + 1] == room
+            contours, _ = cv2.findContours(crop.astype(np.uint8), cv2.RETR_CCOMP, cv2.CHAIN_APPROX_SIMPLE,
+                                           offset=(c0, r0))
         points: list[dict[str, float]] = []
         for contour in contours:
             corners = contour[:, 0, :]
@@ -230,8 +238,7 @@ def outlines_message(result: RunResult, frame: dict[str, Any]) -> dict[str, Any]
 def semantic_message(result: RunResult) -> dict[str, Any]:
     """semantic.json as a std_msgs/String."""
     document = semantic_document(result)
-    return {"data": json.dumps(document, default=lambda value: value.item() if isinstance(value, np.generic) else
-                               str(value))}
+    return {"data": json.dumps(document, default=json_default)}
 
 
 def result_messages(result: RunResult, frame: dict[str, Any] | None = None) -> dict[str, dict[str, Any]]:
