@@ -17,18 +17,30 @@ def _simulator():
     return generate_home
 
 
-def generated_home_ids(location: str, seed: int = 0) -> list[str]:
-    """Ids of ``COUNT`` generated homes: their seeds ``seed .. seed + COUNT - 1``, zero-padded to one width."""
+def home_count(scheme: str, location: str, example: int) -> int:
+    """The COUNT of a ``SCHEME:COUNT`` dataset spec, checked against the homes limit.
+
+    Raises
+    ------
+    SelrosError
+        If COUNT is not a whole number of at least 1, or exceeds the limit.
+    """
     try:
         count = int(location) if len(str(location).strip()) <= 18 else 0
     except ValueError:
         count = 0
     if count < 1 or str(location).strip() != str(count):
         shown = location if len(str(location)) <= 30 else f"{str(location)[:27]}..."
-        raise SelrosError(f"generated:{shown} is not a number of homes; use generated:COUNT with a whole "
-                          "number of at least 1, e.g. generated:100")
+        raise SelrosError(f"{scheme}:{shown} is not a number of homes; use {scheme}:COUNT with a whole "
+                          f"number of at least 1, e.g. {scheme}:{example}")
     if count > limit("homes"):
-        raise over_limit("homes", f"generated:{count} asks for {count:,} homes")
+        raise over_limit("homes", f"{scheme}:{count} asks for {count:,} homes")
+    return count
+
+
+def generated_home_ids(location: str, seed: int = 0) -> list[str]:
+    """Ids of ``COUNT`` generated homes: their seeds ``seed .. seed + COUNT - 1``, zero-padded to one width."""
+    count = home_count("generated", location, 100)
     width = len(str(seed + count - 1))
     return [f"{seed + index:0{width}d}" for index in range(count)]
 

@@ -14,6 +14,8 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from selros_core import DatasetReader, Scene, SelrosError
 
+from .generated import home_count
+
 KINDS = ("02m", "025m")
 MIXED_SMALL_EVERY = 3  # kind "mixed": every third home is of kind 025m, as 5 of the 15 dev homes are
 
@@ -29,14 +31,7 @@ def _corpus():
 
 def release_like_home_ids(location: str, kind: str = "mixed") -> list[str]:
     """Ids ``KIND-INDEX`` of the ``COUNT`` homes of ``release-like:COUNT``, INDEX from 0."""
-    try:
-        count = int(location)
-    except ValueError:
-        count = 0
-    if count < 1 or str(location).strip() != str(count):
-        raise SelrosError(f"release-like:{location} is not a number of homes; use release-like:COUNT with a whole "
-                          "number of at least 1, e.g. release-like:1000")
-    return [f"{home_kind(kind, index)}-{index:05d}" for index in range(count)]
+    return [f"{home_kind(kind, index)}-{index:05d}" for index in range(home_count("release-like", location, 1000))]
 
 
 def home_kind(kind: str, index: int) -> str:
@@ -74,9 +69,10 @@ class ReleaseLikeHomes(DatasetReader):
 
     def load(self, location: str, home_id: str) -> Scene:
         p = self.params
-        if home_id not in release_like_home_ids(location, p.kind):
+        kind, _, index = home_id.partition("-")
+        count = home_count("release-like", location, 1000)
+        if not (index.isdigit() and int(index) < count and home_id == f"{home_kind(p.kind, int(index))}-{index:0>5}"):
             raise SelrosError(f"home {home_id!r} is not one of release-like:{location} of kind {p.kind}")
-        kind, index = home_id.split("-")
         corpus = _corpus()
         from selros_environments.detic_like import fitted_model
 
