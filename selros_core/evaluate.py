@@ -234,10 +234,6 @@ def run_eval(recipes: list[Path], dataset: str, out_dir: Path, overrides: list[s
     dataset_params, recipe_overrides = split_overrides(overrides)
     loaded = [load_recipe(path, recipe_overrides) for path in recipes]
     names = [recipe.name for recipe in loaded]
-    unsafe = [name for name in names if not name or name in (".", "..") or "/" in name or "\\" in name]
-    if unsafe and len(loaded) > 1:
-        raise SelrosError(f"recipe name {unsafe[0]!r} cannot name an output folder; use letters, digits, '-', '_' "
-                          "or '.' (set name: in the recipe)")
     duplicates = sorted({name for name in names if names.count(name) > 1})
     if duplicates:
         raise SelrosError(f"several recipes are named {', '.join(duplicates)}; give each recipe a distinct "

@@ -177,7 +177,6 @@ class Registry:
         previous = self._added.pop((kind, name), None)
         if previous is not None:
             self._manager.unregister(previous)
-            self._specs = None
         self._added[(kind, name)] = holder
         self._classes[(kind, f"{IN_PROCESS}:{name}")] = cls
         self.register(holder)
@@ -235,11 +234,6 @@ class Registry:
         if self._specs is None:
             self._collect()
         return self._specs  # type: ignore[return-value]
-
-    def all_specs(self) -> list[PluginSpec]:
-        """Every registered plugin, winners and shadowed alike, by kind, name and distribution."""
-        self.specs()
-        return sorted(self._qualified.values(), key=lambda s: (s.kind, s.name, s.distribution))
 
     @property
     def clashes(self) -> list[NameClash]:

@@ -140,6 +140,7 @@ def _fails(argv, capsys, message, out=None):
     assert err.startswith("selros: error: ") and message in err and "\n" not in err, err
     if out is not None:
         assert not out.exists() and not list(out.parent.glob(f".{out.name}*"))
+    return err
 
 
 @pytest.mark.parametrize("name", sorted(BAD_SEGMENTERS))
@@ -150,10 +151,9 @@ def test_a_bad_segmentation_names_the_segmenter_in_segment_and_run(tmp_path, map
            f"segmenter '{name}' ")
     assert not out.exists()
     out_dir = tmp_path / "run"
-    _fails(["run", str(_recipe(tmp_path, map_png, segmenter={"name": name})), "--out", str(out_dir)], capsys,
-           f"segmenter '{name}' ", out_dir)
-    assert main(["run", str(_recipe(tmp_path, map_png, segmenter={"name": name})), "--out", str(out_dir)]) == 2
-    assert message in capsys.readouterr().err
+    err = _fails(["run", str(_recipe(tmp_path, map_png, segmenter={"name": name})), "--out", str(out_dir)], capsys,
+                 f"segmenter '{name}' ", out_dir)
+    assert message in err
 
 
 def test_the_segment_limit_is_settable(tmp_path, map_png, capsys, monkeypatch):
