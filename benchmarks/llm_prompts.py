@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 import yaml
+from selros_environments.fit_detector import release_kind
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT.parent / "shared" / "data" / "selros30-dev"
@@ -98,7 +99,8 @@ def report(metrics: dict, groups: dict[str, dict[str, int]]) -> str:
                 f"{100 * mean['msiou']:.1f} | {100 * mean['accuracy']:.1f} % | {total['right']} / {total['missed']} / "
                 f"{total['wrong']} |")
     homes = sorted(metrics["homes"])
-    for name, subset in (("homes 01-10", [h for h in homes if h <= "20"]), ("homes 21-30", [h for h in homes if h > "20"])):
+    for name, kind in (("homes 01-10", "02m"), ("homes 21-30", "025m")):
+        subset = [h for h in homes if release_kind(h) == kind]
         if subset:
             rows.append(f"\n{name}: S' IoU / MSIoU, accuracy {subset_mean(metrics, subset)}")
     return "\n".join(rows)

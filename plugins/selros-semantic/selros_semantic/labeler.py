@@ -35,6 +35,7 @@ class LabelCheck(BaseModel):
     labels: dict[int, tuple[str, int | None]] = Field(default_factory=dict)
     problems: list[str] = Field(default_factory=list, description="need a new answer (missing, unknown type, conflict)")
     repairs: list[str] = Field(default_factory=list, description="fixed without asking again")
+    conflicts: list[str] = Field(default_factory=list, description="segments labelled twice differently (also problems)")
 
 
 def check_labels(pairs: list[tuple[int, str]], segment_ids: list[int]) -> LabelCheck:
@@ -55,7 +56,9 @@ def check_labels(pairs: list[tuple[int, str]], segment_ids: list[int]) -> LabelC
             continue
         if seg in check.labels:
             if check.labels[seg] != (room_type, number):
-                check.problems.append(f"{room_name(seg)} is labelled more than once with different labels")
+                conflict = f"{room_name(seg)} is labelled more than once with different labels"
+                check.problems.append(conflict)
+                check.conflicts.append(conflict)
             continue
         check.labels[seg] = (room_type, number)
     missing = [i for i in segment_ids if i not in check.labels]
@@ -90,7 +93,7 @@ class HierarchicalLabeler(SemanticLabeler):
         stage = STAGE_ENVIRONMENT if self.params.mode == "selros" else STAGE_SINGLE
         check = self._ask_environment(request, segments, backend, transcript, prompts, structured, stage)
         warnings += [f"{stage} answer repaired: {r}" for r in check.repairs]
-        warnings += [f"{stage} answer kept the first label given: {p}" for p in check.problems if "more than once" in p]
+        warnings += [f"{stage} answer kept the first label given: {c}" for c in check.conflicts]
         labels = self._final_labels(segments, check, guesses, warnings, stage)
         return SemanticInfo(labels=labels, first_guess=guesses, warnings=warnings)
 

@@ -9,6 +9,7 @@ requested schema, so the labeler treats it like any other backend.
 from __future__ import annotations
 
 import json
+from dataclasses import fields
 from typing import ClassVar
 
 from pydantic import BaseModel, ConfigDict, Field
@@ -67,13 +68,7 @@ class OfflineReasoner(LLMBackend):
         super().__init__(params)
         p = self.params
         self.knowledge = load_knowledge(p.objects_knowledge, p.rooms_knowledge)
-        self.settings = ReasonerSettings(evidence_scale=p.evidence_scale, discount_from_share=p.discount_from_share,
-                                         fragment_penalty=p.fragment_penalty, guess_weight=p.guess_weight,
-                                         shared_with_neighbour=p.shared_with_neighbour,
-                                         false_label_share=p.false_label_share, chance_evidence=p.chance_evidence,
-                                         seen_elsewhere_weight=p.seen_elsewhere_weight,
-                                         area_scale_power=p.area_scale_power,
-                                         own_labels_per_room=p.own_labels_per_room)
+        self.settings = ReasonerSettings(**p.model_dump(include={f.name for f in fields(ReasonerSettings)}))
 
     def complete(self, request: CompletionRequest) -> Completion:
         query = request.query

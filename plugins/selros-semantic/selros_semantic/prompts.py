@@ -85,7 +85,7 @@ class PromptSet:
         else:
             text = self.fill("segment_facts", area_m2=f"{info.area_m2:.2f}", area_pct=f"{info.area_pct:.2f}",
                              length_m=f"{info.length_m:.2f}", width_m=f"{info.width_m:.2f}",
-                             neighbours=describe_neighbours(segment), borders=describe_borders(segment), **values)
+                             neighbours=describe_neighbours(segment), borders=describe_neighbours(segment, with_kind=False), **values)
         if show_guess:
             text = self.fill("segment_with_guess", facts=text, guess=guess or "none")
         return text
@@ -131,17 +131,12 @@ class LabelSpread:
         return f"{label} ({self.counts[label]} of {self.segments} segments)" if self.widespread(label) else label
 
 
-def describe_borders(segment: SegmentFacts) -> str:
-    """``Room 003 (2.1 m), Room 005 (0.8 m)`` or ``none``: each neighbour and the length of the shared border."""
-    by_neighbour = {b.neighbour: b for b in segment.info.boundaries}
-    parts = [f"{room_name(n)} ({by_neighbour[n].length_m:.1f} m)" if n in by_neighbour else room_name(n)
-             for n in segment.info.adjacent]
-    return ", ".join(parts) if parts else "none"
+def describe_neighbours(segment: SegmentFacts, with_kind: bool = True) -> str:
+    """``Room 003 (wide opening, 2.1 m), Room 005 (narrow passage, 0.8 m)`` or ``none``.
 
-
-def describe_neighbours(segment: SegmentFacts) -> str:
-    """``Room 003 (wide opening, 2.1 m), Room 005 (narrow passage, 0.8 m)`` or ``none``."""
-    kinds = {"opening": "wide opening", "passage": "narrow passage", "corner": "touching at a corner"}
+    Without ``with_kind`` only the length of each shared border: ``Room 003 (2.1 m)``.
+    """
+    kinds = {"opening": "wide opening, ", "passage": "narrow passage, ", "corner": "touching at a corner, "}
     by_neighbour = {b.neighbour: b for b in segment.info.boundaries}
     parts = []
     for neighbour in segment.info.adjacent:
@@ -149,5 +144,6 @@ def describe_neighbours(segment: SegmentFacts) -> str:
         if boundary is None:
             parts.append(room_name(neighbour))
         else:
-            parts.append(f"{room_name(neighbour)} ({kinds[boundary.kind]}, {boundary.length_m:.1f} m)")
+            kind = kinds[boundary.kind] if with_kind else ""
+            parts.append(f"{room_name(neighbour)} ({kind}{boundary.length_m:.1f} m)")
     return ", ".join(parts) if parts else "none"
