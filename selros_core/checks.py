@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import SelrosError
+from .errors import SelrosError, short_repr
 from .limits import limit, over_limit
 from .types import DetectedObject, SemanticInfo
 
@@ -82,8 +82,8 @@ def check_semantic(semantic: Any, segment_ids: list[int], source: str) -> Semant
                           f"its segments are {sorted(known)[:10]}{' ...' if len(known) > 10 else ''}")
     for seg, label in semantic.labels.items():
         if not isinstance(label, str) or not ROOM_LABEL.fullmatch(label):
-            shown = repr(label) if len(repr(label)) <= 70 else repr(label)[:67] + "..."
-            raise SelrosError(f"{source} labelled segment {seg} {shown}; a label is <Type><n> such as Bedroom2 "
+            raise SelrosError(f"{source} labelled segment {seg} {short_repr(label, 70)}; a label is <Type><n> "
+                              "such as Bedroom2 "
                               "(a letter, then letters, digits, spaces, '_' or '-', at most 64 characters)")
     return semantic
 

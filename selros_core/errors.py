@@ -27,3 +27,9 @@ def collect_segmentation_warnings(call, *args, **kwargs) -> tuple[object, list[s
         else:  # not ours to swallow
             warnings.warn_explicit(warning.message, warning.category, warning.filename, warning.lineno)
     return result, messages
+
+
+def short_repr(value: object, width: int) -> str:
+    """``repr(value)``, cut to ``width`` characters with ``...`` for error messages."""
+    text = repr(value)
+    return text if len(text) <= width else text[:width - 3] + "..."

@@ -6,7 +6,7 @@ from pathlib import Path
 
 from . import mapio
 from .checks import object_label
-from .errors import SelrosError
+from .errors import SelrosError, short_repr
 from .limits import parse_json, read_input_text
 from .recipe import InputConfig
 from .registry import Registry, default_registry
@@ -59,23 +59,18 @@ def read_objects(path: Path, ignored: list[str] | None = None) -> dict[int, list
     for key, labels in data.items():
         segment = int(key.strip()) if key.strip().isdecimal() and len(key.strip()) <= 9 else 0
         if segment < 1:
-            problems.append(f"key {_short(key)} (not a segment id)")
+            problems.append(f"key {short_repr(key, 40)} (not a segment id)")
             continue
         if isinstance(labels, str):
-            problems.append(f"segment {key}: {_short(labels)} is a string, read as one label")
+            problems.append(f"segment {key}: {short_repr(labels, 40)} is a string, read as one label")
             labels = [labels]
         if not isinstance(labels, list):
-            problems.append(f"segment {key}: {_short(labels)} (not a list of labels)")
+            problems.append(f"segment {key}: {short_repr(labels, 40)} (not a list of labels)")
             continue
-        kept = [object_label(label) for label in labels if isinstance(label, str) and object_label(label)]
+        kept = [name for name in (object_label(label) for label in labels if isinstance(label, str)) if name]
         if len(kept) < len(labels):
             problems.append(f"segment {key}: {len(labels) - len(kept)} items that are not non-empty strings")
         objects.setdefault(segment, []).extend(kept)
     if problems and ignored is not None:
         ignored.append(f"{where}: ignored " + "; ".join(problems[:5]) + (" ..." if len(problems) > 5 else ""))
     return objects
-
-
-def _short(value: object) -> str:
-    text = repr(value)
-    return text if len(text) <= 40 else text[:37] + "..."

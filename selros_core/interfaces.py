@@ -137,7 +137,12 @@ class Transcript(BaseModel):
             "prompt_tokens": sum(c.prompt_tokens for c in done),
             "completion_tokens": sum(c.completion_tokens for c in done),
             "cost_usd": round(sum(c.cost_usd for c in done), 6),
+            "failed_requests": len(self.errors()),
         }
+
+    def errors(self) -> list[str]:
+        """The error of every failed request, in order."""
+        return [e.error for e in self.entries if e.error is not None]
 
 
 class SemanticLabeler(Plugin, ABC):

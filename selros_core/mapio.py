@@ -11,7 +11,7 @@ import cv2
 import numpy as np
 import yaml
 
-from .errors import SelrosError
+from .errors import SelrosError, short_repr
 from .limits import limit, over_limit, parse_yaml, read_input_bytes, read_input_text
 from .types import FREE, OCCUPIED, UNKNOWN, OccupancyMap
 
@@ -95,16 +95,11 @@ def check_resolution(resolution: object, where: str) -> float:
     number = yaml_number(resolution)
     if number is None:
         raise SelrosError(f"{where}: resolution must be a positive number of metres per pixel, got "
-                          f"{_short(resolution)}")
+                          f"{short_repr(resolution, 60)}")
     if not MIN_RESOLUTION <= number <= MAX_RESOLUTION:
         raise SelrosError(f"{where}: resolution must be a positive number of metres per pixel from "
                           f"{MIN_RESOLUTION} to {MAX_RESOLUTION}, got {number}")
     return number
-
-
-def _short(value: object) -> str:
-    text = repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _to_grey(image: np.ndarray) -> np.ndarray:
@@ -188,17 +183,18 @@ def _load_map_yaml(path: Path, resolution_override: float | None) -> OccupancyMa
     if not isinstance(meta, dict) or "image" not in meta:
         raise SelrosError(f"{path} is not a map_server YAML; it needs keys {MAP_YAML_KEYS}")
     if not isinstance(meta["image"], str) or not meta["image"].strip():
-        raise SelrosError(f"{path}: image must be the file name of the map image, got {_short(meta['image'])}")
+        raise SelrosError(f"{path}: image must be the file name of the map image, "
+                          f"got {short_repr(meta['image'], 60)}")
     resolution = check_resolution(resolution_override if resolution_override is not None else meta.get("resolution"),
                                   str(path))
     origin = meta.get("origin", [0.0, 0.0, 0.0])
     origin = [yaml_number(v) for v in origin] if isinstance(origin, list) and len(origin) == 3 else None
     if origin is None or not all(v is not None and math.isfinite(v) for v in origin):
         raise SelrosError(f"{path}: origin must be a list of three finite numbers [x, y, yaw], got "
-                          f"{_short(meta['origin'])}")
+                          f"{short_repr(meta['origin'], 60)}")
     negate = meta.get("negate", 0)
     if negate not in (0, 1) or not isinstance(negate, (bool, int)):
-        raise SelrosError(f"{path}: negate must be 0 or 1 (or false / true), got {_short(negate)}")
+        raise SelrosError(f"{path}: negate must be 0 or 1 (or false / true), got {short_repr(negate, 60)}")
     occupied = _threshold(meta, "occupied_thresh", 0.65, path)
     free = _threshold(meta, "free_thresh", 0.196, path)
     if not free < occupied:
@@ -217,7 +213,7 @@ def _threshold(meta: dict, key: str, default: float, path: Path) -> float:
     value = yaml_number(meta.get(key, default))
     if value is None or not 0 <= value <= 1:
         raise SelrosError(f"{path}: {key} must be an occupancy probability between 0 and 1, got "
-                          f"{_short(meta[key])}")
+                          f"{short_repr(meta[key], 60)}")
     return value
 
 

@@ -43,9 +43,7 @@ def semantic_document(result: RunResult) -> dict[str, Any]:
     return {
         "home": result.scene.id, "resolution": result.scene.map.resolution, "origin": list(result.scene.map.origin),
         "rooms": rooms, "segments": segments, "warnings": result.semantic.warnings,
-        "skipped": result.scene.skipped, "timings_s": result.timings, "llm_usage": {
-            **result.transcript.totals(),
-            "failed_requests": sum(entry.error is not None for entry in result.transcript.entries)},
+        "skipped": result.scene.skipped, "timings_s": result.timings, "llm_usage": result.transcript.totals(),
     }
 
 

@@ -230,7 +230,7 @@ class Pipeline:
     def _check_backend(self, transcript: Transcript, semantic: SemanticInfo) -> None:
         """A backend that failed every request fails the run (unless the recipe allows fallback labels);
         failures of some requests become a warning."""
-        failed = [entry.error for entry in transcript.entries if entry.error is not None]
+        failed = transcript.errors()
         if not failed:
             return
         source, total = self._source("backend"), len(transcript.entries)
