@@ -19,6 +19,7 @@ import numpy as np
 
 from selros_core import SelrosError
 from selros_core.mapio import label_colors
+from selros_core.overview import draw_label
 
 from .bags import open_bag
 from .messages import Topics, yaw_of
@@ -72,11 +73,7 @@ def draw_results(path: Path, topics: Topics | None = None, size_px: int = 1000) 
     for marker in getattr(messages.get(topics.names), "markers", []):
         if marker.action != 0:
             continue
-        (tw, th), baseline = cv2.getTextSize(marker.text, cv2.FONT_HERSHEY_SIMPLEX, font_scale, 1)
-        x, y = to_pixel(marker.pose.position)
-        x, y = x - tw // 2, y + th // 2
-        cv2.rectangle(image, (x - 3, y - th - 3), (x + tw + 3, y + baseline + 1), (40, 40, 40), cv2.FILLED)
-        cv2.putText(image, marker.text, (x, y), cv2.FONT_HERSHEY_SIMPLEX, font_scale, (255, 255, 255), 1, cv2.LINE_AA)
+        draw_label(image, marker.text, *to_pixel(marker.pose.position), font_scale)
     return image
 
 
