@@ -247,7 +247,6 @@ class CrossValidation:
     candidates: list[dict]
     cases: list[Case]
     scores: np.ndarray  # (candidates, cases) IoU
-    fold_of: np.ndarray  # fold of every case
     chosen: list[int]  # candidate chosen on the training part of each fold
     held_out: np.ndarray  # (cases,) IoU of the candidate chosen without the case's fold
     default: int  # index of the shipped defaults among the candidates
@@ -259,13 +258,40 @@ def objective(scores: np.ndarray, parts: np.ndarray, mask: np.ndarray) -> np.nda
     return np.mean([scores[:, mask & (parts == part)].mean(axis=1) for part in np.unique(parts[mask])], axis=0)
 
 
+def grid_candidates(grid: dict[str, list]) -> list[dict]:
+    """Every combination of a grid of parameter values."""
+    return [dict(zip(grid, values)) for values in itertools.product(*grid.values())]
+
+
+def fold_choices(scores: np.ndarray, parts: np.ndarray, folds: np.ndarray) -> tuple[np.ndarray, dict]:
+    """Cross-validation over folds of cases.
+
+    Parameters
+    ----------
+    scores : (candidates, cases) IoU
+    parts : (cases,) the part of the corpus of each case (:func:`objective` averages over parts)
+    folds : (cases,) the fold of each case
+
+    Returns
+    -------
+    held_out : (cases,) each case's IoU under the candidate chosen without its fold
+    chosen : fold -> index of the candidate chosen on the other folds
+    """
+    held_out, chosen = np.zeros(scores.shape[1]), {}
+    for fold in np.unique(folds).tolist():
+        test = folds == fold
+        chosen[fold] = int(np.argmax(objective(scores, parts, ~test)))
+        held_out[test] = scores[chosen[fold], test]
+    return held_out, chosen
+
+
 def cross_validate(name: str, parts: dict[str, list[Case]]) -> CrossValidation:
     """Choose the thresholds of ``CV_GRIDS[name]`` by ``CV_FOLDS``-fold cross-validation over the parts.
 
     Every map of a part (both versions of a plan) falls into one fold, in turn by name.
     """
     grid = CV_GRIDS[name]
-    candidates = [dict(zip(grid, values)) for values in itertools.product(*grid.values())]
+    candidates = grid_candidates(grid)
     defaults = default_registry().load_class("segmenter", name).Params().model_dump()
     current = {key: defaults[key] for key in grid}
     if current not in candidates:
@@ -278,13 +304,9 @@ def cross_validate(name: str, parts: dict[str, list[Case]]) -> CrossValidation:
         fold_of += [names.index(case.name) % CV_FOLDS for case in members]
     part_of, fold_of = np.array(part_of), np.array(fold_of)
     scores = np.stack([case_scores(name, candidate, cases) for candidate in candidates])
-    chosen, held_out = [], np.zeros(len(cases))
-    for fold in range(CV_FOLDS):
-        best = int(np.argmax(objective(scores, part_of, fold_of != fold)))
-        chosen.append(best)
-        held_out[fold_of == fold] = scores[best, fold_of == fold]
+    held_out, chosen = fold_choices(scores, part_of, fold_of)
     every = np.ones(len(cases), dtype=bool)
-    return CrossValidation(name, candidates, cases, scores, fold_of, chosen, held_out,
+    return CrossValidation(name, candidates, cases, scores, list(chosen.values()), held_out,
                            candidates.index(current), int(np.argmax(objective(scores, part_of, every))))
 
 

@@ -35,7 +35,6 @@ Run (from the repository root)::
 from __future__ import annotations
 
 import argparse
-import itertools
 import statistics
 import sys
 import time
@@ -51,7 +50,8 @@ from selros_core.registry import default_registry
 from selros_core.types import OccupancyMap
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from segmentation import DATA, REPO, corpus_cases, home_cases, ipa_cases  # noqa: E402
+from segmentation import (DATA, REPO, corpus_cases, fold_choices, grid_candidates, home_cases,  # noqa: E402
+                          ipa_cases, objective)
 
 SECTION = "## vrf on release homes"
 # Cut parameters only (the graph is built once per map). An earlier grid also tried
@@ -134,10 +134,6 @@ def all_maps() -> tuple[list[Map], list[str]]:
     return maps + generated, notes
 
 
-def combinations() -> list[dict]:
-    return [dict(zip(GRID, values)) for values in itertools.product(*GRID.values())]
-
-
 def run_grid(maps: list[Map], combos: list[dict], fixed: dict | None = None) -> dict[str, np.ndarray]:
     """IoU, segment counts, room counts, warned flags and CPU seconds: arrays of (maps, combinations).
 
@@ -167,33 +163,6 @@ def run_grid(maps: list[Map], combos: list[dict], fixed: dict | None = None) -> 
     return out
 
 
-def objective(iou: np.ndarray, maps: list[Map], keep: np.ndarray) -> np.ndarray:
-    """Per combination: the mean over sources of the mean IoU of the kept maps of each source."""
-    sources = sorted({SOURCE[m.group] for m in maps})
-    means = []
-    for source in sources:
-        rows = keep & np.array([SOURCE[m.group] == source for m in maps])
-        if rows.any():
-            means.append(iou[rows].mean(axis=0))
-    return np.mean(means, axis=0)
-
-
-def choose(iou: np.ndarray, maps: list[Map], keep: np.ndarray) -> int:
-    return int(np.argmax(objective(iou, maps, keep)))
-
-
-def cross_validated(iou: np.ndarray, maps: list[Map]) -> tuple[np.ndarray, dict[str, int]]:
-    """Each map's IoU under the combination chosen without its fold, and that choice per fold."""
-    folds = np.array([m.fold for m in maps])
-    scores = np.zeros(len(maps))
-    chosen = {}
-    for fold in sorted(set(folds)):
-        held_out = folds == fold
-        chosen[fold] = choose(iou, maps, ~held_out)
-        scores[held_out] = iou[held_out, chosen[fold]]
-    return scores, chosen
-
-
 def default_index(combos: list[dict]) -> int | None:
     from selros_segmenters.vrf import VRFSegmenter
 
@@ -210,13 +179,13 @@ def home_tables(fixed: dict | None = None) -> list[str]:
     ``fixed``: further non-default vrf parameters of every run (the section then says so).
     """
     maps, notes = all_maps()
-    combos = combinations()
+    combos = grid_candidates(GRID)
     started = time.time()
     grid = run_grid(maps, combos, fixed)
     elapsed = time.time() - started
-    everything = np.ones(len(maps), dtype=bool)
-    best = choose(grid["iou"], maps, everything)
-    cv_scores, chosen = cross_validated(grid["iou"], maps)
+    scores, sources = grid["iou"].T, np.array([SOURCE[m.group] for m in maps])
+    best = int(np.argmax(objective(scores, sources, np.ones(len(maps), dtype=bool))))
+    cv_scores, chosen = fold_choices(scores, sources, np.array([m.fold for m in maps]))
     default = None if fixed else default_index(combos)
     groups = np.array([m.group for m in maps])
     describe = lambda j: ", ".join(f"{key} {value}" for key, value in combos[j].items())  # noqa: E731

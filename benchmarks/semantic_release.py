@@ -19,6 +19,7 @@ too. Writes the tables into docs/semantic.md between its results markers.
 from __future__ import annotations
 
 import argparse
+import json
 import itertools
 import statistics
 import sys
@@ -29,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from selros_core import SegmentFacts, Transcript
+from selros_core import SegmentFacts, SemanticInfo, Transcript
 from selros_core.mapio import read_label_image
 from selros_core.merge import AdjacencyMerger
 from selros_core.metrics import segmentation_metrics, semantic_accuracy
@@ -37,6 +38,7 @@ from selros_core.pipeline import Pipeline
 from selros_core.recipe import load_recipe
 from selros_core.registry import default_registry
 from selros_datasets.release import read_release_home, release_home_ids
+from selros_environments.fit_detector import release_kind
 from selros_semantic.crossval import best_candidate, cross_validate, stratified_folds
 from selros_semantic.labeler import HierarchicalLabeler
 
@@ -67,10 +69,9 @@ class Home:
     authors: np.ndarray | None
 
 
-def home_kind(data: Path, home_id: str) -> str:
-    """The release's layout variant of a home: its centres file writes colours in double brackets or not."""
-    text = (data / "vrf" / f"{home_id}_bgr_centers.txt").read_text(errors="replace")
-    return "double-bracket centres" if "[[" in text else "single-bracket centres"
+def home_kind(home_id: str) -> str:
+    """The release's layout variant of a home: homes 21-30 write their centres' colours in double brackets."""
+    return {"02m": "single-bracket centres", "025m": "double-bracket centres"}[release_kind(home_id)]
 
 
 def load_homes(scenes, pipeline: Pipeline, kind_of) -> list[Home]:
@@ -89,7 +90,7 @@ def load_homes(scenes, pipeline: Pipeline, kind_of) -> list[Home]:
 
 def release_homes(data: Path, pipeline: Pipeline) -> list[Home]:
     return load_homes((read_release_home(data, h) for h in release_home_ids(data)), pipeline,
-                      lambda home_id: home_kind(data, home_id))
+                      home_kind)
 
 
 def corpus_homes(count: int, pipeline: Pipeline) -> list[Home]:
@@ -123,12 +124,24 @@ def candidates(recipe: dict) -> list[dict[str, dict[str, Any]]]:
     return result
 
 
-def run_home(home: Home, labeler: HierarchicalLabeler, backend, merger: AdjacencyMerger) -> dict:
-    """S' of one home and its scores (IoU, MSIoU, accuracy of the S and S' labels, seconds)."""
+def label_home(home: Home, labeler: HierarchicalLabeler, backend) -> tuple[SemanticInfo, float]:
+    """The labels of one home's segments and the seconds they took."""
     start = time.perf_counter()
     semantic = labeler.label(home.facts, backend, Transcript())
+    return semantic, time.perf_counter() - start
+
+
+def run_home(home: Home, labeler: HierarchicalLabeler, backend, merger: AdjacencyMerger,
+             labelled: tuple[SemanticInfo, float] | None = None) -> dict:
+    """S' of one home and its scores (IoU, MSIoU, accuracy of the S and S' labels, seconds).
+
+    ``labelled``: the home's :func:`label_home` result when it is already known (the merger does not
+    change the labels, so candidates that differ only in the merger share them).
+    """
+    semantic, seconds = labelled or label_home(home, labeler, backend)
+    start = time.perf_counter()
     merged, mapping = merger.merge(home.labels, semantic, home.rooms)
-    seconds = time.perf_counter() - start
+    seconds += time.perf_counter() - start
     room_labels: dict[int, str] = {}
     for seg, room in sorted(mapping.items()):
         room_labels.setdefault(room, semantic.labels[seg])
@@ -149,10 +162,14 @@ def score_table(homes: list[Home], grid: list[dict], recipe, labeler) -> dict[in
     """Scores of every candidate on every home."""
     registry = default_registry()
     table: dict[int, dict[str, dict]] = {}
+    labelled: dict[str, dict[str, tuple[SemanticInfo, float]]] = {}  # backend params -> home -> labels
     for index, params in enumerate(grid):
-        backend = registry.create("backend", recipe.backend.name, params["backend"])
+        key = json.dumps(params["backend"], sort_keys=True)
+        if key not in labelled:
+            backend = registry.create("backend", recipe.backend.name, params["backend"])
+            labelled[key] = {home.id: label_home(home, labeler, backend) for home in homes}
         merger = registry.create("merger", recipe.merger.name, params["merger"])
-        table[index] = {home.id: run_home(home, labeler, backend, merger) for home in homes}
+        table[index] = {home.id: run_home(home, labeler, None, merger, labelled[key][home.id]) for home in homes}
     return table
 
 
@@ -200,9 +217,10 @@ def evaluate(data: Path, recipe_path: Path, cassette: Path | None, corpus: int =
         v1 = HierarchicalLabeler(HierarchicalLabeler.Params(mode="selros", prompt_version="v1", max_retries=2))
         paper_merge = registry.create("merger", recipe.merger.name, {"evidence": False})
         for home in homes:
-            rows[home.id]["llm_paper_merge"] = run_home(home, v1, replay, paper_merge)
+            labelled = label_home(home, v1, replay)
+            rows[home.id]["llm_paper_merge"] = run_home(home, v1, replay, paper_merge, labelled)
             fitted = registry.create("merger", recipe.merger.name, grid[cv.chosen[home.id]]["merger"])
-            rows[home.id]["llm"] = run_home(home, v1, replay, fitted)
+            rows[home.id]["llm"] = run_home(home, v1, replay, fitted, labelled)
     return {"rows": rows, "grid": grid, "cv": cv, "kinds": {h.id: h.kind for h in homes}, "folds": folds,
             "corpus": corpus_fit}
 
