@@ -30,21 +30,21 @@ import warnings
 from pathlib import Path
 from typing import Any
 
-import cv2
 import numpy as np
 
 from selros_core import Scene
 from selros_core.evaluate import home_summary
 from selros_core.interpret import interpret_rooms
+from selros_core.mapio import write_image
 from selros_core.pipeline import Pipeline
 from selros_core.recipe import load_recipe
 from selros_core.metrics import segmentation_metrics
 from selros_datasets.release import read_release_home, release_home_ids
 from selros_datasets.release_like import home_kind
 from selros_environments.corpus import corpus_home
+from selros_environments.fit_detector import release_kind
 from selros_environments.list_statistics import home_statistics, segment_contexts, summarise
 
-KIND_OF_DEV = {"02m": lambda h: int(h) <= 20, "025m": lambda h: int(h) > 20}
 RESERVED_BGR = {(0, 0, 0), (255, 255, 255), (255, 0, 0)}
 
 
@@ -72,15 +72,14 @@ def write_release_home(scene: Scene, directory: Path, room_types: dict[str, list
     colours = dict(zip(segments, distinct_colours(len(segments), len(segments) * 7919 + 1)))
     vrf = colour_image(scene.segmentation, colours)
     vrf[(scene.segmentation == 0) & scene.map.free] = (255, 255, 255)
-    cv2.imwrite(str(directory / "vrf" / f"{scene.id}_segmented.png"), vrf)
+    write_image(directory / "vrf" / f"{scene.id}_segmented.png", vrf)
     rooms = interpret_rooms(scene.segmentation, scene.map.resolution)
     centres, lines = [], []
     height, width = scene.segmentation.shape
     lines.append(f"Entire Map's size is ({width * scene.map.resolution:.1f}, {height * scene.map.resolution:.1f})")
     for number, segment in enumerate(segments, start=1):
         info = rooms[segment]
-        rows, cols = np.nonzero(scene.segmentation == segment)
-        x, y = scene.map.pixel_to_world(float(rows.mean()), float(cols.mean()))
+        x, y = scene.map.pixel_to_world(*info.centroid)
         b, g, r = colours[segment]
         centres.append(f"Room #{number}, center [{x:.2f}, {y:.2f}], color [B: {b}, G: {g}, R: {r}]")
         adjacent = ", ".join(f"Room {segments.index(n) + 1:03d}" for n in info.adjacent) or "No adjacent rooms"
@@ -91,7 +90,7 @@ def write_release_home(scene: Scene, directory: Path, room_types: dict[str, list
     (directory / "object_information" / f"{scene.id}_segmented_with_object_list.txt").write_text("\n".join(lines) + "\n")
     gt = scene.ground_truth
     gt_colours = dict(zip(sorted(gt.types), distinct_colours(len(gt.types), 104729 + len(gt.types))))
-    cv2.imwrite(str(directory / "ground_truth" / f"{scene.id}_ground_truth.png"), colour_image(gt.labels, gt_colours))
+    write_image(directory / "ground_truth" / f"{scene.id}_ground_truth.png", colour_image(gt.labels, gt_colours))
     room_types[scene.id] = [{"rgb": [r, g, b], "type": gt.types[room]} for room, (b, g, r) in gt_colours.items()]
 
 
@@ -210,7 +209,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.dev.is_dir():
         for home_id in release_home_ids(args.dev):
             scene = read_release_home(args.dev, home_id)
-            kind = "025m" if KIND_OF_DEV["025m"](home_id) else "02m"
+            kind = release_kind(home_id)
             dev[kind].append(home_figures(scene))
             dev_scenes[f"dev {kind}"].append(scene)
     printed: dict[str, Any] = {}
