@@ -253,16 +253,24 @@ def _ragged(free: np.ndarray, rng: np.random.Generator) -> np.ndarray:
 
 def _furnish(canvas: _Canvas, rng: np.random.Generator, rooms: list[_Room], wall: float, doors: list[tuple],
              corridors: list[tuple]) -> None:
-    """Draw Bormann-style furniture into ``canvas.furniture``, keeping door openings and their approach clear."""
-    keep_clear = np.zeros(canvas.rooms.shape, dtype=np.uint8)
+    """Draw Bormann-style furniture into ``canvas.furniture``; door openings themselves stay clear.
+
+    As in the Bormann maps, cabinets also stand right beside doors, along corridor walls and
+    out from a wall like a partition, and pillars stand at door sides and corridor walls:
+    the furniture that narrows passages and makes new clearance minima.
+    """
+    opening, approach = np.zeros(canvas.rooms.shape, dtype=np.uint8), np.zeros(canvas.rooms.shape, dtype=np.uint8)
     for x0, y0, x1, y1 in doors:
-        canvas.rect(keep_clear, x0 - 0.5, y0 - 0.5, x1 + 0.5, y1 + 0.5, 1)
+        canvas.rect(opening, x0 - 0.05, y0 - 0.05, x1 + 0.05, y1 + 0.05, 1)
+        canvas.rect(approach, x0 - 0.5, y0 - 0.5, x1 + 0.5, y1 + 0.5, 1)
     for room in rooms:
-        if rng.random() < 0.1:
+        if rng.random() < 0.08:
             continue  # an empty room
         x0, y0, x1, y1 = room.x0 + wall / 2, room.y0 + wall / 2, room.x1 - wall / 2, room.y1 - wall / 2
         for _ in range(int(rng.integers(0, 3))):
             _cabinet(canvas, rng, x0, y0, x1, y1)
+        if rng.random() < 0.05:
+            _partition(canvas, rng, x0, y0, x1, y1)
         if rng.random() < 0.35:  # a pillar or a plant, often in a corner
             radius = rng.uniform(0.2, 0.4)
             gap = rng.uniform(0.0, 0.3)
@@ -271,15 +279,66 @@ def _furnish(canvas: _Canvas, rng: np.random.Generator, rooms: list[_Room], wall
             canvas.disc(cx, cy, radius)
         for _ in range(int(rng.integers(1, 4))):
             _table_with_chairs(canvas, rng, x0, y0, x1, y1)
-    for x0, y0, x1, y1 in corridors:  # a few plants and bins in the corridors
-        for _ in range(int(rng.integers(0, 3))):
-            along_x = x1 - x0 > y1 - y0
-            t = rng.uniform(0.1, 0.9)
+    canvas.furniture &= approach == 0  # room furniture leaves the way to a door free
+    for x0, y0, x1, y1 in doors:  # cabinets and pillars beside doors, on either side of the wall
+        if rng.random() < 0.1:
+            _beside_door(canvas, rng, x0, y0, x1, y1)
+    for x0, y0, x1, y1 in corridors:  # cabinets, benches, plants and bins along the corridor walls
+        along_x = x1 - x0 > y1 - y0
+        length, width = (x1 - x0, y1 - y0) if along_x else (y1 - y0, x1 - x0)
+        for _ in range(int(rng.poisson(length / 20))):
+            depth, size = rng.uniform(0.3, min(0.6, 0.3 * width)), rng.uniform(1.0, 3.0)
+            t = rng.uniform(0, max(length - size, 0.0))
+            near = wall / 2 if rng.random() < 0.5 else width - wall / 2 - depth
             if along_x:
-                canvas.disc(x0 + t * (x1 - x0), y0 + wall / 2 + 0.25, rng.uniform(0.1, 0.25))
+                canvas.rect(canvas.furniture, x0 + t, y0 + near, x0 + t + size, y0 + near + depth, 1)
             else:
-                canvas.disc(x0 + wall / 2 + 0.25, y0 + t * (y1 - y0), rng.uniform(0.1, 0.25))
-    canvas.furniture &= (canvas.rooms > 0) & (keep_clear == 0)
+                canvas.rect(canvas.furniture, x0 + near, y0 + t, x0 + near + depth, y0 + t + size, 1)
+        for _ in range(int(rng.integers(0, 3))):
+            t, radius = rng.uniform(0.1, 0.9) * length, rng.uniform(0.1, 0.3)
+            near = wall / 2 + radius if rng.random() < 0.5 else width - wall / 2 - radius
+            canvas.disc(*((x0 + t, y0 + near) if along_x else (x0 + near, y0 + t)), radius)
+    canvas.furniture &= (canvas.rooms > 0) & (opening == 0)
+
+
+def _beside_door(canvas: _Canvas, rng: np.random.Generator, x0: float, y0: float, x1: float, y1: float) -> None:
+    """A pillar, or a cabinet along the wall, just beside the door opening ``x0..x1, y0..y1``."""
+    horizontal = x1 - x0 > y1 - y0  # the opening runs along x: the wall is horizontal
+    side = 1 if rng.random() < 0.5 else -1  # which face of the wall
+    end = rng.random() < 0.5  # beside the opening's start or its end
+    gap = rng.uniform(0.0, 0.15)
+    if rng.random() < 0.5:
+        radius = rng.uniform(0.15, 0.3)
+        along = (x1 + gap + radius if end else x0 - gap - radius) if horizontal else \
+            (y1 + gap + radius if end else y0 - gap - radius)
+        across = ((y1 if side > 0 else y0) + side * radius) if horizontal else ((x1 if side > 0 else x0) + side * radius)
+        canvas.disc(*((along, across) if horizontal else (across, along)), radius)
+        return
+    depth, length = rng.uniform(0.35, 0.7), rng.uniform(0.6, 1.8)
+    a0 = (x1 + gap if end else x0 - gap - length) if horizontal else (y1 + gap if end else y0 - gap - length)
+    b0 = ((y1 if side > 0 else y0 - depth)) if horizontal else ((x1 if side > 0 else x0 - depth))
+    if horizontal:
+        canvas.rect(canvas.furniture, a0, b0, a0 + length, b0 + depth, 1)
+    else:
+        canvas.rect(canvas.furniture, b0, a0, b0 + depth, a0 + length, 1)
+
+
+def _partition(canvas: _Canvas, rng: np.random.Generator, x0: float, y0: float, x1: float, y1: float) -> None:
+    """A cabinet or shelf standing out from one wall of the room ``x0..x1, y0..y1`` like a partition."""
+    depth, length = rng.uniform(0.3, 0.6), rng.uniform(1.0, 2.2)
+    side = rng.choice(["top", "bottom", "left", "right"])
+    if side in ("top", "bottom"):
+        if y1 - y0 < length + 1.0 or x1 - x0 < depth + 1.5:
+            return
+        a = rng.uniform(x0 + 0.7, x1 - 0.7 - depth)
+        b0 = y0 if side == "top" else y1 - length
+        canvas.rect(canvas.furniture, a, b0, a + depth, b0 + length, 1)
+    else:
+        if x1 - x0 < length + 1.0 or y1 - y0 < depth + 1.5:
+            return
+        a = rng.uniform(y0 + 0.7, y1 - 0.7 - depth)
+        b0 = x0 if side == "left" else x1 - length
+        canvas.rect(canvas.furniture, b0, a, b0 + length, a + depth, 1)
 
 
 def _cabinet(canvas: _Canvas, rng: np.random.Generator, x0: float, y0: float, x1: float, y1: float) -> None:
