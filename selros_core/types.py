@@ -61,19 +61,26 @@ class OccupancyMap(_ArrayModel):
     def shape(self) -> tuple[int, int]:
         return self.cells.shape  # type: ignore[return-value]
 
-    def pixel_to_world(self, row: float, col: float) -> tuple[float, float]:
-        """World (x, y) in metres of the centre of pixel (row, col)."""
-        height = self.cells.shape[0]
-        return (
-            self.origin[0] + (col + 0.5) * self.resolution,
-            self.origin[1] + (height - row - 0.5) * self.resolution,
-        )
+    def pixel_to_world(self, row: Any, col: Any) -> tuple[Any, Any]:
+        """World (x, y) in metres of the centre of pixel (row, col), through the origin's position and yaw.
+
+        Takes numbers or arrays of rows and columns; gives floats or arrays.
+        """
+        local_x = (np.asarray(col, dtype=float) + 0.5) * self.resolution
+        local_y = (self.cells.shape[0] - np.asarray(row, dtype=float) - 0.5) * self.resolution
+        x0, y0, yaw = self.origin
+        cos, sin = np.cos(yaw), np.sin(yaw)
+        x, y = x0 + cos * local_x - sin * local_y, y0 + sin * local_x + cos * local_y
+        return (float(x), float(y)) if x.ndim == 0 else (x, y)
 
     def world_to_pixel(self, x: float, y: float) -> tuple[int, int]:
-        """(row, col) of the pixel containing world point (x, y)."""
-        height = self.cells.shape[0]
-        col = int(np.floor((x - self.origin[0]) / self.resolution))
-        row = int(np.floor(height - (y - self.origin[1]) / self.resolution))
+        """(row, col) of the pixel containing world point (x, y): the inverse of :meth:`pixel_to_world`."""
+        x0, y0, yaw = self.origin
+        cos, sin = np.cos(yaw), np.sin(yaw)
+        dx, dy = x - x0, y - y0
+        local_x, local_y = cos * dx + sin * dy, -sin * dx + cos * dy
+        col = int(np.floor(local_x / self.resolution))
+        row = int(np.floor(self.cells.shape[0] - local_y / self.resolution))
         return row, col
 
 

@@ -105,6 +105,17 @@ def test_colour_images_drop_noise_white_and_blue_dots(tmp_path):
     assert len(np.unique(labels[:20][labels[:20] > 0])) == 1
 
 
+def test_pixel_centres_turn_with_the_origin_yaw_and_back():
+    occupancy = OccupancyMap(cells=np.zeros((3, 4), np.uint8), resolution=0.5, origin=(1.0, 2.0, np.pi / 2))
+    # bottom-left pixel: 0.25 m along the map's x axis (world +y) and 0.25 m along its y axis (world -x)
+    assert occupancy.pixel_to_world(2, 0) == pytest.approx((0.75, 2.25))
+    assert occupancy.pixel_to_world(0, 3) == pytest.approx((-0.25, 3.75))
+    rows, cols = np.meshgrid(np.arange(3), np.arange(4), indexing="ij")
+    xs, ys = occupancy.pixel_to_world(rows, cols)
+    assert [occupancy.world_to_pixel(x, y) for x, y in zip(xs.ravel(), ys.ravel())] == \
+        list(zip(rows.ravel().tolist(), cols.ravel().tolist()))
+
+
 def test_ros_occupancy_grid_rows_start_at_the_bottom():
     from selros_core.mapio import from_ros_occupancy_grid
 

@@ -168,15 +168,9 @@ def rooms_message(labels: np.ndarray, occupancy: OccupancyMap, frame: dict[str, 
     return grid_message(values, occupancy.resolution, frame)
 
 
-def _to_world(occupancy: OccupancyMap, frame: dict[str, Any], rows: np.ndarray, cols: np.ndarray,
-              z: float = 0.0) -> list[dict[str, float]]:
-    """World points (in the frame) of pixel centres, through the grid's origin pose (position and yaw)."""
-    origin = frame["origin"]
-    yaw = yaw_of(origin["orientation"])
-    local_x = (cols + 0.5) * occupancy.resolution
-    local_y = (occupancy.shape[0] - rows - 0.5) * occupancy.resolution
-    x = origin["position"]["x"] + math.cos(yaw) * local_x - math.sin(yaw) * local_y
-    y = origin["position"]["y"] + math.sin(yaw) * local_x + math.cos(yaw) * local_y
+def _to_world(occupancy: OccupancyMap, rows: np.ndarray, cols: np.ndarray, z: float = 0.0) -> list[dict[str, float]]:
+    """World points of pixel centres (the map's frame), through the grid's origin pose."""
+    x, y = occupancy.pixel_to_world(rows, cols)
     return [{"x": float(a), "y": float(b), "z": z} for a, b in zip(np.atleast_1d(x), np.atleast_1d(y))]
 
 
@@ -200,7 +194,7 @@ def names_message(result: RunResult, frame: dict[str, Any]) -> dict[str, Any]:
     occupancy = result.scene.map
     markers = [_delete_all(frame, "selros_room_names")]
     for room, viewpoint in sorted(result.room_viewpoints.items()):
-        position = _to_world(occupancy, frame, np.array([viewpoint.row]), np.array([viewpoint.col]), z=0.3)[0]
+        position = _to_world(occupancy, np.array([viewpoint.row]), np.array([viewpoint.col]), z=0.3)[0]
         marker = _marker(frame, "selros_room_names", room, MARKER_TEXT,
                          scale={"x": 0.0, "y": 0.0, "z": TEXT_HEIGHT_M}, color={"r": 1.0, "g": 1.0, "b": 1.0, "a": 1.0},
                          text=result.improved.room_labels.get(room, f"Room{room}"))
@@ -226,7 +220,7 @@ def outlines_message(result: RunResult, frame: dict[str, Any]) -> dict[str, Any]
         points: list[dict[str, float]] = []
         for contour in contours:
             corners = contour[:, 0, :]
-            ring = _to_world(result.scene.map, frame, corners[:, 1], corners[:, 0], z=0.05)
+            ring = _to_world(result.scene.map, corners[:, 1], corners[:, 0], z=0.05)
             for start, end in zip(ring, ring[1:] + ring[:1]):
                 points += [start, end]
         markers.append(_marker(frame, "selros_room_outlines", room, MARKER_LINE_LIST,
