@@ -11,7 +11,9 @@ and ``ID_bgr_centers.txt``, ``object_information/``, ``ground_truth/``,
 ``room_types.json``; no centre dots), so ``selros eval RECIPE --dataset
 selros-release:DIR`` reads them like the release. Prints, per kind of home, the
 corpus's statistics beside the dev homes': rooms, free area, segments of S and their
-IoU / MSIoU, and the object-list statistics the detector model was fitted to.
+IoU / MSIoU, and the object-list statistics the detector model was fitted to (per room
+type too: the share of its segments naming one of its signature objects, or another
+type's); then the same for both kinds together.
 
 With ``--recipe`` (and any ``--variant``: the recipe with some overrides) it also
 runs each recipe on the dev homes and on the first ``--eval-count`` corpus homes and
@@ -43,7 +45,7 @@ from selros_datasets.release import read_release_home, release_home_ids
 from selros_datasets.release_like import home_kind
 from selros_environments.corpus import corpus_home
 from selros_environments.fit_detector import release_kind
-from selros_environments.list_statistics import home_statistics, segment_contexts, summarise
+from selros_environments.list_statistics import SIGNATURES, home_statistics, segment_contexts, summarise
 
 RESERVED_BGR = {(0, 0, 0), (255, 255, 255), (255, 0, 0)}
 
@@ -114,7 +116,11 @@ def summary_row(figures: list[dict[str, Any]]) -> dict[str, float]:
             "S MSIoU %": 100 * float(np.mean([f["s_msiou"] for f in figures])),
             "labels per segment": lists["labels_per_segment"],
             **{f"{name} %": 100 * lists[f"{name}_share"] for name in
-               ("own", "neighbour", "elsewhere", "anywhere", "nowhere", "home_wide")}}
+               ("own", "neighbour", "elsewhere", "anywhere", "nowhere", "home_wide")},
+            **{key: value for room in SIGNATURES for key, value in (
+                (f"{room} segments", lists[f"{room}_segments"]),
+                (f"{room}: own signature %", 100 * lists[f"{room}_own_signature"]),
+                (f"{room}: other's signature %", 100 * lists[f"{room}_other_signature"]))}}
 
 
 def print_comparison(title: str, columns: dict[str, dict[str, float]]) -> None:
@@ -123,8 +129,8 @@ def print_comparison(title: str, columns: dict[str, dict[str, float]]) -> None:
     print("| | " + " | ".join(names) + " |")
     print("|---|" + "---:|" * len(names))
     for key in next(iter(columns.values())):
-        print(f"| {key} | " + " | ".join(f"{columns[n][key]:.1f}" if key != "homes" else f"{columns[n][key]:.0f}"
-                                        for n in names) + " |")
+        print(f"| {key} | " + " | ".join(f"{columns[n][key]:.0f}" if key == "homes" or key.endswith(" segments")
+                                        else f"{columns[n][key]:.1f}" for n in names) + " |")
 
 
 def parse_variant(text: str, recipe: Path) -> tuple[str, Path, list[str]]:
@@ -213,14 +219,15 @@ def main(argv: list[str] | None = None) -> int:
             dev[kind].append(home_figures(scene))
             dev_scenes[f"dev {kind}"].append(scene)
     printed: dict[str, Any] = {}
-    for kind in ("02m", "025m"):
+    dev["all"], corpus["all"] = dev["02m"] + dev["025m"], corpus["02m"] + corpus["025m"]
+    for kind in ("02m", "025m", "all"):
         columns = {}
         if dev[kind]:
             columns[f"dev {kind}"] = summary_row(dev[kind])
         if corpus[kind]:
             columns[f"corpus {kind}"] = summary_row(corpus[kind])
         if columns:
-            print_comparison(f"Homes of kind {kind}", columns)
+            print_comparison(f"Homes of kind {kind}" if kind != "all" else "Homes of both kinds", columns)
             printed[kind] = columns
     if args.recipe:
         groups = {**{k: v for k, v in dev_scenes.items() if v}, **{k: v for k, v in kept.items() if v}}

@@ -1,11 +1,14 @@
 """A detector model whose object lists read like Detic's on the SeLRoS release.
 
 Detic looks from a segment's viewpoint in four directions and lists LVIS names: many
-of the objects of the viewer's room, some of the rooms next to it (through doorways
-and open plans), a few from farther away, a handful of labels that every viewpoint
-of a home reports (fixtures, large objects seen from everywhere, a repeated false
-detection), parts of the house seen anywhere (door knobs, handles) and a few things
-no home has. :func:`room_labels` draws such a list for
+of the objects of the viewer's room — the large, conspicuous ones (a bed, a toilet,
+a sofa, a fridge) nearly always, hand-held things seldom — some of the rooms next to
+it (through doorways and open plans), a few from farther away, a handful of labels
+that every viewpoint of a home reports (fixtures, a small generic object of the home
+seen in everything, a repeated false detection), parts of the house seen anywhere
+(door knobs, handles) and a few things no home has. How conspicuous an object is
+comes from its type (:func:`.lvis.salience_class`, knowledge); how much that
+matters is a fitted rate. :func:`room_labels` draws such a list for
 a viewer in one ground-truth room of a scene; the rates are a
 :class:`DeticLikeModel`, fitted per kind of release home to the dev homes' lists by
 :mod:`selros_environments.fit_detector` and shipped in ``detic_like.yaml``. Object
@@ -25,7 +28,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from selros_core import DetectedObject, ObjectDetector, Scene, SelrosError, View
 
 from .list_statistics import room_neighbours, segment_rooms
-from .lvis import FIXTURES, HALLUCINATIONS, OBJECT_NAMES
+from .lvis import FIXTURES, HALLUCINATIONS, OBJECT_NAMES, visibility
 
 MODELS_FILE = "detic_like.yaml"
 KINDS = ("02m", "025m")
@@ -37,9 +40,17 @@ class DeticLikeModel(BaseModel):
     """Rates of the detector model for one kind of home (probabilities per viewpoint unless said otherwise)."""
 
     model_config = ConfigDict(extra="forbid")
-    own_rate: float = Field(0.6, ge=0, le=1, description="an object of the viewer's room is reported")
-    neighbour_rate: float = Field(0.25, ge=0, le=1, description="an object of a neighbouring room is reported")
-    far_rate: float = Field(0.05, ge=0, le=1, description="an object of any other room is reported")
+    own_rate: float = Field(0.6, ge=0, le=1, description="an object of the viewer's room (of medium salience) "
+                            "is reported")
+    neighbour_rate: float = Field(0.25, ge=0, le=1, description="an object of a neighbouring room (of medium "
+                                  "salience) is reported")
+    far_rate: float = Field(0.05, ge=0, le=1, description="an object of any other room (of medium salience) is "
+                            "reported")
+    salience: float = Field(0.0, ge=0, le=4, description="how much more often a conspicuous object of the "
+                            "viewer's room is reported: one of visibility v (lvis.SALIENCE_VISIBILITY) with "
+                            "1 - (1 - own_rate) ** (v ** salience); 0: all alike")
+    leak_salience: float = Field(0.0, ge=-4, le=4, description="the same for objects of other rooms (neighbour "
+                                 "and far rates); negative: small things leak more than large ones")
     home_wide_labels: float = Field(6.0, ge=0, description="mean number of home-wide labels of a home")
     home_wide_rate: float = Field(0.8, ge=0, le=1, description="a home-wide label is reported")
     fixtures: float = Field(2.0, ge=0, description="mean number of fixture labels (door knobs, lamps, ...) per "
@@ -112,15 +123,25 @@ def _names(object_type: str, rng: np.random.Generator) -> list[str]:
     return [name for name, chance in names if rng.random() < chance]
 
 
+def report_rate(rate: float, object_type: str, salience: float) -> float:
+    """The chance that one viewpoint reports an object: ``rate`` for a medium object, more for a conspicuous one."""
+    return 1.0 - (1.0 - rate) ** (visibility(object_type) ** salience)
+
+
 def draw_home_wide(types_by_room: dict[int, list[str]], model: DeticLikeModel, rng: np.random.Generator) -> list[str]:
-    """The labels most viewpoints of one home report: object names of the home, fixtures, a false detection."""
+    """The labels most viewpoints of one home report: object names of the home, fixtures, a false detection.
+
+    An object's name becomes home-wide with a weight of one over its visibility: what a
+    detector reports everywhere is a small generic thing, seldom a bed or a toilet.
+    """
     count = int(rng.poisson(model.home_wide_labels))
     objects = [t for types in types_by_room.values() for t in types if t in OBJECT_NAMES]
+    weights_of_objects = np.array([1.0 / visibility(t) for t in objects])
     sources, weights = zip(*HOME_WIDE_SOURCES)
     labels: list[str] = []
     for source in rng.choice(sources, size=count, p=np.array(weights) / sum(weights)):
         if source == "object" and objects:
-            names = _names(str(rng.choice(objects)), rng)
+            names = _names(str(rng.choice(objects, p=weights_of_objects / weights_of_objects.sum())), rng)
             if names:
                 labels.append(names[0])
         elif source == "hallucination":
@@ -147,10 +168,12 @@ def room_labels(room: int, types_by_room: dict[int, list[str]], neighbours: dict
     labels: set[str] = set()
     for other, types in sorted(types_by_room.items()):
         rate = model.own_rate if other == room else model.neighbour_rate if other in near else model.far_rate
+        salience = model.salience if other == room else model.leak_salience
         for object_type in types:
             # the names are drawn whether or not the object is reported, so that the same
             # generator state gives the same draws under any rates (fitting compares rates)
-            reported, names = rng.random() < rate, _names(object_type, rng)
+            reported = rng.random() < report_rate(rate, object_type, salience)
+            names = _names(object_type, rng)
             if reported:
                 labels.update(names)
     labels.update(label for label in home_wide if rng.random() < model.home_wide_rate)

@@ -10,6 +10,12 @@ statistics of :mod:`.list_statistics` are measured on the release homes' lists
 ``--count`` generated release-like homes of that kind match them. Writes the models
 file (default: the ``detic_like.yaml`` shipped with this package) with the dev and
 generated statistics beside the rates. ``--homes`` fits on some homes only (a fold).
+
+The statistics matched: labels per segment, the shares of the label classes, the
+home-wide share, and per room type the share of its segments that name one of its
+signature objects and the share that name another type's
+(:data:`.list_statistics.SIGNATURES`); a per-type share counts as far off as its
+standard error on the release homes' segments allows.
 """
 
 from __future__ import annotations
@@ -25,16 +31,20 @@ import yaml
 from selros_core import SelrosError
 
 from .detic_like import MODELS_FILE, DeticLikeModel, draw_home_wide, object_types_by_room, room_labels, scene_rng
-from .list_statistics import (SegmentContext, home_statistics, room_neighbours, segment_contexts, segment_rooms,
-                              summarise)
+from .list_statistics import (SIGNATURES, SegmentContext, home_statistics, room_neighbours, segment_contexts,
+                              segment_rooms, summarise)
 
 TARGETS = ("labels_per_segment", "own_share", "neighbour_share", "elsewhere_share", "nowhere_share",
            "home_wide_share")
+SIGNATURE_TARGETS = tuple(f"{room}_{which}_signature" for room in SIGNATURES for which in ("own", "other"))
 SHARE_TOLERANCE = 0.02  # a share this far off costs as much as labels per segment 5 % off
 COUNT_TOLERANCE = 0.05
-STEPS = {"own_rate": 0.1, "neighbour_rate": 0.05, "far_rate": 0.02, "home_wide_labels": 2.0, "home_wide_rate": 0.1,
-         "fixtures": 1.0, "hallucinations": 1.0}
-UPPER = {"own_rate": 1.0, "neighbour_rate": 1.0, "far_rate": 1.0, "home_wide_rate": 1.0}
+SIGNATURE_TOLERANCE = 0.03  # the least tolerance of a per-type share (above it: its standard error on dev)
+STEPS = {"own_rate": 0.1, "neighbour_rate": 0.05, "far_rate": 0.02, "salience": 0.5, "leak_salience": 0.5,
+         "home_wide_labels": 2.0, "home_wide_rate": 0.1, "fixtures": 1.0, "hallucinations": 1.0}
+LOWER = {"leak_salience": -4.0}
+UPPER = {"own_rate": 1.0, "neighbour_rate": 1.0, "far_rate": 1.0, "home_wide_rate": 1.0, "salience": 4.0,
+         "leak_salience": 4.0}
 
 
 def release_kind(home_id: str) -> str:
@@ -74,14 +84,15 @@ class GeneratedHome:
     contexts: dict[int, SegmentContext]
 
 
-def generated_homes(kind: str, count: int, seed: int = 0, source: str = "simulator",
-                    houses: str = "") -> list[GeneratedHome]:
+def generated_homes(kind: str, count: int, seed: int = 0, source: str = "simulator", houses: str = "",
+                    resolution: float = 0.02) -> list[GeneratedHome]:
     """``count`` release-like homes of a kind, reduced to what the lists need."""
     from .corpus import corpus_home
 
     homes = []
     for index in range(count):
-        scene = corpus_home(index, kind, seed=seed, detector=DeticLikeModel(), source=source, houses=houses)
+        scene = corpus_home(index, kind, seed=seed, resolution=resolution, detector=DeticLikeModel(), source=source,
+                            houses=houses)
         gt, types = scene.ground_truth.labels, scene.ground_truth.types
         contexts = segment_contexts(scene.segmentation, gt, types, scene.map.resolution)
         rooms = segment_rooms(scene.segmentation, gt)
@@ -102,11 +113,22 @@ def generated_summary(homes: list[GeneratedHome], model: DeticLikeModel, seed: i
     return summarise(statistics)
 
 
+def signature_tolerance(target: dict[str, float], key: str) -> float:
+    """The standard error of a per-type share on the target's segments of that type (smoothed, so that a
+    share of 0 or 1 on few segments is no certainty), at least :data:`SIGNATURE_TOLERANCE`."""
+    segments = target[f"{key.split('_')[0]}_segments"]
+    share = (target[key] * segments + 1) / (segments + 2)
+    return max(SIGNATURE_TOLERANCE, float(np.sqrt(share * (1 - share) / max(segments, 1.0))))
+
+
 def mismatch(generated: dict[str, float], target: dict[str, float]) -> float:
     """How far generated statistics are from the target ones (squared, in tolerances)."""
     cost = ((generated["labels_per_segment"] / max(target["labels_per_segment"], 1e-9) - 1) / COUNT_TOLERANCE) ** 2
     for key in TARGETS[1:]:
         cost += ((generated[key] - target[key]) / SHARE_TOLERANCE) ** 2
+    for key in SIGNATURE_TARGETS:
+        if target[f"{key.split('_')[0]}_segments"]:
+            cost += ((generated[key] - target[key]) / signature_tolerance(target, key)) ** 2
     return float(cost)
 
 
@@ -122,7 +144,8 @@ def fit_model(homes: list[GeneratedHome], target: dict[str, float], rounds: int 
             while improved:
                 improved = False
                 for direction in (1, -1):
-                    value = float(np.clip(getattr(model, key) + direction * step, 0.0, UPPER.get(key, np.inf)))
+                    value = float(np.clip(getattr(model, key) + direction * step, LOWER.get(key, 0.0),
+                                          UPPER.get(key, np.inf)))
                     candidate = model.model_copy(update={key: round(value, 4)})
                     cost = mismatch(generated_summary(homes, candidate), target)
                     if cost < best - 1e-9:
@@ -157,7 +180,7 @@ def main(argv: list[str] | None = None) -> int:
             document["generated"][kind] = {k: round(float(v), 4) for k, v in fitted.items()}
             document["models"][kind] = model.model_dump()
             print(f"{kind}: {model.model_dump()}")
-            for key in ("segments_per_home", *TARGETS, "anywhere_share", "home_wide_per_home"):
+            for key in ("segments_per_home", *TARGETS, "anywhere_share", "home_wide_per_home", *SIGNATURE_TARGETS):
                 print(f"  {key:20s} dev {target[key]:7.3f}  generated {fitted[key]:7.3f}")
     except SelrosError as error:
         print(f"error: {error}", file=sys.stderr)

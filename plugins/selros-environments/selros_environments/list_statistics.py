@@ -6,6 +6,11 @@ that room's neighbours): ``own`` names an object of the segment's room type,
 ``neighbour`` one of a neighbouring room's type only, ``elsewhere`` one of neither,
 ``anywhere`` an object found in three or four room types, ``nowhere`` nothing a
 ProcTHOR home has. A label is ``home-wide`` when most segments of its home report it.
+
+Per room type, the share of its segments whose list names one of the type's
+:data:`SIGNATURES` (large objects that stand in that room type only), and the share
+naming a signature of another type: whether the objects that tell the rooms apart
+are reported where they stand and how often they leak elsewhere.
 """
 
 from __future__ import annotations
@@ -15,12 +20,20 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from .lvis import label_rooms
+from .lvis import BATH, BED, KITCHEN, LIVING, label_rooms
 
 CLASSES = ("own", "neighbour", "elsewhere", "anywhere", "nowhere")
 NEIGHBOUR_REACH_M = 0.5  # ground-truth rooms closer than this are neighbours (reachable maps leave gaps)
 HOME_WIDE_SHARE = 0.6  # a label reported by at least this share of a home's segments is home-wide
 MIN_SEGMENTS_HOME_WIDE = 3
+# the large objects that tell a room type from the others, written down from what the rooms are
+# (before any fitting, not read from the lists)
+SIGNATURES: dict[str, frozenset[str]] = {
+    BATH: frozenset({"toilet", "cistern", "bathtub", "shower_curtain", "toilet_tissue"}),
+    BED: frozenset({"bed", "headboard", "mattress", "pillow"}),
+    KITCHEN: frozenset({"refrigerator", "stove", "oven", "microwave_oven", "dishwasher"}),
+    LIVING: frozenset({"sofa", "armchair", "coffee_table", "television_set"}),
+}
 
 
 @dataclass(frozen=True)
@@ -115,10 +128,18 @@ def home_statistics(lists: dict[int, list[str]], contexts: dict[int, SegmentCont
     segments = [s for s in lists if s in contexts and contexts[s].own is not None]
     result = {"homes": 1.0, "segments": float(len(segments)), "labels": 0.0,
               **{name: 0.0 for name in CLASSES}, "home_wide_reports": 0.0, "home_wide_labels": 0.0,
-              "segments_home_wide": 0.0, "labels_home_wide_homes": 0.0}
+              "segments_home_wide": 0.0, "labels_home_wide_homes": 0.0,
+              **{f"{kind}_{room}": 0.0 for room in SIGNATURES for kind in ("segments", "signature_own",
+                                                                             "signature_other")}}
     reports: dict[str, int] = {}
     for segment in segments:
         labels = sorted(set(lists[segment]))
+        own = contexts[segment].own
+        if own in SIGNATURES:
+            result[f"segments_{own}"] += 1
+            result[f"signature_own_{own}"] += bool(SIGNATURES[own].intersection(labels))
+            result[f"signature_other_{own}"] += any(SIGNATURES[room].intersection(labels)
+                                                    for room in SIGNATURES if room != own)
         result["labels"] += len(labels)
         for label in labels:
             result[label_class(label, contexts[segment])] += 1
@@ -137,7 +158,9 @@ def summarise(homes: list[dict[str, float]]) -> dict[str, float]:
 
     ``labels_per_segment``; the share of each class among all labels; ``home_wide_share``:
     the share of labels (in homes of at least three segments) that are home-wide;
-    ``home_wide_per_home``: home-wide labels per such home.
+    ``home_wide_per_home``: home-wide labels per such home; per room type ``ROOM_segments``,
+    ``ROOM_own_signature`` and ``ROOM_other_signature``: the share of that type's segments
+    naming one of its signatures, one of another type's.
     """
     total = {key: sum(home[key] for home in homes) for key in homes[0]} if homes else {}
     labels = max(total.get("labels", 0.0), 1.0)
@@ -148,4 +171,9 @@ def summarise(homes: list[dict[str, float]]) -> dict[str, float]:
     summary.update({f"{name}_share": total.get(name, 0.0) / labels for name in CLASSES})
     summary["home_wide_share"] = total.get("home_wide_reports", 0.0) / max(total.get("labels_home_wide_homes", 0.0), 1)
     summary["home_wide_per_home"] = total.get("home_wide_labels", 0.0) / max(wide_homes, 1)
+    for room in SIGNATURES:
+        segments = total.get(f"segments_{room}", 0.0)
+        summary[f"{room}_segments"] = segments
+        summary[f"{room}_own_signature"] = total.get(f"signature_own_{room}", 0.0) / max(segments, 1.0)
+        summary[f"{room}_other_signature"] = total.get(f"signature_other_{room}", 0.0) / max(segments, 1.0)
     return summary

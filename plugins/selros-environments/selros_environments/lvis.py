@@ -4,7 +4,8 @@ Knowledge, written down from what the objects are, not fitted: for each AI2-THOR
 ProcTHOR object type (the simulator uses the same names), the room types it is
 found in and the LVIS names a detector may report for it, with the chance that one
 report of the object includes that name (parts such as a handle or a faucet come
-with the object; a look-alike name is a confusion). ``FIXTURES`` are parts of the
+with the object; a look-alike name is a confusion), and how conspicuous the object is (its
+salience class: large furniture, chair-sized things, hand-held things). ``FIXTURES`` are parts of the
 house itself (doors, lights, sockets) that are in every room; ``HALLUCINATIONS``
 are LVIS names of things no ProcTHOR home has, which an open-vocabulary detector
 still reports from time to time.
@@ -123,6 +124,32 @@ OBJECT_NAMES: dict[str, tuple[tuple[str, ...], tuple[tuple[str, float], ...]]] =
     "WateringCan": ((LIVING,), (("watering_can", 0.6),)),
     "WineBottle": ((KITCHEN,), (("wine_bottle", 0.8), ("bottle", 0.4))),
 }
+
+# how conspicuous an object is to a detector looking around a room, from what it is (not fitted): large
+# furniture and appliances that fill part of the view from anywhere in the room, objects of chair or
+# appliance size, and things held in one hand (the default); the visibility of a class is relative to
+# a medium object (the detector model raises it to a fitted power)
+SALIENCE_VISIBILITY = {"large": 4.0, "medium": 1.0, "small": 0.25}
+LARGE_TYPES = frozenset({
+    "ArmChair", "Bathtub", "Bed", "CoffeeTable", "CounterTop", "Desk", "DiningTable", "Dresser", "Fridge",
+    "ShelvingUnit", "ShowerCurtain", "Sofa", "Television", "Toilet", "TVStand", "WashingMachine",
+})
+MEDIUM_TYPES = frozenset({
+    "Chair", "CoffeeMachine", "DogBed", "FloorLamp", "Footstool", "GarbageCan", "HousePlant", "LaundryHamper",
+    "Microwave", "Mirror", "Ottoman", "Painting", "Safe", "SideTable", "Sink", "Stool", "StoveBurner",
+    "VacuumCleaner",
+})
+
+
+def salience_class(object_type: str) -> str:
+    """``large``, ``medium`` or ``small`` (the default): how conspicuous an object of this type is."""
+    return "large" if object_type in LARGE_TYPES else "medium" if object_type in MEDIUM_TYPES else "small"
+
+
+def visibility(object_type: str) -> float:
+    """:data:`SALIENCE_VISIBILITY` of the type's salience class."""
+    return SALIENCE_VISIBILITY[salience_class(object_type)]
+
 
 # parts of the house in every room, reported with no object behind them in the scene
 FIXTURES: tuple[str, ...] = (

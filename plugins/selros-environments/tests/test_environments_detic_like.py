@@ -2,10 +2,11 @@ import numpy as np
 import pytest
 from selros_core import SelrosError, View, default_registry
 from selros_environments.corpus import corpus_home
-from selros_environments.detic_like import (DeticLikeModel, fitted_model, load_models, object_types_by_room,
-                                            segment_lists)
-from selros_environments.list_statistics import home_statistics, label_class, segment_contexts, summarise
-from selros_environments.lvis import HALLUCINATIONS, OBJECT_NAMES
+from selros_environments.detic_like import (DeticLikeModel, draw_home_wide, fitted_model, load_models,
+                                            object_types_by_room, report_rate, room_labels, scene_rng, segment_lists)
+from selros_environments.list_statistics import (SIGNATURES, SegmentContext, home_statistics, label_class,
+                                                 segment_contexts, summarise)
+from selros_environments.lvis import HALLUCINATIONS, OBJECT_NAMES, salience_class
 from selros_environments.procthor import Asset, AssetDatabase, house_to_scene
 
 
@@ -70,9 +71,61 @@ def test_detector_plugin_reports_the_viewers_room_over_its_views():
         fitted_model("3m")
 
 
-def test_label_classes():
-    from selros_environments.list_statistics import SegmentContext
+def report_shares(model, types_by_room, room, labels, draws=1500):
+    """How often each label appears in ``draws`` lists of a viewer in ``room`` (two rooms, neighbours)."""
+    counts = dict.fromkeys(labels, 0)
+    for draw in range(draws):
+        listed = room_labels(room, types_by_room, {1: {2}, 2: {1}}, [], model, scene_rng(0, "test", draw))
+        for label in labels:
+            counts[label] += label in listed
+    return {label: count / draws for label, count in counts.items()}
 
+
+def test_conspicuous_objects_are_reported_more_often_in_their_room():
+    assert (salience_class("Fridge"), salience_class("Microwave"), salience_class("Mug")) == ("large", "medium",
+                                                                                              "small")
+    assert report_rate(0.3, "Fridge", 1.0) > report_rate(0.3, "Microwave", 1.0) == pytest.approx(0.3)
+    assert report_rate(0.3, "Microwave", 1.0) > report_rate(0.3, "Mug", 1.0)
+    assert report_rate(0.3, "Fridge", 0.0) == report_rate(0.3, "Mug", 0.0) == pytest.approx(0.3)
+    types = {1: ["Fridge", "Mug"], 2: ["Toilet", "SoapBar"]}
+    salient = DeticLikeModel(**{**SILENT, "own_rate": 0.3, "salience": 1.0})
+    shares = report_shares(salient, types, 1, ["refrigerator", "mug"])
+    assert shares["refrigerator"] > 0.6 and shares["mug"] < 0.15
+    alike = report_shares(salient.model_copy(update={"salience": 0.0}), types, 1, ["refrigerator", "mug"])
+    assert alike["refrigerator"] == pytest.approx(0.3 * 0.95, abs=0.05)
+    assert alike["mug"] == pytest.approx(0.3 * 0.8, abs=0.05)
+
+
+def test_negative_leak_salience_lets_small_things_leak_more_than_large_ones():
+    types = {1: ["Fridge", "Mug"], 2: ["Toilet", "SoapBar"]}
+    leaky = DeticLikeModel(**{**SILENT, "neighbour_rate": 0.3, "leak_salience": -1.0})
+    shares = report_shares(leaky, types, 1, ["toilet", "soap", "refrigerator"])
+    assert shares["refrigerator"] == 0  # the own room's objects have own_rate 0
+    assert shares["soap"] > 0.5 and shares["toilet"] < 0.15
+
+
+def test_home_wide_object_labels_are_mostly_small_things():
+    model = DeticLikeModel(home_wide_labels=4.0)
+    counts = {"bed": 0, "pen": 0}
+    for draw in range(600):
+        labels = draw_home_wide({1: ["Bed", "Pen"]}, model, scene_rng(0, "home", draw))
+        for label in counts:
+            counts[label] += label in labels
+    assert counts["pen"] > 5 * max(counts["bed"], 1)
+
+
+def test_signature_statistics_per_room_type():
+    contexts = {1: SegmentContext("Bathroom", frozenset({"Bedroom"})), 2: SegmentContext("Bedroom", frozenset()),
+                3: SegmentContext("Bedroom", frozenset()), 4: SegmentContext(None, frozenset())}
+    lists = {1: ["toilet", "pillow", "cup"], 2: ["bed"], 3: ["cup", "sofa"], 4: ["bed"]}
+    summary = summarise([home_statistics(lists, contexts)])
+    assert summary["Bathroom_segments"] == 1 and summary["Bedroom_segments"] == 2
+    assert summary["Bathroom_own_signature"] == 1.0 and summary["Bathroom_other_signature"] == 1.0
+    assert summary["Bedroom_own_signature"] == 0.5 and summary["Bedroom_other_signature"] == 0.5
+    assert summary["Kitchen_segments"] == 0 and summary["Kitchen_own_signature"] == 0.0
+
+
+def test_label_classes():
     bathroom_next_to_kitchen = SegmentContext("Bathroom", frozenset({"Kitchen"}))
     assert label_class("toilet", bathroom_next_to_kitchen) == "own"
     assert label_class("refrigerator", bathroom_next_to_kitchen) == "neighbour"
@@ -87,9 +140,8 @@ def test_fitted_model_reproduces_its_statistics_on_unseen_generated_homes(kind):
     shipped = load_models()
     if kind not in shipped.dev:
         pytest.skip("the shipped models file records no fitted statistics")
-    statistics = []
-    for index in range(24):
-        scene = corpus_home(index, kind, seed=7, resolution=0.05)
+    statistics, scenes = [], [corpus_home(index, kind, seed=7, resolution=0.05) for index in range(24)]
+    for scene in scenes:
         contexts = segment_contexts(scene.segmentation, scene.ground_truth.labels, scene.ground_truth.types,
                                     scene.map.resolution)
         statistics.append(home_statistics(scene.objects, contexts))
@@ -99,6 +151,15 @@ def test_fitted_model_reproduces_its_statistics_on_unseen_generated_homes(kind):
     assert measured["neighbour_share"] == pytest.approx(target["neighbour_share"], abs=0.05)
     assert measured["labels_per_segment"] == pytest.approx(target["labels_per_segment"], rel=0.2)
     assert 0 < measured["home_wide_share"] < 0.6
+    # a room type's signature objects are listed more often in its own segments than in other types'
+    for room, signature in SIGNATURES.items():
+        own, other = [], []
+        for scene in scenes:
+            for segment, context in segment_contexts(scene.segmentation, scene.ground_truth.labels,
+                                                     scene.ground_truth.types, scene.map.resolution).items():
+                if context.own is not None:
+                    (own if context.own == room else other).append(bool(signature & set(scene.objects[segment])))
+        assert np.mean(own) > np.mean(other) + 0.05, room
 
 
 def test_corpus_homes_are_reproducible_and_release_like():
@@ -149,3 +210,19 @@ def test_transformed_footprints_are_the_transformed_original_ones(symmetry):
     expected = before[:, ::-1] if swap else before.copy()
     expected *= [-1 if flip_x else 1, -1 if flip_z else 1]
     assert np.allclose(sorted(map(tuple, after.round(3))), sorted(map(tuple, expected.round(3))), atol=2e-3)
+
+
+def test_fitting_recovers_the_rates_that_made_the_statistics():
+    """Statistics drawn with known rates on generated homes lead the search back to rates that give them,
+    salience included."""
+    from selros_environments.fit_detector import fit_model, generated_homes, generated_summary, mismatch
+
+    homes = generated_homes("02m", 20, seed=5, resolution=0.05)
+    truth = DeticLikeModel(own_rate=0.4, neighbour_rate=0.15, far_rate=0.02, salience=1.5, leak_salience=-0.5,
+                           home_wide_labels=4.0, home_wide_rate=0.8, fixtures=1.0, hallucinations=3.0)
+    target = generated_summary(homes, truth)
+    fitted = fit_model(homes, target)
+    start = mismatch(generated_summary(homes, DeticLikeModel()), target)
+    assert mismatch(generated_summary(homes, fitted), target) < min(5.0, 0.05 * start)
+    assert fitted.salience == pytest.approx(truth.salience, abs=0.5)
+    assert fitted.leak_salience < 0
