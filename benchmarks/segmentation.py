@@ -48,6 +48,7 @@ from selros_core.metrics import segmentation_metrics
 from selros_core.registry import default_registry
 from selros_core.types import OccupancyMap
 from selros_segmenters.floorplans import floorplan_corpus
+from selros_segmenters.furniture import STATISTICS, furniture_statistics
 
 REPO = Path(__file__).resolve().parents[1]
 DATA = REPO.parent / "shared" / "data"
@@ -89,7 +90,7 @@ CV_GRIDS = {
                 "rise_window_m": [2.5, 3.5, 5.0]},
 }
 CV_FOLDS = 5
-CORPUS_PLANS = 30
+CORPUS_PLANS = 120
 CORPUS_SEED = 1
 SIMULATED_HOMES = 20
 VRF_OFFICES = 10
@@ -374,6 +375,38 @@ def cv_lines(validations: list[CrossValidation]) -> list[str]:
     return lines
 
 
+FURNITURE_PAIRS = {"dev": ("empty", "furnished"), "generated": ("generated plain", "generated furnished")}
+
+
+def furniture_lines(cases: list[Case]) -> list[str]:
+    """Markdown: the furniture statistics (``selros_segmenters.furniture``) of the dev maps beside the generated plans'.
+
+    Each map's plain and furnished versions give one set of statistics; the table gives the mean over the maps
+    of each source and, for single figures, the range.
+    """
+    measured: dict[str, list[dict]] = {}
+    for source, (plain_group, furnished_group) in FURNITURE_PAIRS.items():
+        furnished = {case.name: case for case in cases if case.group == furnished_group}
+        measured[source] = [furniture_statistics(case.free, furnished[case.name].free, case.gt, case.resolution)
+                            for case in cases if case.group == plain_group and case.name in furnished]
+
+    def cell(rows: list[dict], key: str) -> str:
+        values = np.array([row[key] for row in rows], dtype=float)
+        if values.ndim == 2:
+            return " / ".join(f"{value:.0f}" for value in values.mean(axis=0))
+        return f"{values.mean():.2f} ({values.min():.2f}-{values.max():.2f})"
+
+    counts = {source: len(rows) for source, rows in measured.items()}
+    lines = ["", "### Furniture of the dev maps and of the generated plans", "",
+             "Measured by the same function, `selros_segmenters.furniture.furniture_statistics(free, furnished, "
+             "rooms, resolution)`,", "on each map's plain and furnished versions: mean over the maps (range). "
+             f"Dev: the {counts['dev']} Bormann maps; generated: the {counts['generated']} plans of the corpus above.",
+             "", f"| statistic | dev ({counts['dev']}) | generated ({counts['generated']}) |", "|---|---|---|"]
+    for key, meaning in STATISTICS.items():
+        lines.append(f"| {meaning} | {cell(measured['dev'], key)} | {cell(measured['generated'], key)} |")
+    return lines
+
+
 def home_tables() -> list[str]:
     """The dev-home tables of ``benchmarks/segmentation_homes.py`` (the vrf part of issue 12), when it is there."""
     sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -629,7 +662,8 @@ def main() -> None:
                 start = time.perf_counter()
                 validations.append(cross_validate(name, parts))
                 print(f"{name:14s} cross-validated in {time.perf_counter() - start:.0f} s")
-        extra += cv_lines(validations) + FURNITURE_NOTES
+        extra += cv_lines(validations) + furniture_lines(parts["Bormann dev maps"] + parts["generated plans"])
+        extra += FURNITURE_NOTES
         if "vrf" in names:
             extra += [""] + home_tables()
         print("\n".join(extra))

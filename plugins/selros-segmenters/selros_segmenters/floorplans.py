@@ -259,6 +259,7 @@ def _furnish(canvas: _Canvas, rng: np.random.Generator, rooms: list[_Room], wall
     out from a wall like a partition, and pillars stand at door sides and corridor walls:
     the furniture that narrows passages and makes new clearance minima.
     """
+    leg = rng.uniform(0.01, 0.08)  # one drawing style per plan: some maps draw legs as single pixels
     opening, approach = np.zeros(canvas.rooms.shape, dtype=np.uint8), np.zeros(canvas.rooms.shape, dtype=np.uint8)
     for x0, y0, x1, y1 in doors:
         canvas.rect(opening, x0 - 0.05, y0 - 0.05, x1 + 0.05, y1 + 0.05, 1)
@@ -269,20 +270,16 @@ def _furnish(canvas: _Canvas, rng: np.random.Generator, rooms: list[_Room], wall
         x0, y0, x1, y1 = room.x0 + wall / 2, room.y0 + wall / 2, room.x1 - wall / 2, room.y1 - wall / 2
         for _ in range(int(rng.integers(0, 3))):
             _cabinet(canvas, rng, x0, y0, x1, y1)
-        if rng.random() < 0.05:
+        if rng.random() < 0.03:
             _partition(canvas, rng, x0, y0, x1, y1)
         if rng.random() < 0.35:  # a pillar or a plant, often in a corner
             radius = rng.uniform(0.2, 0.4)
-            gap = rng.uniform(0.0, 0.3)
+            gap = rng.uniform(0.0, 0.3) if rng.random() < 0.3 else 0.0
             cx = x0 + radius + gap if rng.random() < 0.5 else x1 - radius - gap
             cy = y0 + radius + gap if rng.random() < 0.5 else y1 - radius - gap
             canvas.disc(cx, cy, radius)
         for _ in range(int(rng.integers(1, 4))):
-            _table_with_chairs(canvas, rng, x0, y0, x1, y1)
-    canvas.furniture &= approach == 0  # room furniture leaves the way to a door free
-    for x0, y0, x1, y1 in doors:  # cabinets and pillars beside doors, on either side of the wall
-        if rng.random() < 0.1:
-            _beside_door(canvas, rng, x0, y0, x1, y1)
+            _table_with_chairs(canvas, rng, leg, x0, y0, x1, y1)
     for x0, y0, x1, y1 in corridors:  # cabinets, benches, plants and bins along the corridor walls
         along_x = x1 - x0 > y1 - y0
         length, width = (x1 - x0, y1 - y0) if along_x else (y1 - y0, x1 - x0)
@@ -298,6 +295,10 @@ def _furnish(canvas: _Canvas, rng: np.random.Generator, rooms: list[_Room], wall
             t, radius = rng.uniform(0.1, 0.9) * length, rng.uniform(0.1, 0.3)
             near = wall / 2 + radius if rng.random() < 0.5 else width - wall / 2 - radius
             canvas.disc(*((x0 + t, y0 + near) if along_x else (x0 + near, y0 + t)), radius)
+    canvas.furniture &= approach == 0  # room and corridor furniture leaves the way to a door free
+    for x0, y0, x1, y1 in doors:  # cabinets and pillars beside doors, on either side of the wall
+        if rng.random() < 0.15:
+            _beside_door(canvas, rng, x0, y0, x1, y1)
     canvas.furniture &= (canvas.rooms > 0) & (opening == 0)
 
 
@@ -359,14 +360,13 @@ def _cabinet(canvas: _Canvas, rng: np.random.Generator, x0: float, y0: float, x1
         canvas.rect(canvas.furniture, b0, a, b0 + depth, a + length, 1)
 
 
-def _table_with_chairs(canvas: _Canvas, rng: np.random.Generator, x0: float, y0: float, x1: float,
+def _table_with_chairs(canvas: _Canvas, rng: np.random.Generator, leg: float, x0: float, y0: float, x1: float,
                        y1: float) -> None:
-    """Table legs as dots, chairs around as crosses of four dots; large tables as a ring of dots."""
+    """Table legs as dots of radius ``leg``, chairs around as crosses of four dots; large tables as a ring of dots."""
     w, h = rng.uniform(0.8, 3.0), rng.uniform(0.6, 1.6)
     if x1 - x0 < w + 1.2 or y1 - y0 < h + 1.2:
         return
     tx, ty = rng.uniform(x0 + 0.6, x1 - w - 0.6), rng.uniform(y0 + 0.6, y1 - h - 0.6)
-    leg = rng.uniform(0.03, 0.08)
     spacing = 0.5 if w * h > 2.0 else max(w, h)
     for x in np.arange(tx, tx + w + 1e-6, spacing):
         for y in (ty, ty + h):
@@ -381,7 +381,7 @@ def _table_with_chairs(canvas: _Canvas, rng: np.random.Generator, x0: float, y0:
         cx = tx + t * w if side < 2 else (tx - 0.4 if side == 2 else tx + w + 0.4)
         cy = ty + t * h if side >= 2 else (ty - 0.4 if side == 0 else ty + h + 0.4)
         for dx, dy in ((-1, -1), (-1, 1), (1, -1), (1, 1)):
-            canvas.disc(cx + dx * chair, cy + dy * chair, 0.03)
+            canvas.disc(cx + dx * chair, cy + dy * chair, min(leg, 0.03))
 
 
 def floorplan_corpus(count: int, seed: int = 0, resolution: float = 0.05) -> list[FloorPlan]:

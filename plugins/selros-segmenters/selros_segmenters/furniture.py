@@ -11,7 +11,7 @@ import cv2
 import numpy as np
 
 from .common import grow_regions, without_clutter
-from .skeleton import thin
+from .skeleton import free_space_skeleton
 
 # Blob size classes, m²: legs and chair crosses, small objects, pillars and plants, cabinets, large blocks.
 AREA_BINS_M2 = (0.0, 0.01, 0.1, 0.25, 1.0, float("inf"))
@@ -27,7 +27,7 @@ STATISTICS = {
     "leg_clusters_per_100m2": "clusters of >= 4 blobs under 0.05 m² within 0.5 m of each other "
                               "(tables with chairs), per 100 m²",
     "furnished_rooms": "rooms with furniture of >= 0.1 m², %",
-    "narrowed_passages": "length of the plain plan's medial axis in passages under 2.6 m wide where furniture "
+    "narrowed_passages": "length of the plain plan's skeleton (side branches pruned) in passages under 2.6 m wide where furniture "
                          "takes at least a third of the clearance, %",
     "narrowed_doorways": "doorways with furniture within 0.5 m of the opening, %",
     "doorway_narrowing": "mean loss of a doorway's clearance to furniture, %",
@@ -118,7 +118,7 @@ def furniture_statistics(free: np.ndarray, furnished: np.ndarray, rooms: np.ndar
     # Legs and chair crosses count as free: only furniture a robot cannot pass between narrows a passage.
     solid = without_clutter(furnished, 0.05 / pixel_m2)
     clearance_solid = cv2.distanceTransform(solid.astype(np.uint8), cv2.DIST_L2, 5)
-    axis = thin(free) & (2 * clearance_plain * resolution <= 2.6)
+    axis = free_space_skeleton(free, 0.3 / resolution).skeleton & (2 * clearance_plain * resolution <= 2.6)
     narrowed_axis = axis & (clearance_solid < clearance_plain * 2 / 3)
     return {
         "furniture_share": 100 * float(furniture.sum()) / max(float(free.sum()), 1.0),
