@@ -12,17 +12,64 @@ segments with the same label needs evidence that they are pieces of one room:
   or, with ``first_guesses``, each segment's own objects point to the shared type (its
   first, room-level guess names it; a labeler that makes no first guesses, a single
   query, gives only its labels, and they are taken as that evidence).
+
+With ``evidence: model`` the evidence is instead a learned logistic model of the
+pair's geometry (:data:`GEOMETRY_FEATURES`, weights ``join_weights`` fitted on
+generated homes by ``python -m selros_semantic.fit_joins``): a pair joins when its
+probability of being one room is at least ``join_probability``.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from .interfaces import Merger
 from .types import RoomInfo, SemanticInfo, room_type_of
+
+GEOMETRY_FEATURES = (
+    "border_per_perimeter",  # border length / the smaller segment's perimeter (2 x (length + width))
+    "log_border",            # ln of the border length in metres (+ 0.05)
+    "opening",               # border kind one-hot (corner is the baseline)
+    "passage",
+    "log_small_area",        # ln of the smaller segment's area / the home's mean segment area
+    "log_large_area",        # ln of the larger one's
+    "log_segments",          # ln of the number of segments of the home (the more, the more pieces per room)
+    "fewer_neighbours",      # the smaller neighbour count of the two
+)
+
+
+def pair_geometry(a: RoomInfo, b: RoomInfo, mean_area_m2: float, segments: int) -> np.ndarray:
+    """The :data:`GEOMETRY_FEATURES` of two neighbouring segments of a home.
+
+    ``mean_area_m2`` and ``segments`` are the home's mean segment area and number of
+    segments. A pair with no recorded border counts as a corner contact of length 0.
+    """
+    border = next((x for x in a.boundaries if x.neighbour == b.id), None)
+    length, kind = (border.length_m, border.kind) if border is not None else (0.0, "corner")
+    small, large = sorted((a, b), key=lambda info: info.area_m2)
+    perimeter = 2 * (small.length_m + small.width_m)
+    unit = max(mean_area_m2, 1e-6)
+    return np.array([
+        length / perimeter if perimeter > 0 else 0.0,
+        np.log(length + 0.05),
+        float(kind == "opening"),
+        float(kind == "passage"),
+        np.log(max(small.area_m2, 1e-3) / unit),
+        np.log(max(large.area_m2, 1e-3) / unit),
+        np.log(max(segments, 1)),
+        float(min(len(a.adjacent), len(b.adjacent))),
+    ])
+
+
+def geometry_log_odds(a: RoomInfo, b: RoomInfo, rooms: dict[int, RoomInfo], weights: dict[str, float]) -> float:
+    """``weights["bias"] + sum_k weights[k] x_k`` over the pair's :func:`pair_geometry` (a missing weight is 0)."""
+    mean_area = sum(r.area_m2 for r in rooms.values()) / max(len(rooms), 1)
+    x = pair_geometry(a, b, mean_area, len(rooms))
+    return weights.get("bias", 0.0) + float(sum(weights.get(name, 0.0) * v for name, v in zip(GEOMETRY_FEATURES, x)))
 
 
 def merge_segments(labels: np.ndarray, segment_labels: dict[int, str], adjacency: dict[int, list[int]],
@@ -101,9 +148,10 @@ class AdjacencyMerger(Merger):
 
     class Params(BaseModel):
         model_config = ConfigDict(extra="forbid")
-        evidence: bool = Field(True, description="join only pieces that show they are one room (see "
-                                                 "fragment_m2, wide_border_share); false: every pair of "
-                                                 "neighbours with the same label, as in the paper")
+        evidence: bool | Literal["model"] = Field(
+            True, description="join only pieces that show they are one room (true: see fragment_m2, "
+            "wide_border_share; model: the learned model of join_weights); false: every pair of neighbours with "
+            "the same label, as in the paper")
         fragment_m2: float = Field(2.5, ge=0, description="a segment smaller than this is a fragment of a room "
                                                          "and joins its same-labelled neighbour")
         wide_border_share: float = Field(1.0, ge=0, description="two room-sized segments join when their border "
@@ -111,12 +159,34 @@ class AdjacencyMerger(Merger):
                                          "first guess names their type")
         first_guesses: bool = Field(True, description="count each segment's first guess naming the shared type "
                                                       "as evidence that two room-sized segments are one room")
+        join_weights: dict[str, float] = Field(
+            default_factory=dict, description="evidence model: weight of each geometry feature ("
+            + ", ".join(GEOMETRY_FEATURES) + ") and bias, as python -m selros_semantic.fit_joins prints them")
+        join_probability: float = Field(0.5, gt=0, lt=1, description="evidence model: a pair joins when its "
+                                        "probability of being one room is at least this")
+
+        @model_validator(mode="after")
+        def _check_model(self) -> "AdjacencyMerger.Params":
+            unknown = set(self.join_weights) - set(GEOMETRY_FEATURES) - {"bias"}
+            if unknown:
+                raise ValueError(f"join_weights names unknown features {sorted(unknown)}; valid: "
+                                 f"{', '.join(GEOMETRY_FEATURES)}, bias")
+            if self.evidence == "model" and not self.join_weights:
+                raise ValueError("evidence: model needs join_weights (python -m selros_semantic.fit_joins prints "
+                                 "them)")
+            return self
 
     def merge(self, labels: np.ndarray, semantic: SemanticInfo,
               rooms: dict[int, RoomInfo]) -> tuple[np.ndarray, dict[int, int]]:
         p = self.params
         joinable = None
-        if p.evidence:
+        if p.evidence == "model":
+            threshold = float(np.log(p.join_probability / (1 - p.join_probability)))
+
+            def joinable(a: int, b: int) -> bool:
+                return a in rooms and b in rooms and geometry_log_odds(rooms[a], rooms[b], rooms,
+                                                                       p.join_weights) >= threshold
+        elif p.evidence:
             def joinable(a: int, b: int) -> bool:
                 return a in rooms and b in rooms and one_room_evidence(rooms[a], rooms[b], semantic, p.fragment_m2,
                                                                        p.wide_border_share, p.first_guesses)

@@ -10,13 +10,14 @@ from __future__ import annotations
 
 import json
 from dataclasses import fields
-from typing import ClassVar
+from typing import ClassVar, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
 from selros_core import ROOM_TYPES, Completion, CompletionRequest, LLMBackend, Query, SelrosError
 
 from .answers import EnvironmentAnswer, RoomGuess, RoomLabel
+from .joins import load_join_model
 from .knowledge import load_knowledge
 from .prompts import room_name
 from .reasoner import Evidence, ReasonerSettings, Room, group_rooms, room_labels, room_level_type, segment_evidence
@@ -63,12 +64,22 @@ class OfflineReasoner(LLMBackend):
             "(doubted and measured against a random label's evidence; 0: every label of a given list is trusted)")
         guess_weight: float = Field(DEFAULTS.guess_weight, ge=0, description="log-odds bonus, per segment, for keeping the "
                                     "room-level first guess at the environment level")
+        joins: Literal["border", "model"] = Field(
+            DEFAULTS.joins, description="log-odds of joining two neighbouring segments into one room: by the kind of "
+            "their border (knowledge/rooms.yaml boundary_log_odds), or from the learned pairwise model "
+            "(knowledge/joins.json: border, sizes, object lists, type agreement)")
+        join_weight: float = Field(DEFAULTS.join_weight, ge=0, description="factor on the model's log-odds "
+                                   "(joins: model)")
+        join_model: str = Field(DEFAULTS.join_model, description="path of a join model JSON written by python -m "
+                                "selros_semantic.fit_joins replacing the packaged knowledge/joins.json")
 
     def __init__(self, params: BaseModel | None = None) -> None:
         super().__init__(params)
         p = self.params
         self.knowledge = load_knowledge(p.objects_knowledge, p.rooms_knowledge)
         self.settings = ReasonerSettings(**p.model_dump(include={f.name for f in fields(ReasonerSettings)}))
+        if p.joins == "model":
+            load_join_model(p.join_model)  # a bad model file is an error now, not at the first query
 
     def complete(self, request: CompletionRequest) -> Completion:
         query = request.query

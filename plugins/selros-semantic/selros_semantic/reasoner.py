@@ -22,7 +22,9 @@ behind them, in log-probability units:
   and minimum areas scale with the mapped area of the home (``area_scale_power``);
 * a home scores the sum of its rooms plus ``log P(count of rooms of type t)``
   for every type, plus the log-odds of the borders across which segments were
-  joined (``knowledge/rooms.yaml``).
+  joined: by the kind of border (``knowledge/rooms.yaml``), or, with ``joins:
+  model``, ``join_weight`` times the learned pairwise model's log-odds that the
+  two segments are pieces of one room (:mod:`selros_semantic.joins`).
 
 Rooms are formed greedily: starting from one room per segment, the pair of
 neighbouring rooms whose union raises the home's score most is joined, until no
@@ -37,6 +39,7 @@ import numpy as np
 
 from selros_core import ROOM_TYPES, SegmentFacts
 
+from .joins import home_features, load_join_model
 from .knowledge import Knowledge
 
 TYPES = list(ROOM_TYPES)
@@ -57,6 +60,9 @@ class ReasonerSettings:
     seen_elsewhere_weight: float = 0.5
     area_scale_power: float = 0.0
     own_labels_per_room: float = 0.0
+    joins: str = "border"
+    join_weight: float = 1.0
+    join_model: str = ""
 
 
 @dataclass
@@ -300,8 +306,8 @@ def group_rooms(segments: list[SegmentFacts], knowledge: Knowledge, settings: Re
     for seg, guess in (guesses or {}).items():
         if seg in by_id and guess in TYPES:
             guess_vectors[seg] = settings.guess_weight * (np.array(TYPES) == guess)
-    link = _links(segments, knowledge)
     scale = area_scale(sum(s.info.area_m2 for s in segments), knowledge, settings.area_scale_power)
+    link = join_log_odds(segments, evidence, knowledge, settings)
 
     cache: dict[tuple[int, ...], list[float]] = {}
 
@@ -341,11 +347,23 @@ def group_rooms(segments: list[SegmentFacts], knowledge: Knowledge, settings: Re
     return rooms, evidence
 
 
-def _links(segments: list[SegmentFacts], knowledge: Knowledge) -> dict[tuple[int, int], float]:
-    """Log-odds of joining each pair of neighbouring segments, from the kind of their border."""
+def join_log_odds(segments: list[SegmentFacts], evidence: Evidence, knowledge: Knowledge,
+                  settings: ReasonerSettings) -> dict[tuple[int, int], float]:
+    """Log-odds of joining each pair of neighbouring segments (both orders of every pair).
+
+    ``settings.joins``: ``border`` takes them from the kind of the border
+    (``knowledge/rooms.yaml``), ``model`` from the learned pairwise model, times
+    ``settings.join_weight``.
+    """
+    link: dict[tuple[int, int], float] = {}
+    if settings.joins == "model":
+        pairs, rows = home_features(segments, evidence.log_q)
+        values = settings.join_weight * load_join_model(settings.join_model).log_odds(rows) if pairs else []
+        for (a, b), value in zip(pairs, values):
+            link[(a, b)] = link[(b, a)] = float(value)
+        return link
     odds = knowledge.rooms.boundary_log_odds
     ids = {s.info.id for s in segments}
-    link: dict[tuple[int, int], float] = {}
     for segment in segments:
         a = segment.info.id
         kinds = {b.neighbour: b.kind for b in segment.info.boundaries}
