@@ -9,6 +9,7 @@ from selros_core.registry import default_registry
 from selros_core.types import OccupancyMap
 
 from selros_segmenters.floorplans import CORRIDOR, KINDS, floorplan_corpus, generate_floorplan
+from selros_segmenters.furniture import furniture_statistics
 
 
 @pytest.fixture(scope="module")
@@ -65,3 +66,64 @@ def test_furnished_office_segments_nearly_like_its_plain_version(office, name):
     assert furnished_iou >= plain_iou - 0.05
     # Where both have pixels, the two segmentations are nearly the same partition.
     assert segmentation_metrics(plain, furnished, mask=office.furnished)["iou"] >= 0.9
+
+
+def two_rooms_with_furniture():
+    """Two 7 x 10 m rooms at 0.05 m/px joined by a 1 m door, and the same with known furniture."""
+    free = np.zeros((200, 300), dtype=bool)
+    free[4:196, 4:296] = True
+    free[:, 148:152] = False
+    free[90:110, 148:152] = True  # the door
+    rooms = np.where(free, 1, 0)
+    rooms[:, 150:] *= 2
+    furnished = free.copy()
+    for row, col in ((50, 50), (50, 56), (56, 50), (56, 56)):
+        furnished[row, col] = False  # table legs, one pixel each: one table
+    furnished[4:14, 20:60] = False  # a cabinet along the top wall
+    furnished[150:196, 200:208] = False  # a shelf standing out from the bottom wall
+    cv2.circle(furnished.view(np.uint8), (250, 100), 8, 0, -1)  # a pillar in the open
+    furnished[112:118, 142:148] = False  # a box beside the door
+    return free, furnished, rooms
+
+
+def test_furniture_statistics_count_what_was_drawn():
+    free, furnished, rooms = two_rooms_with_furniture()
+    stats = furniture_statistics(free, furnished, rooms, 0.05)
+    free_m2 = free.sum() * 0.05**2
+    assert stats["blobs_per_m2"] == pytest.approx(8 / free_m2)
+    assert stats["leg_clusters_per_100m2"] == pytest.approx(100 / free_m2)
+    assert stats["partitions_per_100m2"] == pytest.approx(100 / free_m2)  # the shelf, not the cabinet
+    assert stats["free_blocks_per_100m2"] == pytest.approx(100 / free_m2)  # the pillar
+    assert stats["blob_share_by_area"][0] == pytest.approx(50.0)  # the four legs of eight blobs
+    touching = 40 * 10 + 46 * 8 + 6 * 6
+    assert stats["wall_touching_share"] == pytest.approx(100 * touching / (~furnished & free).sum())
+    assert stats["furnished_rooms"] == 100.0
+    assert stats["narrowed_doorways"] == 100.0  # the box stands within 0.5 m of the one door
+    empty = furniture_statistics(free, free, rooms, 0.05)
+    assert empty["blobs_per_m2"] == 0 and empty["narrowed_doorways"] == 0 and empty["furniture_share"] == 0
+
+
+def test_generated_furniture_narrows_passages_but_never_closes_a_door():
+    plans = floorplan_corpus(3, seed=0)
+    stats = [furniture_statistics(plan.free, plan.furnished, plan.rooms, plan.resolution) for plan in plans]
+    # As in the Bormann maps: a few % of free space, mostly against walls, some doorways and passages narrowed.
+    assert all(2 < s["furniture_share"] < 9 and s["wall_touching_share"] > 40 for s in stats)
+    assert all(s["narrowed_doorways"] > 0 and s["narrowed_passages"] > 0 for s in stats)
+    for plan in plans:
+        assert (~plan.furnished & (plan.rooms == CORRIDOR)).any()  # furniture in the corridors too
+        # Every room stays reachable: one component holds nearly all furnished free space.
+        _, parts, sizes, _ = cv2.connectedComponentsWithStats(plan.furnished.astype(np.uint8), connectivity=4)
+        assert sizes[1:, cv2.CC_STAT_AREA].max() >= 0.99 * plan.furnished.sum()
+
+
+@pytest.mark.parametrize("name", ["voronoi", "morphological", "distance"])
+def test_furniture_costs_at_most_three_points_on_generated_plans(name):
+    segmenter = default_registry().create("segmenter", name)
+    plain, furnished = [], []
+    for seed, kind in enumerate(("office", "lab", "scan", "office", "lab")):
+        plan = generate_floorplan(seed, kind)
+        for free, scores in ((plan.free, plain), (plan.furnished, furnished)):
+            labels = segmenter.segment(OccupancyMap.from_free(free, plan.resolution))
+            scores.append(segmentation_metrics(plan.rooms, labels, mask=free)["iou"])
+    assert np.mean(plain) >= 0.85
+    assert np.mean(furnished) >= np.mean(plain) - 0.03
