@@ -308,16 +308,16 @@ def _beside_door(canvas: _Canvas, rng: np.random.Generator, x0: float, y0: float
     side = 1 if rng.random() < 0.5 else -1  # which face of the wall
     end = rng.random() < 0.5  # beside the opening's start or its end
     gap = rng.uniform(0.0, 0.15)
+    low, high, face_low, face_high = (x0, x1, y0, y1) if horizontal else (y0, y1, x0, x1)
     if rng.random() < 0.5:
         radius = rng.uniform(0.15, 0.3)
-        along = (x1 + gap + radius if end else x0 - gap - radius) if horizontal else \
-            (y1 + gap + radius if end else y0 - gap - radius)
-        across = ((y1 if side > 0 else y0) + side * radius) if horizontal else ((x1 if side > 0 else x0) + side * radius)
+        along = high + gap + radius if end else low - gap - radius
+        across = (face_high if side > 0 else face_low) + side * radius
         canvas.disc(*((along, across) if horizontal else (across, along)), radius)
         return
     depth, length = rng.uniform(0.35, 0.7), rng.uniform(0.6, 1.8)
-    a0 = (x1 + gap if end else x0 - gap - length) if horizontal else (y1 + gap if end else y0 - gap - length)
-    b0 = ((y1 if side > 0 else y0 - depth)) if horizontal else ((x1 if side > 0 else x0 - depth))
+    a0 = high + gap if end else low - gap - length
+    b0 = face_high if side > 0 else face_low - depth
     if horizontal:
         canvas.rect(canvas.furniture, a0, b0, a0 + length, b0 + depth, 1)
     else:

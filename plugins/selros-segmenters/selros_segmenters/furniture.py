@@ -27,8 +27,8 @@ STATISTICS = {
     "leg_clusters_per_100m2": "clusters of >= 4 blobs under 0.05 m² within 0.5 m of each other "
                               "(tables with chairs), per 100 m²",
     "furnished_rooms": "rooms with furniture of >= 0.1 m², %",
-    "narrowed_passages": "length of the plain plan's skeleton (side branches pruned) in passages under 2.6 m wide where furniture "
-                         "takes at least a third of the clearance, %",
+    "narrowed_passages": "length of the plain plan's skeleton (side branches pruned) in passages under 2.6 m "
+                         "wide where furniture takes at least a third of the clearance, %",
     "narrowed_doorways": "doorways with furniture within 0.5 m of the opening, %",
     "doorway_narrowing": "mean loss of a doorway's clearance to furniture, %",
 }
