@@ -31,7 +31,8 @@ import numpy as np
 from selros_core.metrics import segmentation_metrics
 from selros_core.registry import default_registry
 from selros_semantic.crossval import cross_validate, stratified_folds
-from selros_semantic.fit_joins import corpus_homes, fit_logistic, pair_scores, recipe_backend, training_rows
+from selros_semantic.fit_joins import (PACKAGED_PATH, corpus_homes, fit_models, model_file, pair_scores,
+                                      recipe_backend, training_rows)
 from selros_semantic.joins import FEATURES, load_join_model
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -42,21 +43,22 @@ ROOT = Path(__file__).resolve().parents[1]
 HOUSES = ROOT.parent / "shared" / "data" / "procthor"
 RULE = {"evidence": True, "fragment_m2": 1.0, "wide_border_share": 1.0, "first_guesses": False}
 # name -> (backend params laid over the recipe's, merger params)
+MERGERS = {"paper merge": {"evidence": False}, "rule merge": RULE, "model merge": {"evidence": "model"}}
 CANDIDATES: dict[str, tuple[dict[str, Any], dict[str, Any]]] = {
-    "border, rule merge": ({"joins": "border"}, RULE),
+    **{f"border, {name}": ({"joins": "border"}, merger) for name, merger in MERGERS.items()},
     **{f"model x{w:g}, {name}": ({"joins": "model", "join_weight": w}, merger)
-       for w in (0.5, 1.0, 2.0, 4.0) for name, merger in (("paper merge", {"evidence": False}),
-                                                           ("rule merge", RULE))},
+       for w in (1.0, 2.0, 4.0, 8.0) for name, merger in MERGERS.items()},
 }
 
 
-def run_candidates(homes, recipe_backend_params: dict, labeler, model_of: dict[str, str]) -> dict[str, dict]:
+def run_candidates(homes, recipe_backend_params: dict, labeler, model_of: dict[str, str],
+                   candidates: dict[str, tuple[dict, dict]] = CANDIDATES) -> dict[str, dict]:
     """Scores of every candidate on every home; ``model_of[home]``: the join model file it is scored with."""
     registry = default_registry()
-    table: dict[str, dict] = {name: {} for name in CANDIDATES}
+    table: dict[str, dict] = {name: {} for name in candidates}
     labelled: dict[tuple[str, str], dict] = {}
-    for name, (backend_params, merger_params) in CANDIDATES.items():
-        merger = registry.create("merger", "adjacency", merger_params)
+    mergers: dict[tuple[str, str], Any] = {}
+    for name, (backend_params, merger_params) in candidates.items():
         for home in homes:
             params = recipe_backend_params | backend_params
             if params["joins"] == "model":
@@ -65,8 +67,18 @@ def run_candidates(homes, recipe_backend_params: dict, labeler, model_of: dict[s
             if key not in labelled:
                 backend = registry.create("backend", "offline", params)
                 labelled[key] = label_home(home, labeler, backend)
-            table[name][home.id] = run_home(home, labeler, None, merger, labelled[key])
+            merger_key = (json.dumps(merger_params, sort_keys=True), model_of[home.id])
+            if merger_key not in mergers:
+                weights = merger_weights(model_of[home.id]) if merger_params["evidence"] == "model" else {}
+                mergers[merger_key] = registry.create("merger", "adjacency", merger_params | (
+                    {"join_weights": weights} if weights else {}))
+            table[name][home.id] = run_home(home, labeler, None, mergers[merger_key], labelled[key])
     return table
+
+
+def merger_weights(path: str) -> dict[str, float]:
+    """The merger's join weights written beside a join model ("": the packaged model's)."""
+    return json.loads((Path(path) if path else PACKAGED_PATH).read_text(encoding="utf-8"))["merger_join_weights"]
 
 
 def base_rows(homes) -> dict[str, dict]:
@@ -99,16 +111,18 @@ def corpus_part(count: int, k: int, pipeline, backend, labeler, recipe_backend_p
     model_of, held, inside = {}, [], []
     for f in range(k):
         train = home_fold != f
-        model = fit_logistic(x[train], y[train])
+        model, geometry = fit_models(x[train], y[train])
         path = workdir / f"fold{f}.json"
-        path.write_text(json.dumps(model.to_json()), encoding="utf-8")
+        path.write_text(model_file(model, geometry), encoding="utf-8")
         model_of.update({h: str(path) for h in folds[f]})
         held.append(pair_scores(model, x[~train], y[~train]))
         inside.append(pair_scores(model, x[train], y[train]))
     for name, scores in (("held-out folds (cross-validated, the result)", held), ("training folds (in-sample)", inside)):
         out.append(f"| {name} | {np.mean([s['log_loss'] for s in scores]):.3f} "
                    f"| {pct(np.mean([s['accuracy'] for s in scores]))} % | {np.mean([s['auc'] for s in scores]):.3f} |")
-    full = fit_logistic(x, y)
+    full, full_geometry = fit_models(x, y)
+    everything = workdir / "all.json"
+    everything.write_text(model_file(full, full_geometry), encoding="utf-8")
     out += ["", "Weights of the model fitted on all these homes (standardised features): "
             + ", ".join(f"{n} {w:+.2f}" for n, w in zip(FEATURES, full.weights)) + ".", ""]
     rows = base_rows(homes)
@@ -119,13 +133,19 @@ def corpus_part(count: int, k: int, pipeline, backend, labeler, recipe_backend_p
         rows[home_id]["cv"] = table[names[cv.chosen[home_id]]][home_id]
         for name in names:
             rows[home_id][name] = table[name][home_id]
+    pick = names[cv.in_sample]
+    in_sample = run_candidates(homes, recipe_backend_params, labeler, {h: str(everything) for h in ids},
+                               {pick: CANDIDATES[pick]})[pick]
+    for home_id in ids:
+        rows[home_id]["in_sample"] = in_sample[home_id]
     summary = summarise(rows, ids)
     picks = sorted({names[c] for c in cv.chosen.values()})
     out += ["Corpus homes, each scored with the join model of its fold (fitted without it):", "", *HEADER,
             line("S (our vrf)", summary["input"]),
             line(f"**setting chosen on the other folds (the result; chosen: {'; '.join(picks)})**", summary["cv"]),
-            *[line(name + (" (in-sample choice)" if name == names[cv.in_sample] else ""), summary[name])
-              for name in names],
+            line(f"in-sample: {pick} (the setting best on all these homes) with the model fitted on all of them",
+                 summary["in_sample"]),
+            *[line(name, summary[name]) for name in names],
             line("oracle merge of S", summary["oracle"]), ""]
     return names[cv.in_sample], "\n".join(out)
 
