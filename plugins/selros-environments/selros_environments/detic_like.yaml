@@ -33,15 +33,23 @@ dev:
     Bathroom_segments: 7.0
     Bathroom_own_signature: 1.0
     Bathroom_other_signature: 0.5714
+    Bathroom_labels: 130.0
+    Bathroom_away_share: 0.1231
     Bedroom_segments: 4.0
     Bedroom_own_signature: 0.75
-    Bedroom_other_signature: 1.0
+    Bedroom_other_signature: 0.5
+    Bedroom_labels: 60.0
+    Bedroom_away_share: 0.1667
     Kitchen_segments: 8.0
     Kitchen_own_signature: 0.875
     Kitchen_other_signature: 0.75
+    Kitchen_labels: 232.0
+    Kitchen_away_share: 0.1422
     LivingRoom_segments: 18.0
     LivingRoom_own_signature: 0.8333
-    LivingRoom_other_signature: 0.6667
+    LivingRoom_other_signature: 0.6111
+    LivingRoom_labels: 356.0
+    LivingRoom_away_share: 0.1713
   02m:
     homes: 10.0
     segments_per_home: 5.9
@@ -56,80 +64,104 @@ dev:
     Bathroom_segments: 9.0
     Bathroom_own_signature: 0.8889
     Bathroom_other_signature: 0.6667
+    Bathroom_labels: 148.0
+    Bathroom_away_share: 0.1892
     Bedroom_segments: 17.0
     Bedroom_own_signature: 0.8824
-    Bedroom_other_signature: 0.6471
+    Bedroom_other_signature: 0.3529
+    Bedroom_labels: 328.0
+    Bedroom_away_share: 0.1341
     Kitchen_segments: 15.0
     Kitchen_own_signature: 0.2667
     Kitchen_other_signature: 0.7333
+    Kitchen_labels: 280.0
+    Kitchen_away_share: 0.2286
     LivingRoom_segments: 18.0
     LivingRoom_own_signature: 0.9444
-    LivingRoom_other_signature: 0.2778
+    LivingRoom_other_signature: 0.2222
+    LivingRoom_labels: 303.0
+    LivingRoom_away_share: 0.0792
 generated:
   025m:
     homes: 120.0
     segments_per_home: 7.6667
-    labels_per_segment: 20.9467
-    own_share: 0.3055
-    neighbour_share: 0.1075
-    elsewhere_share: 0.045
-    anywhere_share: 0.3877
-    nowhere_share: 0.1542
-    home_wide_share: 0.244
-    home_wide_per_home: 7.0096
+    labels_per_segment: 21.0826
+    own_share: 0.3045
+    neighbour_share: 0.116
+    elsewhere_share: 0.0452
+    anywhere_share: 0.3805
+    nowhere_share: 0.1538
+    home_wide_share: 0.2438
+    home_wide_per_home: 7.2019
     Bathroom_segments: 189.0
-    Bathroom_own_signature: 0.9524
-    Bathroom_other_signature: 0.582
+    Bathroom_own_signature: 0.9471
+    Bathroom_other_signature: 0.6772
+    Bathroom_labels: 3702.0
+    Bathroom_away_share: 0.2499
     Bedroom_segments: 237.0
     Bedroom_own_signature: 0.8228
-    Bedroom_other_signature: 0.7679
+    Bedroom_other_signature: 0.4219
+    Bedroom_labels: 5525.0
+    Bedroom_away_share: 0.1499
     Kitchen_segments: 173.0
     Kitchen_own_signature: 0.8208
-    Kitchen_other_signature: 0.6936
+    Kitchen_other_signature: 0.7457
+    Kitchen_labels: 3594.0
+    Kitchen_away_share: 0.1747
     LivingRoom_segments: 321.0
-    LivingRoom_own_signature: 0.9283
-    LivingRoom_other_signature: 0.7072
+    LivingRoom_own_signature: 0.9346
+    LivingRoom_other_signature: 0.4735
+    LivingRoom_labels: 6575.0
+    LivingRoom_away_share: 0.1133
   02m:
     homes: 120.0
     segments_per_home: 6.975
-    labels_per_segment: 17.7145
-    own_share: 0.2421
-    neighbour_share: 0.126
-    elsewhere_share: 0.0293
-    anywhere_share: 0.3516
-    nowhere_share: 0.251
-    home_wide_share: 0.3279
-    home_wide_per_home: 7.7282
+    labels_per_segment: 17.9128
+    own_share: 0.257
+    neighbour_share: 0.1086
+    elsewhere_share: 0.0323
+    anywhere_share: 0.3515
+    nowhere_share: 0.2506
+    home_wide_share: 0.3258
+    home_wide_per_home: 7.3204
     Bathroom_segments: 167.0
-    Bathroom_own_signature: 0.8503
-    Bathroom_other_signature: 0.5329
+    Bathroom_own_signature: 0.8683
+    Bathroom_other_signature: 0.5749
+    Bathroom_labels: 2664.0
+    Bathroom_away_share: 0.2215
     Bedroom_segments: 298.0
-    Bedroom_own_signature: 0.7886
-    Bedroom_other_signature: 0.6711
+    Bedroom_own_signature: 0.7987
+    Bedroom_other_signature: 0.3758
+    Bedroom_labels: 5622.0
+    Bedroom_away_share: 0.1277
     Kitchen_segments: 154.0
-    Kitchen_own_signature: 0.7792
-    Kitchen_other_signature: 0.6039
+    Kitchen_own_signature: 0.7857
+    Kitchen_other_signature: 0.5974
+    Kitchen_labels: 2729.0
+    Kitchen_away_share: 0.151
     LivingRoom_segments: 218.0
     LivingRoom_own_signature: 0.9037
-    LivingRoom_other_signature: 0.5459
+    LivingRoom_other_signature: 0.3303
+    LivingRoom_labels: 3978.0
+    LivingRoom_away_share: 0.0988
 models:
   025m:
     own_rate: 0.7531
-    neighbour_rate: 0.1407
-    far_rate: 0.0468
-    salience: 0.625
-    leak_salience: 0.0
-    home_wide_labels: 2.25
-    home_wide_rate: 0.8094
-    fixtures: 3.625
-    hallucinations: 3.0938
+    neighbour_rate: 0.1784
+    far_rate: 0.0519
+    salience: 0.6094
+    leak_salience: 0.1718
+    home_wide_labels: 2.5625
+    home_wide_rate: 0.6032
+    fixtures: 3.25
+    hallucinations: 3.0625
   02m:
-    own_rate: 0.325
-    neighbour_rate: 0.1531
-    far_rate: 0.0013
-    salience: 1.0
-    leak_salience: 0.2188
-    home_wide_labels: 7.0625
-    home_wide_rate: 0.7656
-    fixtures: 1.3125
-    hallucinations: 3.75
+    own_rate: 0.4188
+    neighbour_rate: 0.1188
+    far_rate: 0.01
+    salience: 0.75
+    leak_salience: 0.4375
+    home_wide_labels: 5.9375
+    home_wide_rate: 0.8531
+    fixtures: 1.0
+    hallucinations: 3.8438

@@ -15,7 +15,9 @@ The statistics matched: labels per segment, the shares of the label classes, the
 home-wide share, and per room type the share of its segments that name one of its
 signature objects and the share that name another type's
 (:data:`.list_statistics.SIGNATURES`); a per-type share counts as far off as its
-standard error on the release homes' segments allows.
+binomial standard error on the release homes' segments of that type allows. The share
+of a type's labels that name other rooms' objects is printed beside them, not matched:
+no rate of the model sets it per type.
 """
 
 from __future__ import annotations
@@ -36,10 +38,11 @@ from .list_statistics import (SIGNATURES, SegmentContext, home_statistics, room_
 
 TARGETS = ("labels_per_segment", "own_share", "neighbour_share", "elsewhere_share", "nowhere_share",
            "home_wide_share")
-SIGNATURE_TARGETS = tuple(f"{room}_{which}_signature" for room in SIGNATURES for which in ("own", "other"))
+# per-type shares matched, and what they are shares of
+ROOM_TARGETS = {f"{room}_{which}_signature": f"{room}_segments" for room in SIGNATURES for which in ("own", "other")}
 SHARE_TOLERANCE = 0.02  # a share this far off costs as much as labels per segment 5 % off
 COUNT_TOLERANCE = 0.05
-SIGNATURE_TOLERANCE = 0.03  # the least tolerance of a per-type share (above it: its standard error on dev)
+ROOM_TOLERANCE = 0.03  # the least tolerance of a per-type share (above it: its standard error on dev)
 STEPS = {"own_rate": 0.1, "neighbour_rate": 0.05, "far_rate": 0.02, "salience": 0.5, "leak_salience": 0.5,
          "home_wide_labels": 2.0, "home_wide_rate": 0.1, "fixtures": 1.0, "hallucinations": 1.0}
 LOWER = {"leak_salience": -4.0}
@@ -113,12 +116,12 @@ def generated_summary(homes: list[GeneratedHome], model: DeticLikeModel, seed: i
     return summarise(statistics)
 
 
-def signature_tolerance(target: dict[str, float], key: str) -> float:
-    """The standard error of a per-type share on the target's segments of that type (smoothed, so that a
-    share of 0 or 1 on few segments is no certainty), at least :data:`SIGNATURE_TOLERANCE`."""
-    segments = target[f"{key.split('_')[0]}_segments"]
-    share = (target[key] * segments + 1) / (segments + 2)
-    return max(SIGNATURE_TOLERANCE, float(np.sqrt(share * (1 - share) / max(segments, 1.0))))
+def room_tolerance(target: dict[str, float], key: str) -> float:
+    """The standard error of a per-type share of the target (smoothed, so that a share of 0 or 1 of a few
+    segments is no certainty), at least :data:`ROOM_TOLERANCE`."""
+    count = target[ROOM_TARGETS[key]]
+    share = (target[key] * count + 1) / (count + 2)
+    return max(ROOM_TOLERANCE, float(np.sqrt(share * (1 - share) / max(count, 1.0))))
 
 
 def mismatch(generated: dict[str, float], target: dict[str, float]) -> float:
@@ -126,9 +129,9 @@ def mismatch(generated: dict[str, float], target: dict[str, float]) -> float:
     cost = ((generated["labels_per_segment"] / max(target["labels_per_segment"], 1e-9) - 1) / COUNT_TOLERANCE) ** 2
     for key in TARGETS[1:]:
         cost += ((generated[key] - target[key]) / SHARE_TOLERANCE) ** 2
-    for key in SIGNATURE_TARGETS:
-        if target[f"{key.split('_')[0]}_segments"]:
-            cost += ((generated[key] - target[key]) / signature_tolerance(target, key)) ** 2
+    for key, count in ROOM_TARGETS.items():
+        if target[count]:
+            cost += ((generated[key] - target[key]) / room_tolerance(target, key)) ** 2
     return float(cost)
 
 
@@ -180,7 +183,8 @@ def main(argv: list[str] | None = None) -> int:
             document["generated"][kind] = {k: round(float(v), 4) for k, v in fitted.items()}
             document["models"][kind] = model.model_dump()
             print(f"{kind}: {model.model_dump()}")
-            for key in ("segments_per_home", *TARGETS, "anywhere_share", "home_wide_per_home", *SIGNATURE_TARGETS):
+            for key in ("segments_per_home", *TARGETS, "anywhere_share", "home_wide_per_home", *ROOM_TARGETS,
+                        *(f"{room}_away_share" for room in SIGNATURES)):
                 print(f"  {key:20s} dev {target[key]:7.3f}  generated {fitted[key]:7.3f}")
     except SelrosError as error:
         print(f"error: {error}", file=sys.stderr)

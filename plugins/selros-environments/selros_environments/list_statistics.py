@@ -8,9 +8,12 @@ that room's neighbours): ``own`` names an object of the segment's room type,
 ProcTHOR home has. A label is ``home-wide`` when most segments of its home report it.
 
 Per room type, the share of its segments whose list names one of the type's
-:data:`SIGNATURES` (large objects that stand in that room type only), and the share
-naming a signature of another type: whether the objects that tell the rooms apart
-are reported where they stand and how often they leak elsewhere.
+:data:`SIGNATURES` (large objects that tell that room type from the others), and the
+share naming a signature of another type that no object of the segment's own type is
+reported under (a leak, not an object the room has): whether the objects that tell
+the rooms apart are reported where they stand and how often they leak elsewhere; and
+the share of its labels that name an object of other rooms only (``neighbour`` or
+``elsewhere``): how much of its list the rest of the home fills.
 """
 
 from __future__ import annotations
@@ -20,7 +23,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from .lvis import BATH, BED, KITCHEN, LIVING, label_rooms
+from .lvis import ANY_ROOM, BATH, BED, KITCHEN, LIVING, label_rooms
 
 CLASSES = ("own", "neighbour", "elsewhere", "anywhere", "nowhere")
 NEIGHBOUR_REACH_M = 0.5  # ground-truth rooms closer than this are neighbours (reachable maps leave gaps)
@@ -130,7 +133,7 @@ def home_statistics(lists: dict[int, list[str]], contexts: dict[int, SegmentCont
               **{name: 0.0 for name in CLASSES}, "home_wide_reports": 0.0, "home_wide_labels": 0.0,
               "segments_home_wide": 0.0, "labels_home_wide_homes": 0.0,
               **{f"{kind}_{room}": 0.0 for room in SIGNATURES for kind in ("segments", "signature_own",
-                                                                             "signature_other")}}
+                                                                             "signature_other", "labels", "away")}}
     reports: dict[str, int] = {}
     for segment in segments:
         labels = sorted(set(lists[segment]))
@@ -138,12 +141,17 @@ def home_statistics(lists: dict[int, list[str]], contexts: dict[int, SegmentCont
         if own in SIGNATURES:
             result[f"segments_{own}"] += 1
             result[f"signature_own_{own}"] += bool(SIGNATURES[own].intersection(labels))
-            result[f"signature_other_{own}"] += any(SIGNATURES[room].intersection(labels)
-                                                    for room in SIGNATURES if room != own)
+            result[f"signature_other_{own}"] += any(own not in label_rooms().get(label, ANY_ROOM)
+                                                    for room in SIGNATURES if room != own
+                                                    for label in SIGNATURES[room].intersection(labels))
         result["labels"] += len(labels)
         for label in labels:
-            result[label_class(label, contexts[segment])] += 1
+            label_kind = label_class(label, contexts[segment])
+            result[label_kind] += 1
             reports[label] = reports.get(label, 0) + 1
+            if own in SIGNATURES:
+                result[f"labels_{own}"] += 1
+                result[f"away_{own}"] += label_kind in ("neighbour", "elsewhere")
     if len(segments) >= MIN_SEGMENTS_HOME_WIDE:
         wide = [label for label, count in reports.items() if count >= HOME_WIDE_SHARE * len(segments)]
         result["home_wide_labels"] = float(len(wide))
@@ -160,7 +168,9 @@ def summarise(homes: list[dict[str, float]]) -> dict[str, float]:
     the share of labels (in homes of at least three segments) that are home-wide;
     ``home_wide_per_home``: home-wide labels per such home; per room type ``ROOM_segments``,
     ``ROOM_own_signature`` and ``ROOM_other_signature``: the share of that type's segments
-    naming one of its signatures, one of another type's.
+    naming one of its signatures, one of another type's that the type's own objects do not explain;
+    ``ROOM_labels`` and ``ROOM_away_share``: its segments' labels, the share of them naming only
+    objects of other room types.
     """
     total = {key: sum(home[key] for home in homes) for key in homes[0]} if homes else {}
     labels = max(total.get("labels", 0.0), 1.0)
@@ -176,4 +186,6 @@ def summarise(homes: list[dict[str, float]]) -> dict[str, float]:
         summary[f"{room}_segments"] = segments
         summary[f"{room}_own_signature"] = total.get(f"signature_own_{room}", 0.0) / max(segments, 1.0)
         summary[f"{room}_other_signature"] = total.get(f"signature_other_{room}", 0.0) / max(segments, 1.0)
+        summary[f"{room}_labels"] = total.get(f"labels_{room}", 0.0)
+        summary[f"{room}_away_share"] = total.get(f"away_{room}", 0.0) / max(summary[f"{room}_labels"], 1.0)
     return summary

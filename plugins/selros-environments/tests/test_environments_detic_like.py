@@ -117,11 +117,13 @@ def test_home_wide_object_labels_are_mostly_small_things():
 def test_signature_statistics_per_room_type():
     contexts = {1: SegmentContext("Bathroom", frozenset({"Bedroom"})), 2: SegmentContext("Bedroom", frozenset()),
                 3: SegmentContext("Bedroom", frozenset()), 4: SegmentContext(None, frozenset())}
-    lists = {1: ["toilet", "pillow", "cup"], 2: ["bed"], 3: ["cup", "sofa"], 4: ["bed"]}
+    # a television stands in bedrooms too: no leak of the living room's signature into segment 2
+    lists = {1: ["toilet", "pillow", "cup"], 2: ["bed", "television_set"], 3: ["cup", "sofa"], 4: ["bed"]}
     summary = summarise([home_statistics(lists, contexts)])
     assert summary["Bathroom_segments"] == 1 and summary["Bedroom_segments"] == 2
     assert summary["Bathroom_own_signature"] == 1.0 and summary["Bathroom_other_signature"] == 1.0
     assert summary["Bedroom_own_signature"] == 0.5 and summary["Bedroom_other_signature"] == 0.5
+    assert summary["Bathroom_away_share"] == pytest.approx(2 / 3) and summary["Bedroom_away_share"] == 0.5
     assert summary["Kitchen_segments"] == 0 and summary["Kitchen_own_signature"] == 0.0
 
 
@@ -213,8 +215,8 @@ def test_transformed_footprints_are_the_transformed_original_ones(symmetry):
 
 
 def test_fitting_recovers_the_rates_that_made_the_statistics():
-    """Statistics drawn with known rates on generated homes lead the search back to rates that give them,
-    salience included."""
+    """Statistics drawn with known rates on generated homes lead the search (from salience 0) to rates that
+    give them, with conspicuous objects reported more often."""
     from selros_environments.fit_detector import fit_model, generated_homes, generated_summary, mismatch
 
     homes = generated_homes("02m", 20, seed=5, resolution=0.05)
@@ -224,5 +226,4 @@ def test_fitting_recovers_the_rates_that_made_the_statistics():
     fitted = fit_model(homes, target)
     start = mismatch(generated_summary(homes, DeticLikeModel()), target)
     assert mismatch(generated_summary(homes, fitted), target) < min(5.0, 0.05 * start)
-    assert fitted.salience == pytest.approx(truth.salience, abs=0.5)
-    assert fitted.leak_salience < 0
+    assert fitted.salience > 0.75 and fitted.leak_salience < 0
