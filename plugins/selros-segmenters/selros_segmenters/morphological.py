@@ -29,7 +29,8 @@ from .common import (
 
 def segment_morphological(occupancy: np.ndarray, resolution: float, min_room_area_m2: float = 0.4,
                           max_room_area_m2: float = 10.0, min_free_area_m2: float = 0.1,
-                          erosion_step_m: float = 0.1, clutter_area_m2: float = 0.25) -> np.ndarray:
+                          erosion_step_m: float = 0.1, clutter_area_m2: float = 0.25,
+                          keep_large_cores: bool = True) -> np.ndarray:
     """Segment a map into rooms by repeated erosion of its free space.
 
     Parameters
@@ -54,6 +55,11 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, min_room_are
         Obstacle blobs (occupied or unknown) smaller than this, in m², are ignored
         while room cores are searched (chairs, bins, pillars); segments still cover
         only free pixels. 0 keeps every obstacle.
+    keep_large_cores : bool
+        A component larger than ``max_room_area_m2`` that erodes away without
+        splitting into parts of at least ``min_room_area_m2`` (a corridor network of
+        even width) is taken as a room core as it was before the last step; without
+        this its space goes to the rooms around it.
 
     Returns
     -------
@@ -69,10 +75,11 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, min_room_are
         or area limits that are unordered or smaller than one pixel.
     """
     return segment_by_seeds(occupancy, resolution, min_free_area_m2, min_room_area_m2, max_room_area_m2,
-                            erosion_step_m, clutter_area_m2, erosion_seeds)
+                            erosion_step_m, clutter_area_m2,
+                            lambda free, min_px, max_px: erosion_seeds(free, min_px, max_px, keep_large_cores))
 
 
-def erosion_seeds(free: np.ndarray, min_px: float, max_px: float) -> np.ndarray:
+def erosion_seeds(free: np.ndarray, min_px: float, max_px: float, keep_large_cores: bool = True) -> np.ndarray:
     """Room cores: components that fall within the area limits while free space is eroded pixel by pixel.
 
     Parameters
@@ -80,6 +87,9 @@ def erosion_seeds(free: np.ndarray, min_px: float, max_px: float) -> np.ndarray:
     free : (H, W) bool array
     min_px, max_px : float
         Area limits of a room core, in pixels.
+    keep_large_cores : bool
+        Also keep a component above ``max_px`` whose next erosion leaves no part of
+        at least ``min_px``.
 
     Returns
     -------
@@ -97,6 +107,11 @@ def erosion_seeds(free: np.ndarray, min_px: float, max_px: float) -> np.ndarray:
         if index:
             still_eroded = (still_eroded & levels[index - 1].followed)[level.parent]
         chosen.append(still_eroded & (level.area >= min_px) & (level.area <= max_px))
+        if keep_large_cores and index + 1 < len(levels):
+            following = levels[index + 1]
+            splits = np.zeros(level.area.size, dtype=bool)
+            splits[following.parent[1:][following.area[1:] >= min_px]] = True
+            chosen[-1] |= still_eroded & (level.area > max_px) & ~splits
         chosen[-1][0] = False
     return paint_levels(distance, levels, chosen)
 
@@ -111,6 +126,9 @@ class MorphologicalSegmenter(Segmenter):
                                       "(cell size of the erosion grid), m")
         clutter_area_m2: float = Field(0.25, ge=0, description="obstacle blobs smaller than this are ignored "
                                        "while room cores are searched, m²")
+        keep_large_cores: bool = Field(True, description="a component above max_room_area_m2 that erodes "
+                                       "away without splitting into room-sized parts (a corridor network) is a "
+                                       "room core")
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
         return segment_morphological(occupancy.cells, occupancy.resolution, **self.params.model_dump())

@@ -63,3 +63,27 @@ def test_plugin_passes_its_params():
     registry = default_registry()
     assert registry.create("segmenter", "morphological").segment(occupancy).max() == 2
     assert registry.create("segmenter", "morphological", {"min_room_area_m2": 1.0}).segment(occupancy).max() == 1
+
+
+
+def corridor_with_offices() -> tuple[np.ndarray, np.ndarray]:
+    """Free pixels of a 12 x 1000 px corridor with ten 40 x 40 px offices behind 6 px doors, and its rooms."""
+    rooms = np.zeros((60, 1010), dtype=np.int32)
+    rooms[2:14, 5:1005] = 1
+    for index in range(10):
+        left = 10 + index * 100
+        rooms[16:56, left:left + 40] = index + 2
+        rooms[14:16, left + 17:left + 23] = index + 2  # the door
+    return rooms > 0, rooms
+
+
+def test_a_corridor_that_erodes_away_unsplit_is_one_core():
+    free, rooms = corridor_with_offices()
+    # The offices' cores fall within the limits; the corridor stays above 1000 px until it vanishes.
+    kept = erosion_seeds(free, min_px=50, max_px=1000)
+    assert np.unique(kept[rooms > 1]).size == 11  # ten office cores and the background
+    corridor_cores = np.unique(kept[rooms == 1])
+    assert corridor_cores.size == 2 and (kept == corridor_cores[1]).sum() > 1000
+    assert not np.isin(corridor_cores[1], kept[rooms > 1])
+    lost = erosion_seeds(free, min_px=50, max_px=1000, keep_large_cores=False)
+    assert not lost[rooms == 1].any()  # without the rule the corridor has no core: the offices grow over it
