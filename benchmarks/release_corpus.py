@@ -13,7 +13,8 @@ selros-release:DIR`` reads them like the release. Prints, per kind of home, the
 corpus's statistics beside the dev homes': rooms, free area, segments of S and their
 IoU / MSIoU, and the object-list statistics the detector model was fitted to (per room
 type too: the share of its segments naming one of its signature objects, or another
-type's); then the same for both kinds together.
+type's that its own objects do not explain, and the share of its labels naming objects
+of other rooms only); then the same for both kinds together.
 
 With ``--recipe`` (and any ``--variant``: the recipe with some overrides) it also
 runs each recipe on the dev homes and on the first ``--eval-count`` corpus homes and
@@ -120,7 +121,8 @@ def summary_row(figures: list[dict[str, Any]]) -> dict[str, float]:
             **{key: value for room in SIGNATURES for key, value in (
                 (f"{room} segments", lists[f"{room}_segments"]),
                 (f"{room}: own signature %", 100 * lists[f"{room}_own_signature"]),
-                (f"{room}: other's signature %", 100 * lists[f"{room}_other_signature"]))}}
+                (f"{room}: other's signature %", 100 * lists[f"{room}_other_signature"]),
+                (f"{room}: labels of other rooms %", 100 * lists[f"{room}_away_share"]))}}
 
 
 def print_comparison(title: str, columns: dict[str, dict[str, float]]) -> None:
