@@ -3,7 +3,8 @@
 Corpus: the first ``--homes`` homes of the release-like corpus (source mixed, seed
 0, 0.05 m/px), split into ``--folds`` folds (kinds dealt evenly). For every fold
 the join model is fitted on the other folds' pairs and scored on the fold's pairs
-(log-loss, accuracy, AUC; in-sample beside). Every candidate recipe setting (the
+(log-loss, accuracy, AUC; in-sample beside; and, for how the model carries to
+homes unlike its training homes, each kind x source of home held out in turn). Every candidate recipe setting (the
 reasoner's ``joins`` / ``join_weight`` and the merger's evidence; ``CANDIDATES``)
 is run on every corpus home with the model of the home's fold (fitted without
 it); the setting is chosen by cross-validation over the corpus homes (each fold
@@ -43,7 +44,8 @@ ROOT = Path(__file__).resolve().parents[1]
 HOUSES = ROOT.parent / "shared" / "data" / "procthor"
 RULE = {"evidence": True, "fragment_m2": 1.0, "wide_border_share": 1.0, "first_guesses": False}
 # name -> (backend params laid over the recipe's, merger params)
-MERGERS = {"paper merge": {"evidence": False}, "rule merge": RULE, "model merge": {"evidence": "model"}}
+MERGERS = {"paper merge": {"evidence": False}, "rule merge": RULE,
+           **{f"model merge p{p:g}": {"evidence": "model", "join_probability": p} for p in (0.5, 0.7)}}
 CANDIDATES: dict[str, tuple[dict[str, Any], dict[str, Any]]] = {
     **{f"border, {name}": ({"joins": "border"}, merger) for name, merger in MERGERS.items()},
     **{f"model x{w:g}, {name}": ({"joins": "model", "join_weight": w}, merger)
@@ -79,6 +81,12 @@ def run_candidates(homes, recipe_backend_params: dict, labeler, model_of: dict[s
 def merger_weights(path: str) -> dict[str, float]:
     """The merger's join weights written beside a join model ("": the packaged model's)."""
     return json.loads((Path(path) if path else PACKAGED_PATH).read_text(encoding="utf-8"))["merger_join_weights"]
+
+
+def home_domain(home_id: str) -> str:
+    """Kind and source of a corpus home: mixed corpora take ProcTHOR houses for odd indices, the simulator for even."""
+    kind, index = home_id.split("-")
+    return f"{kind} {'procthor' if int(index) % 2 else 'simulator'}"
 
 
 def base_rows(homes) -> dict[str, dict]:
@@ -117,7 +125,13 @@ def corpus_part(count: int, k: int, pipeline, backend, labeler, recipe_backend_p
         model_of.update({h: str(path) for h in folds[f]})
         held.append(pair_scores(model, x[~train], y[~train]))
         inside.append(pair_scores(model, x[train], y[train]))
-    for name, scores in (("held-out folds (cross-validated, the result)", held), ("training folds (in-sample)", inside)):
+    domain = np.array([home_domain(h.id) for h in homes])[index.astype(int)]
+    unseen = []
+    for name in sorted(set(domain)):
+        model, _ = fit_models(x[domain != name], y[domain != name])
+        unseen.append(pair_scores(model, x[domain == name], y[domain == name]))
+    for name, scores in (("held-out folds (cross-validated, the result)", held), ("training folds (in-sample)", inside),
+                         ("each kind x source held out in turn (" + ", ".join(sorted(set(domain))) + ")", unseen)):
         out.append(f"| {name} | {np.mean([s['log_loss'] for s in scores]):.3f} "
                    f"| {pct(np.mean([s['accuracy'] for s in scores]))} % | {np.mean([s['auc'] for s in scores]):.3f} |")
     full, full_geometry = fit_models(x, y)
@@ -162,8 +176,12 @@ def dev_part(data: Path, pipeline, labeler, recipe_backend_params: dict, chosen:
             rows[home.id][name] = table[name][home.id]
     ids = sorted(rows)
     summary = summarise(rows, ids)
+    x, y, _ = training_rows(homes, pipeline.backend)
+    pairs = pair_scores(packaged, x, y)
     out = [f"Dev release homes ({len(ids)} of `{data.name}`, held out: nothing was chosen on them), the packaged "
-           f"join model ({packaged.trained_on}):", "", *HEADER,
+           f"join model ({packaged.trained_on}). Its pairs there: {pairs['pairs']} ({pct(pairs['one_room_share'])} % "
+           f"one room), log-loss {pairs['log_loss']:.3f}, accuracy {pct(pairs['accuracy'])} %, AUC {pairs['auc']:.3f}.",
+           "", *HEADER,
            line("S, the authors' VRF", summary["input"]),
            line("`examples/selros_release.yaml` as it is", summary["recipe"]),
            line(f"**{chosen} (chosen on the corpus: the result)**", summary[chosen]),
