@@ -35,6 +35,7 @@ from .common import (
     complete_segmentation,
     fine_labels,
     free_space,
+    relabel_sequential,
 )
 from .skeleton import (
     FreeSpaceSkeleton,
@@ -45,7 +46,7 @@ from .skeleton import (
     working_factor,
 )
 from .voronoi import cut_at_critical_points, merge_pieces
-from .vrf_features import FEATURE_NAMES, VoronoiGraph, node_features, voronoi_graph
+from .vrf_features import FEATURE_NAMES, PAIR_FEATURE_NAMES, VoronoiGraph, node_features, pair_features, voronoi_graph
 from .vrf_model import DOORWAY, VRFModel
 
 SHIPPED_WEIGHTS = "vrf_weights.json"
@@ -73,9 +74,13 @@ def load_model(path: str | Path | None = None) -> VRFModel:
     """
     source = str(Path(path) if path else shipped_weights_path())
     model = _load_model(source)
-    if model.feature_names != list(FEATURE_NAMES):
-        raise SelrosError(f"VRF weights {source} were trained on features {model.feature_names}, but this version "
-                          f"computes {list(FEATURE_NAMES)}; retrain them with python -m selros_segmenters.vrf_train")
+    for trained, computed in ((model.feature_names, FEATURE_NAMES), (model.merge_feature_names, PAIR_FEATURE_NAMES)):
+        if trained and trained != list(computed):
+            raise SelrosError(f"VRF weights {source} were trained on features {trained}, but this version "
+                              f"computes {list(computed)}; retrain them with python -m selros_segmenters.vrf_train")
+    if not model.feature_names:
+        raise SelrosError(f"VRF weights {source} name no node features; retrain them with "
+                          "python -m selros_segmenters.vrf_train")
     return model
 
 
@@ -140,9 +145,49 @@ def doorway_cuts(vrf: VRFGraph, doorway: np.ndarray, min_spacing_px: float) -> l
     return cuts
 
 
+DOORWAY_REACH_M = 0.3  # a border takes the doorway marginal of graph nodes this close
+
+
+def doorway_image(vrf: VRFGraph, doorway: np.ndarray, resolution: float) -> np.ndarray:
+    """(H, W) float32: the largest doorway marginal of the graph nodes within ``DOORWAY_REACH_M`` of each pixel."""
+    image = np.zeros(vrf.skeleton.free.shape, np.float32)
+    image[vrf.nodes.rows, vrf.nodes.cols] = doorway
+    reach = max(1, int(round(DOORWAY_REACH_M / resolution)))
+    return cv2.dilate(image, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * reach + 1, 2 * reach + 1)))
+
+
+def learned_merge(pieces: np.ndarray, vrf: VRFGraph, doorway: np.ndarray, resolution: float, model: VRFModel,
+                  threshold: float) -> np.ndarray:
+    """Merge adjacent pieces whose learned merge score exceeds ``threshold``, best pairs first, until none does.
+
+    Each round scores every pair of adjacent pieces (:func:`.vrf_features.pair_features`)
+    and merges the best-scoring pairs that share no piece; scores are computed again
+    on the merged pieces. Trained on generated maps where furniture splits rooms
+    (:func:`.vrf_train.merge_examples`).
+    """
+    labels = relabel_sequential(pieces)
+    doorways = doorway_image(vrf, doorway, resolution)
+    while labels.max(initial=0) > 1:
+        pairs, features = pair_features(labels, vrf.skeleton.clearance, doorways, resolution)
+        scores = model.merge_scores(features) if pairs else np.zeros(0)
+        owner, merged = np.arange(int(labels.max()) + 1), set()
+        for index in np.argsort(-scores, kind="stable"):
+            a, b = pairs[index]
+            if scores[index] <= threshold:
+                break
+            if a not in merged and b not in merged:
+                owner[b] = a
+                merged |= {a, b}
+        if not merged:
+            break
+        labels = relabel_sequential(owner[labels])
+    return labels
+
+
 def segment_vrf(free: np.ndarray, resolution: float, model: VRFModel | None = None, *,
                 doorway_threshold: float = 0.1, min_room_area_m2: float = 1.0, max_merge_area_m2: float = 20.0,
-                merge_border_fraction: float = 0.2, node_spacing_m: float = 0.3, min_cut_spacing_m: float = 0.35,
+                merge_border_fraction: float = 0.2, merge_score_threshold: float | None = None,
+                node_spacing_m: float = 0.3, min_cut_spacing_m: float = 0.35,
                 spur_length_m: float = 0.3, small_obstacle_m: float = SMALL_OBSTACLE_M, working_resolution_m: float = 0.05,
                 bp_iterations: int = 30) -> np.ndarray:
     """VRF room segmentation of a free-space mask.
@@ -162,6 +207,9 @@ def segment_vrf(free: np.ndarray, resolution: float, model: VRFModel | None = No
     max_merge_area_m2, merge_border_fraction : float
         A piece up to ``max_merge_area_m2`` sharing more than ``merge_border_fraction``
         of its perimeter with one neighbour merges into it.
+    merge_score_threshold : float, optional
+        Then adjacent pieces whose learned merge score (the weights' merge model)
+        exceeds this merge (:func:`learned_merge`); None skips that step.
     node_spacing_m : float
         Distance between graph nodes along the skeleton.
     min_cut_spacing_m : float
@@ -193,7 +241,7 @@ def segment_vrf(free: np.ndarray, resolution: float, model: VRFModel | None = No
                             bp_iterations=bp_iterations)
     return cut_at_doorways(doorways, doorway_threshold=doorway_threshold, min_room_area_m2=min_room_area_m2,
                            max_merge_area_m2=max_merge_area_m2, merge_border_fraction=merge_border_fraction,
-                           min_cut_spacing_m=min_cut_spacing_m)
+                           merge_score_threshold=merge_score_threshold, min_cut_spacing_m=min_cut_spacing_m)
 
 
 @dataclass
@@ -210,6 +258,7 @@ class VRFDoorways:
     step: float
     vrf: VRFGraph | None
     doorway: np.ndarray
+    model: VRFModel
 
 
 def vrf_doorways(free: np.ndarray, resolution: float, model: VRFModel | None = None, *, node_spacing_m: float = 0.3,
@@ -223,18 +272,30 @@ def vrf_doorways(free: np.ndarray, resolution: float, model: VRFModel | None = N
     coarse = coarse_free(free[window], factor)
     step = resolution * factor
     if not coarse.any():
-        return VRFDoorways(free, window, factor, step, None, np.zeros(0))
+        return VRFDoorways(free, window, factor, step, None, np.zeros(0), model)
     vrf = build_vrf_graph(coarse, step, node_spacing_m, spur_length_m, small_obstacle_m)
     doorway = (model.marginals(vrf.features, vrf.nodes.edges, iterations=bp_iterations)[:, DOORWAY]
                if vrf.nodes.size else np.zeros(0))
-    return VRFDoorways(free, window, factor, step, vrf, doorway)
+    return VRFDoorways(free, window, factor, step, vrf, doorway, model)
+
+
+def cut_pieces(doorways: VRFDoorways, doorway_threshold: float, min_area_px: float, max_merge_px: float,
+               merge_border_fraction: float, min_cut_spacing_m: float) -> np.ndarray:
+    """Pieces of the working grid (``doorways.vrf`` set): cut at the doorways, merged by the rules of
+    :func:`.voronoi.merge_pieces` (parameters as :func:`segment_vrf`, areas in working-grid pixels)."""
+    vrf, step = doorways.vrf, doorways.step
+    cuts = doorway_cuts(vrf, doorways.doorway >= doorway_threshold, min_cut_spacing_m / step)
+    return merge_pieces(cut_at_critical_points(vrf.skeleton, cuts), min_area_px, max_merge_px, merge_border_fraction)
 
 
 def cut_at_doorways(doorways: VRFDoorways, *, doorway_threshold: float = 0.1, min_room_area_m2: float = 1.0,
                     max_merge_area_m2: float = 20.0, merge_border_fraction: float = 0.2,
-                    min_cut_spacing_m: float = 0.35) -> np.ndarray:
+                    merge_score_threshold: float | None = None, min_cut_spacing_m: float = 0.35) -> np.ndarray:
     """Segments of :func:`vrf_doorways`'s result: cut, merge, grow (parameters as :func:`segment_vrf`)."""
     step, vrf, doorway = doorways.step, doorways.vrf, doorways.doorway
+    if merge_score_threshold is not None and not doorways.model.merge_stumps:
+        raise SelrosError("merge_score_threshold is set but the VRF weights have no merge model; unset it or "
+                          "retrain the weights with python -m selros_segmenters.vrf_train")
     min_area_px, max_merge_px = area_limits_px(min_room_area_m2, max(max_merge_area_m2, min_room_area_m2 * 1.001),
                                                step)
     crop = doorways.free[doorways.window]
@@ -244,8 +305,10 @@ def cut_at_doorways(doorways: VRFDoorways, *, doorway_threshold: float = 0.1, mi
         return labels
 
     def split(threshold: float, max_merge_px: float = max_merge_px) -> np.ndarray:
-        pieces = cut_at_critical_points(vrf.skeleton, doorway_cuts(vrf, doorway >= threshold, min_cut_spacing_m / step))
-        return merge_pieces(pieces, min_area_px, max_merge_px, merge_border_fraction)
+        pieces = cut_pieces(doorways, threshold, min_area_px, max_merge_px, merge_border_fraction, min_cut_spacing_m)
+        if merge_score_threshold is None:
+            return pieces
+        return learned_merge(pieces, vrf, doorway, step, doorways.model, merge_score_threshold)
 
     pieces = split(doorway_threshold)
     free_cells = int(vrf.skeleton.free.sum())
@@ -291,6 +354,7 @@ class VRFSegmenter(Segmenter):
         doorway_threshold: float = Field(0.1, gt=0, lt=1, description="a node is a doorway when its doorway marginal is at least this (low: cut generously, over-segment a little)")
         max_merge_area_m2: float = Field(20.0, gt=0, description="only pieces up to this area merge for sharing much border, m²")
         merge_border_fraction: float = Field(0.2, gt=0, le=1, description="a piece sharing more than this fraction of its perimeter with one neighbour merges into it")
+        merge_score_threshold: float | None = Field(None, description="then adjacent pieces whose learned merge score exceeds this merge (furniture splits); unset skips that step")
         node_spacing_m: float = Field(0.3, gt=0, description="distance between Voronoi graph nodes along the skeleton, m")
         min_cut_spacing_m: float = Field(0.35, gt=0, description="of two doorway cuts closer than this only the narrower is kept, m")
         spur_length_m: float = Field(0.3, ge=0, description="skeleton side branches shorter than this plus the local clearance are pruned, m")
@@ -318,4 +382,4 @@ class VRFSegmenter(Segmenter):
         p = self.params
         return cut_at_doorways(doorways, doorway_threshold=p.doorway_threshold, min_room_area_m2=p.min_room_area_m2,
                                max_merge_area_m2=p.max_merge_area_m2, merge_border_fraction=p.merge_border_fraction,
-                               min_cut_spacing_m=p.min_cut_spacing_m)
+                               merge_score_threshold=p.merge_score_threshold, min_cut_spacing_m=p.min_cut_spacing_m)

@@ -21,6 +21,7 @@ import cv2
 import numpy as np
 
 from .skeleton import FreeSpaceSkeleton, SkeletonGraph, chain_profiles
+from .voronoi import piece_perimeters
 
 FEATURE_NAMES = (
     "clearance_m",
@@ -312,3 +313,125 @@ def bridge_nodes(nodes: VoronoiGraph) -> np.ndarray:
                 if low[node] > order[parent]:
                     on_bridge[node] = on_bridge[parent] = 1.0
     return on_bridge
+
+
+# Features of two adjacent pieces of a cut map (the learned merge of :mod:`.vrf`); "small" is the
+# piece of smaller area. All in metres, square metres or ratios.
+PAIR_FEATURE_NAMES = (
+    "log_area_small",               # log10 m²
+    "log_area_large",
+    "border_m",                     # length of the shared border
+    "border_per_perimeter_small",   # border / perimeter of the small piece
+    "border_per_hull_small",        # border / perimeter of its convex hull (furniture notches do not count)
+    "border_per_perimeter_large",
+    "border_clearance_max_m",       # clearance along the border: half the width of the passage
+    "border_clearance_mean_m",
+    "clearance_small_m",            # largest clearance inside the small piece
+    "clearance_large_m",
+    "clearance_small_per_border",   # does the small piece widen beyond the passage
+    "doorway_on_border",            # largest doorway marginal of a node near the border
+    "compactness_small",            # 4 pi area / perimeter²
+    "compactness_union",
+    "solidity_small",               # area / convex hull area
+    "solidity_large",
+    "solidity_union",
+    "neighbours_small",
+    "border_parts",                 # separate stretches of border: passages around an obstacle
+    "near_area_min_m2",             # free space of each piece within NEAR_RADIUS_M of the passage
+    "near_area_max_m2",
+)
+NEAR_RADIUS_M = 1.5
+
+
+def _convex_hulls(labels: np.ndarray) -> list[np.ndarray | None]:
+    """Convex hull (pixel corners, OpenCV points) of every label 1..N; None for absent labels."""
+    count = int(labels.max(initial=0))
+    hulls: list[np.ndarray | None] = [None] * (count + 1)
+    rows, cols = np.nonzero(labels)
+    values = labels[rows, cols]
+    order = np.argsort(values, kind="stable")
+    bounds = np.searchsorted(values[order], np.arange(1, count + 2))
+    corners = np.array([(0, 0), (1, 0), (0, 1), (1, 1)], dtype=np.int32)
+    for label in range(1, count + 1):
+        chosen = order[bounds[label - 1]:bounds[label]]
+        if chosen.size:
+            points = np.stack([cols[chosen], rows[chosen]], axis=1).astype(np.int32)
+            hulls[label] = cv2.convexHull((points[:, None, :] + corners[None]).reshape(-1, 2))
+    return hulls
+
+
+def pair_features(labels: np.ndarray, clearance: np.ndarray, doorway_image: np.ndarray,
+                  resolution: float) -> tuple[list[tuple[int, int]], np.ndarray]:
+    """Every pair of 4-adjacent pieces and its ``PAIR_FEATURE_NAMES`` features.
+
+    Parameters
+    ----------
+    labels : (H, W) int array, pieces 1..N on free pixels, 0 elsewhere
+    clearance : (H, W) float array, distance to the nearest obstacle in pixels
+    doorway_image : (H, W) float array, doorway marginal of the nearest graph node (0 far from nodes)
+    resolution : float, metres per pixel
+
+    Returns
+    -------
+    pairs : list of (a, b) with a < b
+    features : (len(pairs), len(PAIR_FEATURE_NAMES)) array
+    """
+    count = int(labels.max(initial=0))
+    area = np.bincount(labels.ravel(), minlength=count + 1).astype(float)
+    perimeter = np.maximum(piece_perimeters(labels).astype(float), 1.0)
+    inner_clearance = np.zeros(count + 1)
+    np.maximum.at(inner_clearance, labels.ravel(), clearance.ravel())
+    hulls = _convex_hulls(labels)
+    hull_perimeter = np.array([cv2.arcLength(h, True) if h is not None else 1.0 for h in hulls])
+    hull_area = np.array([cv2.contourArea(h) if h is not None else 1.0 for h in hulls])
+    rows, cols = np.indices(labels.shape)
+    keys, border_clearance, border_doorway, border_rows, border_cols = [], [], [], [], []
+    for first, second in (((slice(None), slice(None, -1)), (slice(None), slice(1, None))),
+                          ((slice(None, -1), slice(None)), (slice(1, None), slice(None)))):
+        a, b = labels[first], labels[second]
+        differ = (a != b) & (a > 0) & (b > 0)
+        keys.append(np.minimum(a[differ], b[differ]).astype(np.int64) * (count + 1)
+                    + np.maximum(a[differ], b[differ]))
+        border_clearance.append(np.maximum(clearance[first][differ], clearance[second][differ]))
+        border_doorway.append(np.maximum(doorway_image[first][differ], doorway_image[second][differ]))
+        border_rows.append(rows[first][differ])
+        border_cols.append(cols[first][differ])
+    keys = np.concatenate(keys)
+    if keys.size == 0:
+        return [], np.zeros((0, len(PAIR_FEATURE_NAMES)))
+    border_clearance, border_doorway = np.concatenate(border_clearance), np.concatenate(border_doorway)
+    border_rows, border_cols = np.concatenate(border_rows), np.concatenate(border_cols)
+    unique, index, length = np.unique(keys, return_inverse=True, return_counts=True)
+    pairs = [(int(key // (count + 1)), int(key % (count + 1))) for key in unique]
+    neighbours = np.bincount(np.array(pairs).ravel(), minlength=count + 1)
+    order = np.argsort(index, kind="stable")
+    bounds = np.searchsorted(index[order], np.arange(unique.size + 1))
+    near = int(np.ceil(NEAR_RADIUS_M / resolution))
+    features = np.zeros((len(pairs), len(PAIR_FEATURE_NAMES)))
+    for i, (a, b) in enumerate(pairs):
+        members = order[bounds[i]:bounds[i + 1]]
+        r, c = border_rows[members], border_cols[members]
+        stretch = np.zeros((r.max() - r.min() + 3, c.max() - c.min() + 3), np.uint8)
+        stretch[r - r.min() + 1, c - c.min() + 1] = 1
+        parts = cv2.connectedComponents(cv2.dilate(stretch, np.ones((3, 3), np.uint8)), connectivity=8)[0] - 1
+        widest = members[int(np.argmax(border_clearance[members]))]
+        row, col = border_rows[widest], border_cols[widest]
+        window = labels[max(row - near, 0):row + near + 1, max(col - near, 0):col + near + 1]
+        near_a, near_b = np.count_nonzero(window == a), np.count_nonzero(window == b)
+        small, large = (a, b) if (area[a], a) <= (area[b], b) else (b, a)
+        border = float(length[i])
+        union_perimeter = max(perimeter[small] + perimeter[large] - 2 * border, 1.0)
+        union_hull = cv2.contourArea(cv2.convexHull(np.concatenate([hulls[small], hulls[large]])))
+        clearance_max = float(border_clearance[members].max())
+        features[i] = (
+            np.log10(area[small] * resolution ** 2), np.log10(area[large] * resolution ** 2), border * resolution,
+            border / perimeter[small], border / max(hull_perimeter[small], 1.0), border / perimeter[large],
+            clearance_max * resolution, float(border_clearance[members].mean()) * resolution,
+            inner_clearance[small] * resolution, inner_clearance[large] * resolution,
+            inner_clearance[small] / max(clearance_max, 1.0), float(border_doorway[members].max()),
+            4 * np.pi * area[small] / perimeter[small] ** 2,
+            4 * np.pi * (area[small] + area[large]) / union_perimeter ** 2,
+            area[small] / max(hull_area[small], 1.0), area[large] / max(hull_area[large], 1.0),
+            (area[small] + area[large]) / max(union_hull, 1.0), neighbours[small], parts,
+            min(near_a, near_b) * resolution ** 2, max(near_a, near_b) * resolution ** 2)
+    return pairs, features

@@ -52,14 +52,16 @@ class VRFModel:
     node_bias: np.ndarray
     pair_weights: np.ndarray
     meta: dict = field(default_factory=dict)
+    merge_feature_names: list[str] = field(default_factory=list)
+    merge_stumps: list[Stump] = field(default_factory=list)
+
+    def merge_scores(self, features: np.ndarray) -> np.ndarray:
+        """(P,) boosted score of merging each pair of pieces (positive: likelier one room than two)."""
+        return _stump_sum(self.merge_stumps, features)
 
     def boosted(self, features: np.ndarray) -> np.ndarray:
         """(N, 3) boosted feature-function values F_y(x)."""
-        out = np.zeros((features.shape[0], len(LABELS)))
-        for label, stumps in enumerate(self.stumps):
-            for stump in stumps:
-                out[:, label] += np.where(features[:, stump.feature] <= stump.threshold, stump.below, stump.above)
-        return out
+        return np.stack([_stump_sum(stumps, features) for stumps in self.stumps], axis=1)
 
     def node_potentials(self, features: np.ndarray) -> np.ndarray:
         """(N, 3) log node potentials."""
@@ -80,6 +82,8 @@ class VRFModel:
             "node_bias": self.node_bias.tolist(),
             "pair_weights": self.pair_weights.tolist(),
             "meta": self.meta,
+            "merge_feature_names": self.merge_feature_names,
+            "merge_stumps": [[s.feature, s.threshold, s.below, s.above] for s in self.merge_stumps],
         }
 
     @classmethod
@@ -92,7 +96,10 @@ class VRFModel:
             model = cls(feature_names=list(data["feature_names"]), stumps=stumps,
                         node_scale=np.asarray(data["node_scale"], dtype=float),
                         node_bias=np.asarray(data["node_bias"], dtype=float),
-                        pair_weights=np.asarray(data["pair_weights"], dtype=float), meta=dict(data.get("meta", {})))
+                        pair_weights=np.asarray(data["pair_weights"], dtype=float), meta=dict(data.get("meta", {})),
+                        merge_feature_names=list(data.get("merge_feature_names", [])),
+                        merge_stumps=[Stump(int(f), float(t), float(b), float(a))
+                                      for f, t, b, a in data.get("merge_stumps", [])])
         except (KeyError, TypeError, ValueError) as error:
             raise SelrosError(f"{source} is a damaged VRF weights file ({error}); retrain or reinstall it") from None
         if len(model.stumps) != len(LABELS) or model.pair_weights.shape != (3, 3):
@@ -113,6 +120,13 @@ class VRFModel:
         except (json.JSONDecodeError, UnicodeDecodeError) as error:
             raise SelrosError(f"VRF weights file {path} is not valid JSON ({error})") from None
         return cls.from_json(data, str(path))
+
+
+def _stump_sum(stumps: list[Stump], features: np.ndarray) -> np.ndarray:
+    out = np.zeros(features.shape[0])
+    for stump in stumps:
+        out += np.where(features[:, stump.feature] <= stump.threshold, stump.below, stump.above)
+    return out
 
 
 def loopy_belief_propagation(node_log: np.ndarray, edges: np.ndarray, pair_log: np.ndarray,

@@ -13,6 +13,9 @@ Two sources, both deterministic from a seed:
 Node labels come from the ground truth (:func:`node_labels`): a node whose
 neighbourhood reaches free space of two rooms is a doorway, else hallway or room
 by the type of its room. Then boosting, then CRF weights (:mod:`.vrf_model`).
+Then the merge model, on maps of another seed (:func:`merge_examples`): the
+segmenter cuts them with the node model just trained, and every pair of adjacent
+pieces is an example, positive when both pieces lie mostly in the same room.
 
 Regenerate the shipped weights (from the repository root)::
 
@@ -31,11 +34,11 @@ import numpy as np
 
 from selros_core.errors import SelrosError
 
-from .common import bounding_slices, coarse_free
+from .common import area_limits_px, bounding_slices, coarse_free, relabel_sequential
 from .skeleton import working_factor
-from .vrf import SMALL_OBSTACLE_M, build_vrf_graph
-from .vrf_features import FEATURE_NAMES
-from .vrf_model import DOORWAY, HALLWAY, IGNORE, LABELS, ROOM, VRFModel, train_boosting, train_crf
+from .vrf import SMALL_OBSTACLE_M, VRFSegmenter, build_vrf_graph, cut_pieces, doorway_image, vrf_doorways
+from .vrf_features import FEATURE_NAMES, PAIR_FEATURE_NAMES, pair_features
+from .vrf_model import DOORWAY, HALLWAY, IGNORE, LABELS, ROOM, VRFModel, gentle_boost, train_boosting, train_crf
 
 DOORWAY_MARGIN_M = 0.25
 DOORWAY_MIN_SHARE = 0.15
@@ -217,6 +220,14 @@ def node_labels(vrf, rooms: np.ndarray, hallways: frozenset[int], resolution: fl
     return labels
 
 
+def coarse_rooms(sample: TrainingMap, window: tuple[slice, slice], factor: int, coarse: np.ndarray) -> np.ndarray:
+    """The ground-truth rooms of ``sample`` on the working grid of ``coarse`` (0 where it is not free)."""
+    rooms = sample.rooms[window]
+    pad = ((0, coarse.shape[0] * factor - rooms.shape[0]), (0, coarse.shape[1] * factor - rooms.shape[1]))
+    rooms = np.pad(rooms, pad)[factor // 2::factor, factor // 2::factor]
+    return np.where(coarse, rooms, 0)
+
+
 def map_examples(sample: TrainingMap, working_resolution_m: float = 0.05, node_spacing_m: float = 0.3,
                  spur_length_m: float = 0.3,
                  small_obstacle_m: float = SMALL_OBSTACLE_M) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -224,13 +235,75 @@ def map_examples(sample: TrainingMap, working_resolution_m: float = 0.05, node_s
     window = bounding_slices(sample.free, margin=1)
     factor = working_factor(sample.resolution, working_resolution_m, sample.free[window].shape)
     coarse = coarse_free(sample.free[window], factor)
-    rooms = sample.rooms[window]
-    pad = ((0, coarse.shape[0] * factor - rooms.shape[0]), (0, coarse.shape[1] * factor - rooms.shape[1]))
-    rooms = np.pad(rooms, pad)[factor // 2::factor, factor // 2::factor]
-    rooms = np.where(coarse, rooms, 0)
+    rooms = coarse_rooms(sample, window, factor, coarse)
     step = sample.resolution * factor
     vrf = build_vrf_graph(coarse, step, node_spacing_m, spur_length_m, small_obstacle_m)
     return vrf.features, node_labels(vrf, rooms, sample.hallways, step), vrf.nodes.edges
+
+
+def merge_examples(sample: TrainingMap, model: VRFModel, rng: np.random.Generator, rounds: int = 3,
+                   small_obstacle_m: float = SMALL_OBSTACLE_M) -> tuple[np.ndarray, np.ndarray]:
+    """Pair features and merge labels of one map, as the segmenter's learned merge will meet them.
+
+    The map is cut and merged by the rules with the segmenter's default parameters
+    (:func:`.vrf.cut_pieces`); every pair of adjacent pieces is an example, positive
+    when both pieces' majority room is the same. Then a random half of the positive
+    pairs is merged and the pairs are taken again, ``rounds`` times, so the model also
+    sees pieces that earlier merges have grown.
+    """
+    doorways = vrf_doorways(sample.free, sample.resolution, model, small_obstacle_m=small_obstacle_m)
+    if doorways.vrf is None:
+        return np.zeros((0, len(PAIR_FEATURE_NAMES))), np.zeros(0, dtype=bool)
+    vrf, step = doorways.vrf, doorways.step
+    rooms = coarse_rooms(sample, doorways.window, doorways.factor, vrf.skeleton.free)
+    image = doorway_image(vrf, doorways.doorway, step)
+    p = VRFSegmenter.Params()
+    labels = relabel_sequential(cut_pieces(doorways, p.doorway_threshold,
+                                           *area_limits_px(p.min_room_area_m2, p.max_merge_area_m2, step),
+                                           p.merge_border_fraction, p.min_cut_spacing_m))
+    features, targets = [], []
+    for _ in range(rounds):
+        pairs, x = pair_features(labels, vrf.skeleton.clearance, image, step)
+        if not pairs:
+            break
+        count = int(labels.max())
+        majority = np.zeros(count + 1, dtype=np.int64)
+        for label in range(1, count + 1):
+            inside = rooms[(labels == label) & (rooms > 0)]
+            majority[label] = np.bincount(inside).argmax() if inside.size else 0
+        same = np.array([majority[a] == majority[b] and majority[a] > 0 for a, b in pairs])
+        features.append(x)
+        targets.append(same)
+        owner = np.arange(count + 1)
+        for (a, b), positive in zip(pairs, same):
+            if positive and rng.random() < 0.5:
+                owner[owner == owner[b]] = owner[a]
+        if (owner == np.arange(count + 1)).all():
+            break
+        labels = relabel_sequential(owner[labels])
+    if not features:
+        return np.zeros((0, len(PAIR_FEATURE_NAMES))), np.zeros(0, dtype=bool)
+    return np.concatenate(features), np.concatenate(targets)
+
+
+def train_merge(maps: list[TrainingMap], model: VRFModel, rounds: int = 80, seed: int = 0,
+                small_obstacle_m: float = SMALL_OBSTACLE_M) -> None:
+    """Train ``model``'s merge stumps (gentle AdaBoost, classes balanced) on the pairs of ``maps``, in place.
+
+    Without pairs of both kinds (pieces of one room, pieces of two rooms) the model gets
+    no merge stumps, and the segmenter refuses a ``merge_score_threshold``.
+    """
+    rng = np.random.default_rng(seed)
+    examples = [merge_examples(sample, model, rng, small_obstacle_m=small_obstacle_m) for sample in maps]
+    features = np.concatenate([e[0] for e in examples])
+    same = np.concatenate([e[1] for e in examples])
+    model.meta["merge"] = {"maps": [m.name for m in maps], "rounds": rounds, "pairs": int(same.size),
+                           "same_room": int(same.sum())}
+    if same.all() or not same.any():
+        return
+    weights = np.where(same, 0.5 / same.sum(), 0.5 / (~same).sum())
+    model.merge_feature_names = list(PAIR_FEATURE_NAMES)
+    model.merge_stumps = gentle_boost(features, np.where(same, 1.0, -1.0), weights, rounds)
 
 
 def training_maps(offices: int, homes: int, seed: int,
@@ -295,7 +368,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--offices", type=int, default=40, help="number of generated office plans")
     parser.add_argument("--homes", type=int, default=100, help="number of simulated homes")
     parser.add_argument("--rounds", type=int, default=60, help="boosting rounds per label")
-    parser.add_argument("--seed", type=int, default=7, help="seed of the maps and of the folds")
+    parser.add_argument("--seed", type=int, default=7,
+                        help="seed of the maps and of the folds (the merge model is trained on maps of seed + 1)")
+    parser.add_argument("--merge-rounds", type=int, default=80, help="boosting rounds of the merge model")
     parser.add_argument("--small-obstacle", type=float, default=SMALL_OBSTACLE_M,
                         help="graph nodes are computed with isolated obstacles up to this size (m) filled, "
                              "as the segmenter's small_obstacle_m")
@@ -305,12 +380,15 @@ def main(argv: list[str] | None = None) -> None:
     start = time.time()
     maps = training_maps(args.offices, args.homes, args.seed, tuple(args.reachable_scale))
     model = train(maps, rounds=args.rounds, seed=args.seed, small_obstacle_m=args.small_obstacle)
+    merge_maps = training_maps(args.offices, args.homes, args.seed + 1, tuple(args.reachable_scale))
+    train_merge(merge_maps, model, args.merge_rounds, args.seed, args.small_obstacle)
     model.meta["command"] = (f"python -m selros_segmenters.vrf_train --offices {args.offices} --homes {args.homes} "
-                             f"--rounds {args.rounds} --seed {args.seed} "
+                             f"--rounds {args.rounds} --seed {args.seed} --merge-rounds {args.merge_rounds} "
                              f"--reachable-scale {args.reachable_scale[0]} {args.reachable_scale[1]} "
                              f"--small-obstacle {args.small_obstacle}")
     model.save(args.out)
-    print(f"trained on {len(maps)} maps ({model.meta['nodes']}) in {time.time() - start:.0f} s -> {args.out}")
+    print(f"trained on {len(maps)} maps ({model.meta['nodes']}), merge model on {len(merge_maps)} maps "
+          f"({model.meta['merge']['pairs']} pairs) in {time.time() - start:.0f} s -> {args.out}")
 
 
 if __name__ == "__main__":
