@@ -55,17 +55,17 @@ class JoinModel:
                 "weights": self.weights.tolist(), "bias": self.bias, "trained_on": self.trained_on}
 
     @classmethod
-    def from_json(cls, data: dict, source: str, features: tuple[str, ...] = FEATURES) -> "JoinModel":
+    def from_json(cls, data: dict, source: str) -> "JoinModel":
         try:
             model = cls(tuple(data["features"]), np.array(data["mean"], float), np.array(data["scale"], float),
                         np.array(data["weights"], float), float(data["bias"]), str(data.get("trained_on", "")))
         except (KeyError, TypeError, ValueError) as error:
             raise SelrosError(f"join model {source} is not a join model file (features, mean, scale, weights, "
                               f"bias): {error}") from None
-        if model.features != features or not (len(model.mean) == len(model.scale) == len(model.weights)
-                                               == len(features)):
+        if model.features != FEATURES or not (len(model.mean) == len(model.scale) == len(model.weights)
+                                              == len(FEATURES)):
             raise SelrosError(f"join model {source} has the features {list(model.features)}; this version "
-                              f"computes {list(features)} (refit it with python -m selros_semantic.fit_joins)")
+                              f"computes {list(FEATURES)} (refit it with python -m selros_semantic.fit_joins)")
         return model
 
 
