@@ -96,3 +96,15 @@ def test_without_first_guesses_the_label_is_the_object_evidence():
     single_query = SemanticInfo(labels={1: "Bedroom1", 2: "Bedroom1"})
     assert _merged_pairs(labels, single_query) == 1
     assert _merged_pairs(labels, single_query, first_guesses=False) == 2
+
+
+def test_the_model_evidence_joins_a_pair_when_its_probability_reaches_the_threshold():
+    semantic = SemanticInfo(labels={1: "Bedroom1", 2: "Bedroom1"})
+    weights = {"bias": -2.0, "border_per_perimeter": 10.0}   # log-odds -2 + 10 x border / smaller perimeter
+    door, wide = _two_rooms_and_a_door(door_px=16), _two_rooms_and_a_door(door_px=60)
+    # perimeters 12 m: a 0.8 m door gives log-odds -1.3, a 3 m opening +0.5
+    assert _merged_pairs(door, semantic, evidence="model", join_weights=weights) == 2
+    assert _merged_pairs(wide, semantic, evidence="model", join_weights=weights) == 1
+    assert _merged_pairs(wide, semantic, evidence="model", join_weights=weights, join_probability=0.7) == 2
+    assert _merged_pairs(door, SemanticInfo(labels={1: "Bedroom1", 2: "Bedroom2"}), evidence="model",
+                         join_weights={"bias": 5.0}) == 2   # only equal labels are ever joined
