@@ -4,8 +4,9 @@ Corpus: the first ``--homes`` homes of the release-like corpus (source mixed, se
 0, 0.05 m/px), split into ``--folds`` folds (kinds dealt evenly). For every fold
 the join model is fitted on the other folds' pairs and scored on the fold's pairs
 (log-loss, accuracy, AUC; in-sample beside; and, for how the model carries to
-homes unlike its training homes, each kind x source of home held out in turn). Every candidate recipe setting (the
-reasoner's ``joins`` / ``join_weight`` and the merger's evidence; ``CANDIDATES``)
+homes unlike its training homes, each kind x source of home held out in turn).
+Every candidate recipe setting (the reasoner's ``joins`` / ``join_weight`` and
+the merger's evidence; ``CANDIDATES``)
 is run on every corpus home with the model of the home's fold (fitted without
 it); the setting is chosen by cross-validation over the corpus homes (each fold
 scored with the setting best on the other folds; the in-sample choice beside).
@@ -194,7 +195,8 @@ def dev_part(data: Path, pipeline, labeler, recipe_backend_params: dict, chosen:
     for home_id in ids:
         row = rows[home_id]
         base = row["input"]
-        out.append(f"| {home_id} | {pct(base['iou'])} / {pct(base['msiou'])} | {signed(row['recipe']['iou'] - base['iou'])} "
+        out.append(f"| {home_id} | {pct(base['iou'])} / {pct(base['msiou'])} "
+                   f"| {signed(row['recipe']['iou'] - base['iou'])} "
                    f"| {signed(row[chosen]['iou'] - base['iou'])} | {signed(row[chosen]['msiou'] - base['msiou'])} "
                    f"| {pct(row['oracle']['iou'])} |")
     return "\n".join(out)

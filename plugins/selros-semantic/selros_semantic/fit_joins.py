@@ -6,7 +6,7 @@ The features are computed with the object evidence of the recipe's offline
 reasoner; the fit is L2-regularised logistic regression by Newton's method on
 standardised features (deterministic: the same homes give the same weights).
 
-    python -m selros_semantic.fit_joins --houses ../shared/data/procthor [--homes 1500] [--seed 0]
+    nice .venv/bin/python -m selros_semantic.fit_joins [--houses ../shared/data/procthor] [--homes 1500] [--seed 0]
         [--recipe examples/selros_release.yaml] [--out plugins/selros-semantic/selros_semantic/knowledge/joins.json]
 """
 
@@ -167,7 +167,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--recipe", default="examples/selros_release.yaml",
                         help="recipe whose offline reasoner gives the object evidence (default: %(default)s)")
     parser.add_argument("--l2", type=float, default=1.0, help="L2 penalty on the standardised weights")
-    parser.add_argument("--out", type=Path, default=PACKAGED_PATH, help="model file to write (default: the packaged one)")
+    parser.add_argument("--out", type=Path, default=PACKAGED_PATH,
+                        help="model file to write (default: the packaged one)")
     args = parser.parse_args(argv)
     pipeline, backend = recipe_backend(args.recipe)
     homes = corpus_homes(args.homes, args.houses, pipeline, args.seed)
