@@ -54,11 +54,13 @@ from segmentation import (DATA, REPO, corpus_cases, fold_choices, grid_candidate
                           ipa_cases, objective)
 
 SECTION = "## vrf on release homes"
-# Cut parameters only (the graph is built once per map). An earlier grid also tried
-# doorway_threshold 0.05 and 0.35, min_room_area_m2 1.5 and min_cut_spacing_m 0.6 (now
-# 0.35): no fold chose them.
-GRID = {"doorway_threshold": (0.1, 0.2), "min_room_area_m2": (0.5, 1.0), "merge_border_fraction": (0.2, 0.3),
-        "max_merge_area_m2": (10.0, 20.0, 40.0)}
+# Cut parameters only (the graph is built once per map). Earlier grids on the same maps also
+# tried doorway_threshold 0.05, 0.2 and 0.35, min_room_area_m2 0.5 and 1.5, max_merge_area_m2 10,
+# merge_border_fraction 0.15,
+# min_cut_spacing_m 0.6 (now 0.35) and small_obstacle_m 4 and 6 (a graph parameter): no fold chose them.
+# merge_score_threshold None skips the learned merge.
+GRID = {"merge_border_fraction": (0.2, 0.3, 0.4), "max_merge_area_m2": (20.0, 40.0, 80.0),
+        "merge_score_threshold": (None, 1.0, 1.5, 2.0)}
 SIMULATOR_SEEDS = range(9000, 9020)
 OFFICE_PLANS = 10  # generated Bormann-like plans (selros_segmenters.floorplans), plain and furnished
 GENERATED_FOLDS = 5
@@ -204,17 +206,22 @@ def home_tables(fixed: dict | None = None) -> list[str]:
              + (f"{describe(default)}." if default is not None else
                 f"not run (further parameters: {fixed}); that column repeats in-sample." if fixed else
                 "not in the grid; that column repeats in-sample."),
-             "The VRF weights were trained on generated maps only (offices and simulator homes of",
-             "other seeds, `python -m selros_segmenters.vrf_train`); ProcTHOR houses are drawn as",
+             "The VRF weights (node model and merge model) were trained on generated maps only (offices and",
+             "simulator homes of other seeds, `python -m selros_segmenters.vrf_train`); ProcTHOR houses are drawn as",
              "AI2-THOR reachable positions on a 0.25 m lattice (agent radius 0.2 m) by",
-             "`selros_environments.reachable`. *One segment* counts maps of three or more rooms",
+             "`selros_environments.reachable`. `merge_score_threshold` None skips the learned merge of adjacent",
+             "pieces (`vrf.learned_merge`). *One segment* counts maps of three or more rooms",
              "returned as one segment; *warned* counts maps whose result carried a `SegmentationWarning`.",
-             "Earlier grids on the same maps also tried `doorway_threshold` 0.05 and 0.35, `min_room_area_m2`",
-             "1.5 and `min_cut_spacing_m` 0.6 (against 0.35, now the default); no fold chose them. The",
+             "Earlier grids on the same maps also tried `doorway_threshold` 0.05, 0.2 and 0.35 (against 0.1),",
+             "`min_room_area_m2` 0.5 and 1.5 (against 1.0), `max_merge_area_m2` 10, `merge_border_fraction` 0.15,",
+             "`min_cut_spacing_m` 0.6 (against 0.35) and",
+             "`small_obstacle_m` 4 and 6 (against 2.5); no fold chose them. The",
              "training choices (reachable-position homes at scales 0.6-1.0, `small_obstacle_m` 2.5) were made",
              "on the ProcTHOR and simulator maps only (`plugins/selros-segmenters/README.md`).",
              "Before issue 12 (weights and defaults of commit a6dc008) `vrf` scored 67.1 on dev homes 01-10",
              "and 23.9 on dev homes 21-25, four of those five in one segment; 81.4 / 80.5 on the Bormann plans.",
+             "Before the learned merge (commit c50d6eb) furnished reachable maps lost 14.4 (ProcTHOR) and 11.2",
+             "(simulator) points against the same maps empty.",
              "",
              "| maps | n | cross-validated | in-sample | shipped defaults | authors' VRF | one segment (>= 3 rooms) "
              "| warned | segments / rooms | median CPU time |",

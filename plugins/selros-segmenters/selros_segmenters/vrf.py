@@ -185,8 +185,8 @@ def learned_merge(pieces: np.ndarray, vrf: VRFGraph, doorway: np.ndarray, resolu
 
 
 def segment_vrf(free: np.ndarray, resolution: float, model: VRFModel | None = None, *,
-                doorway_threshold: float = 0.1, min_room_area_m2: float = 1.0, max_merge_area_m2: float = 20.0,
-                merge_border_fraction: float = 0.2, merge_score_threshold: float | None = None,
+                doorway_threshold: float = 0.1, min_room_area_m2: float = 1.0, max_merge_area_m2: float = 40.0,
+                merge_border_fraction: float = 0.3, merge_score_threshold: float | None = 1.5,
                 node_spacing_m: float = 0.3, min_cut_spacing_m: float = 0.35,
                 spur_length_m: float = 0.3, small_obstacle_m: float = SMALL_OBSTACLE_M, working_resolution_m: float = 0.05,
                 bp_iterations: int = 30) -> np.ndarray:
@@ -289,8 +289,8 @@ def cut_pieces(doorways: VRFDoorways, doorway_threshold: float, min_area_px: flo
 
 
 def cut_at_doorways(doorways: VRFDoorways, *, doorway_threshold: float = 0.1, min_room_area_m2: float = 1.0,
-                    max_merge_area_m2: float = 20.0, merge_border_fraction: float = 0.2,
-                    merge_score_threshold: float | None = None, min_cut_spacing_m: float = 0.35) -> np.ndarray:
+                    max_merge_area_m2: float = 40.0, merge_border_fraction: float = 0.3,
+                    merge_score_threshold: float | None = 1.5, min_cut_spacing_m: float = 0.35) -> np.ndarray:
     """Segments of :func:`vrf_doorways`'s result: cut, merge, grow (parameters as :func:`segment_vrf`)."""
     step, vrf, doorway = doorways.step, doorways.vrf, doorways.doorway
     if merge_score_threshold is not None and not doorways.model.merge_stumps:
@@ -352,9 +352,9 @@ class VRFSegmenter(Segmenter):
         min_free_area_m2: float = Field(0.1, ge=0, description="free-space specks smaller than this are dropped, m²")
         weights: str | None = Field(None, description="path of a VRF weights JSON file; the shipped weights when unset")
         doorway_threshold: float = Field(0.1, gt=0, lt=1, description="a node is a doorway when its doorway marginal is at least this (low: cut generously, over-segment a little)")
-        max_merge_area_m2: float = Field(20.0, gt=0, description="only pieces up to this area merge for sharing much border, m²")
-        merge_border_fraction: float = Field(0.2, gt=0, le=1, description="a piece sharing more than this fraction of its perimeter with one neighbour merges into it")
-        merge_score_threshold: float | None = Field(None, description="then adjacent pieces whose learned merge score exceeds this merge (furniture splits); unset skips that step")
+        max_merge_area_m2: float = Field(40.0, gt=0, description="only pieces up to this area merge for sharing much border, m²")
+        merge_border_fraction: float = Field(0.3, gt=0, le=1, description="a piece sharing more than this fraction of its perimeter with one neighbour merges into it")
+        merge_score_threshold: float | None = Field(1.5, description="then adjacent pieces whose learned merge score exceeds this merge (furniture splits); unset skips that step")
         node_spacing_m: float = Field(0.3, gt=0, description="distance between Voronoi graph nodes along the skeleton, m")
         min_cut_spacing_m: float = Field(0.35, gt=0, description="of two doorway cuts closer than this only the narrower is kept, m")
         spur_length_m: float = Field(0.3, ge=0, description="skeleton side branches shorter than this plus the local clearance are pruned, m")

@@ -36,12 +36,18 @@ from selros_core.errors import SelrosError
 
 from .common import area_limits_px, bounding_slices, coarse_free, relabel_sequential
 from .skeleton import working_factor
-from .vrf import SMALL_OBSTACLE_M, VRFSegmenter, build_vrf_graph, cut_pieces, doorway_image, vrf_doorways
+from .vrf import SMALL_OBSTACLE_M, build_vrf_graph, cut_pieces, doorway_image, vrf_doorways
 from .vrf_features import FEATURE_NAMES, PAIR_FEATURE_NAMES, pair_features
 from .vrf_model import DOORWAY, HALLWAY, IGNORE, LABELS, ROOM, VRFModel, gentle_boost, train_boosting, train_crf
 
 DOORWAY_MARGIN_M = 0.25
 DOORWAY_MIN_SHARE = 0.15
+# The rule-based cut and merge whose pieces the merge model is trained on: the segmenter's
+# defaults before the learned merge. They leave pieces at least as split as the current
+# defaults (which merge more by the rules), and keep the weights independent of the defaults
+# that the cross-validation chooses with them.
+MERGE_TRAINING_CUT = {"doorway_threshold": 0.1, "min_room_area_m2": 1.0, "max_merge_area_m2": 20.0,
+                      "merge_border_fraction": 0.2, "min_cut_spacing_m": 0.35}
 
 
 @dataclass
@@ -245,7 +251,7 @@ def merge_examples(sample: TrainingMap, model: VRFModel, rng: np.random.Generato
                    small_obstacle_m: float = SMALL_OBSTACLE_M) -> tuple[np.ndarray, np.ndarray]:
     """Pair features and merge labels of one map, as the segmenter's learned merge will meet them.
 
-    The map is cut and merged by the rules with the segmenter's default parameters
+    The map is cut and merged by the rules with ``MERGE_TRAINING_CUT``
     (:func:`.vrf.cut_pieces`); every pair of adjacent pieces is an example, positive
     when both pieces' majority room is the same. Then a random half of the positive
     pairs is merged and the pairs are taken again, ``rounds`` times, so the model also
@@ -257,10 +263,10 @@ def merge_examples(sample: TrainingMap, model: VRFModel, rng: np.random.Generato
     vrf, step = doorways.vrf, doorways.step
     rooms = coarse_rooms(sample, doorways.window, doorways.factor, vrf.skeleton.free)
     image = doorway_image(vrf, doorways.doorway, step)
-    p = VRFSegmenter.Params()
-    labels = relabel_sequential(cut_pieces(doorways, p.doorway_threshold,
-                                           *area_limits_px(p.min_room_area_m2, p.max_merge_area_m2, step),
-                                           p.merge_border_fraction, p.min_cut_spacing_m))
+    cut = MERGE_TRAINING_CUT
+    labels = relabel_sequential(cut_pieces(doorways, cut["doorway_threshold"],
+                                           *area_limits_px(cut["min_room_area_m2"], cut["max_merge_area_m2"], step),
+                                           cut["merge_border_fraction"], cut["min_cut_spacing_m"]))
     features, targets = [], []
     for _ in range(rounds):
         pairs, x = pair_features(labels, vrf.skeleton.clearance, image, step)

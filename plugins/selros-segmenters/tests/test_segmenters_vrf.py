@@ -78,7 +78,9 @@ def test_saved_weights_round_trip_and_drive_the_plugin(tmp_path, tiny_training_s
     loaded = VRFModel.load(path)
     features, _, edges = map_examples(tiny_training_set[1])
     assert np.allclose(loaded.marginals(features, edges), model.marginals(features, edges))
-    segmenter = default_registry().create("segmenter", "vrf", {"weights": str(path), "doorway_threshold": 0.3})
+    # weights of train() alone have no merge model: the learned merge is switched off
+    segmenter = default_registry().create("segmenter", "vrf", {"weights": str(path), "doorway_threshold": 0.3,
+                                                               "merge_score_threshold": None})
     cells, _ = corridor_with_rooms(0.05)
     labels = segmenter.segment(OccupancyMap(cells=cells, resolution=0.05))
     assert ((labels > 0) == (cells == FREE)).all()
