@@ -48,11 +48,13 @@ class JoinModel:
     def raw_weights(self) -> dict[str, float]:
         """The weights on the features as they are (not standardised), and ``bias``."""
         weights = self.weights / self.scale
-        return {"bias": float(self.bias - weights @ self.mean)} | {n: float(w) for n, w in zip(self.features, weights)}
+        values = _rounded([self.bias - weights @ self.mean, *weights])
+        return dict(zip(("bias", *self.features), values))
 
     def to_json(self) -> dict:
-        return {"features": list(self.features), "mean": self.mean.tolist(), "scale": self.scale.tolist(),
-                "weights": self.weights.tolist(), "bias": self.bias, "trained_on": self.trained_on}
+        """The model as JSON data, numbers to 10 significant digits (a refit gives the same file)."""
+        return {"features": list(self.features), "mean": _rounded(self.mean), "scale": _rounded(self.scale),
+                "weights": _rounded(self.weights), "bias": _rounded([self.bias])[0], "trained_on": self.trained_on}
 
     @classmethod
     def from_json(cls, data: dict, source: str) -> "JoinModel":
@@ -67,6 +69,10 @@ class JoinModel:
             raise SelrosError(f"join model {source} has the features {list(model.features)}; this version "
                               f"computes {list(FEATURES)} (refit it with python -m selros_semantic.fit_joins)")
         return model
+
+
+def _rounded(values) -> list[float]:
+    return [float(f"{float(v):.10g}") for v in values]
 
 
 @lru_cache(maxsize=8)

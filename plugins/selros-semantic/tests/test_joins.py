@@ -48,13 +48,18 @@ def _rooms_touching_at_a_corner():
     return labels
 
 
-def _halves_of_one_room():
-    """One 8 x 3.5 m room cut across by the segmenter into two halves with a 3.5 m border, and a room behind a door."""
-    labels = np.zeros((72, 240), np.int32)
+def _a_room_and_its_piece():
+    """A 4 x 3.5 m room and its 2 x 3.5 m piece across their whole 3.5 m border (0.05 m/px); three rooms behind
+    doors."""
+    labels = np.zeros((144, 240), np.int32)
     labels[0:70, 0:80] = 1
-    labels[0:70, 80:160] = 2
-    labels[0:70, 162:240] = 3
-    labels[30:50, 160:162] = 3
+    labels[0:70, 80:120] = 2
+    labels[0:70, 122:240] = 3
+    labels[30:50, 120:122] = 3
+    labels[72:144, 0:120] = 4
+    labels[70:72, 40:60] = 4
+    labels[72:144, 122:240] = 5
+    labels[70:72, 160:180] = 5
     return labels
 
 
@@ -71,9 +76,10 @@ def test_the_merger_with_the_model_does_not_join_rooms_touching_at_a_corner():
                             SemanticInfo(labels={1: "Bedroom1", 2: "Bedroom1", 3: "Kitchen1"}), merger)
     assert [b.kind for b in rooms[1].boundaries if b.neighbour == 2] == ["corner"]
     assert corner[1] != corner[2]
-    halves, _ = _joined(_halves_of_one_room(), SemanticInfo(labels={1: "LivingRoom1", 2: "LivingRoom1",
-                                                                    3: "LivingRoom1"}), merger)
-    assert halves[1] == halves[2]
+    pieces, rooms = _joined(_a_room_and_its_piece(), SemanticInfo(
+        labels={1: "LivingRoom1", 2: "LivingRoom1", 3: "LivingRoom1", 4: "LivingRoom1", 5: "Bedroom1"}), merger)
+    assert [b.kind for b in rooms[1].boundaries if b.neighbour == 4] == ["passage"]
+    assert pieces[1] == pieces[2] and len({pieces[1], pieces[3], pieces[4]}) == 3
 
 
 def test_the_merger_model_needs_weights_and_knows_its_features():
