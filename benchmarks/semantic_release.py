@@ -94,8 +94,10 @@ def release_homes(data: Path, pipeline: Pipeline) -> list[Home]:
 
 
 def corpus_homes(count: int, pipeline: Pipeline) -> list[Home]:
-    """The first ``count`` homes of the release-like synthetic corpus (``release-like:COUNT``, seed 0)."""
-    reader = default_registry().create("dataset", "release-like", {})
+    """The first ``count`` homes of the release-like synthetic corpus (``release-like:COUNT``, seed 0), drawn from
+    the simulator and the ProcTHOR houses beside the dev data, as its detector model was fitted."""
+    reader = default_registry().create("dataset", "release-like", {"source": "mixed",
+                                                                   "houses": str(DEFAULT_DATA.parent / "procthor")})
     location = str(count)
     return load_homes((reader.load(location, h) for h in reader.home_ids(location)), pipeline,
                       lambda home_id: home_id.split("-")[0])
