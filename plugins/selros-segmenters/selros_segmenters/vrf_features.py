@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import cv2
 import numpy as np
+from scipy import ndimage
 
 from .skeleton import FreeSpaceSkeleton, SkeletonGraph, chain_profiles
 from .voronoi import piece_perimeters
@@ -347,7 +348,12 @@ def _convex_hulls(labels: np.ndarray) -> list[np.ndarray | None]:
     """Convex hull (pixel corners, OpenCV points) of every label 1..N; None for absent labels."""
     count = int(labels.max(initial=0))
     hulls: list[np.ndarray | None] = [None] * (count + 1)
-    rows, cols = np.nonzero(labels)
+    padded = np.pad(labels, 1)
+    centre = padded[1:-1, 1:-1]
+    edge = np.zeros(labels.shape, dtype=bool)  # the hull of a piece is the hull of its edge pixels
+    for dr, dc in ((-1, 0), (1, 0), (0, -1), (0, 1)):
+        edge |= padded[1 + dr:1 + dr + labels.shape[0], 1 + dc:1 + dc + labels.shape[1]] != centre
+    rows, cols = np.nonzero(edge & (labels > 0))
     values = labels[rows, cols]
     order = np.argsort(values, kind="stable")
     bounds = np.searchsorted(values[order], np.arange(1, count + 2))
@@ -380,7 +386,7 @@ def pair_features(labels: np.ndarray, clearance: np.ndarray, doorway_image: np.n
     area = np.bincount(labels.ravel(), minlength=count + 1).astype(float)
     perimeter = np.maximum(piece_perimeters(labels).astype(float), 1.0)
     inner_clearance = np.zeros(count + 1)
-    np.maximum.at(inner_clearance, labels.ravel(), clearance.ravel())
+    inner_clearance[1:] = ndimage.maximum(clearance, labels, np.arange(1, count + 1))
     hulls = _convex_hulls(labels)
     hull_perimeter = np.array([cv2.arcLength(h, True) if h is not None else 1.0 for h in hulls])
     hull_area = np.array([cv2.contourArea(h) if h is not None else 1.0 for h in hulls])
