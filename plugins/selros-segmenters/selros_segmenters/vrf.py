@@ -7,7 +7,9 @@ doorway from its geometric features (:mod:`.vrf_model`, weights shipped in
 propagation gives each node's doorway probability. Along every run of doorway
 nodes the narrowest one closes its passage with a critical line (its two nearest
 obstacle points on opposite sides); the pieces of free space are merged where
-they are too small and grown back over the lines, so every free pixel lies in one
+they are too small or share much border, then where a learned merge model (also in
+the weights) scores two adjacent pieces as one room (furniture splits rooms of maps
+without walls), and grown back over the lines, so every free pixel lies in one
 segment. VRF over-segments somewhat on purpose: the semantic stage merges.
 """
 
