@@ -289,6 +289,10 @@ def group_rooms(segments: list[SegmentFacts], knowledge: Knowledge, settings: Re
                 guesses: dict[int, str] | None = None) -> tuple[list[Room], Evidence]:
     """Group the segments of a home into rooms and type them (see the module docstring).
 
+    Each candidate join is scored by what it changes (see :func:`_join_gains`), all
+    candidates at once; the union scores of the joins with the room just formed are the
+    only ones computed anew.
+
     Parameters
     ----------
     segments : facts of every segment (area, adjacency with boundary kinds, objects).
@@ -309,41 +313,59 @@ def group_rooms(segments: list[SegmentFacts], knowledge: Knowledge, settings: Re
     scale = area_scale(sum(s.info.area_m2 for s in segments), knowledge, settings.area_scale_power)
     link = join_log_odds(segments, evidence, knowledge, settings)
 
-    cache: dict[tuple[int, ...], list[float]] = {}
+    def room_scores(members: tuple[int, ...]) -> np.ndarray:
+        area = sum(by_id[m].info.area_m2 for m in members) / scale
+        total = area_log_likelihood(area, knowledge, settings.fragment_penalty)
+        for m in members:
+            total = total + evidence.log_q[m] + guess_vectors.get(m, 0.0)
+        return total
 
-    def room_scores(members: tuple[int, ...]) -> list[float]:
-        if members not in cache:
-            area = sum(by_id[m].info.area_m2 for m in members) / scale
-            total = area_log_likelihood(area, knowledge, settings.fragment_penalty)
-            for m in members:
-                total = total + evidence.log_q[m] + guess_vectors.get(m, 0.0)
-            cache[members] = total.tolist()
-        return cache[members]
-
-    groups = [(s.info.id,) for s in sorted(segments, key=lambda s: s.info.id)]
-    count_term = [[knowledge.log_count_probability(t, n) for n in range(len(groups) + 2)] for t in TYPES]
-    current, typing = _best_typing([room_scores(g) for g in groups], count_term)
-    while True:
-        best = None
-        for i in range(len(groups)):
-            for j in range(i + 1, len(groups)):
-                bonus = max((link.get((a, b), -np.inf) for a in groups[i] for b in groups[j]), default=-np.inf)
-                if bonus == -np.inf:
-                    continue
-                merged = tuple(sorted(groups[i] + groups[j]))
-                kept = [k for k in range(len(groups)) if k not in (i, j)]
-                value, trial_typing = _best_typing([room_scores(groups[k]) for k in kept] + [room_scores(merged)],
-                                                   count_term, [typing[k] for k in kept] + [typing[i]])
-                gain = value + bonus - current
-                if gain > 1e-9 and (best is None or gain > best[0]):
-                    best = (gain, [groups[k] for k in kept] + [merged], value, trial_typing)
-        if best is None:
+    # rooms are keyed by their smallest segment id, which also orders them
+    members = {s.info.id: (s.info.id,) for s in segments}
+    scores = {seg: room_scores(group) for seg, group in members.items()}
+    count_term = np.array([[knowledge.log_count_probability(t, n) for n in range(len(members) + 2)] for t in TYPES])
+    keys = sorted(members)
+    initial = np.array([scores[k] for k in keys]).reshape(len(keys), len(TYPES))
+    typing = np.argmax(initial, axis=1)
+    counts = np.bincount(typing, minlength=len(TYPES))
+    _ascend(initial, typing, counts, count_term)
+    types = dict(zip(keys, typing.tolist()))
+    bonus: dict[tuple[int, int], float] = {}
+    for (a, b), value in link.items():
+        if a < b and a in members and b in members and value > -np.inf:
+            bonus[(a, b)] = value
+    union = {pair: room_scores(pair) for pair in bonus}
+    while bonus:
+        keys = sorted(members)
+        position = {k: p for p, k in enumerate(keys)}
+        pairs = sorted(bonus)
+        gains, merged_type, final_counts, changed = _join_gains(
+            np.array([scores[k] for k in keys]), np.array([types[k] for k in keys]), counts,
+            np.array([position[a] for a, _ in pairs]), np.array([position[b] for _, b in pairs]),
+            np.array([union[pair] for pair in pairs]), count_term)
+        gains += np.array([bonus[pair] for pair in pairs])
+        best = int(np.argmax(gains >= gains.max() - 1e-9))  # ties within rounding: the first pair in id order
+        if not gains[best] > 1e-9:
             break
-        _, trial_groups, current, trial_typing = best
-        order = sorted(range(len(trial_groups)), key=lambda k: trial_groups[k])
-        groups = [trial_groups[k] for k in order]
-        typing = [trial_typing[k] for k in order]
-    rooms = [Room(g, TYPES[t]) for g, t in zip(groups, typing)]
+        a, b = pairs[best]
+        for p, new in changed.get(best, {}).items():
+            types[keys[p]] = new
+        joined = tuple(sorted(members.pop(a) + members.pop(b)))
+        members[a], scores[a], types[a] = joined, union[(a, b)], int(merged_type[best])
+        del scores[b], types[b]
+        counts = final_counts[best].copy()
+        neighbours: dict[int, float] = {}
+        for pair in [pair for pair in bonus if a in pair or b in pair]:
+            value = bonus.pop(pair)
+            del union[pair]
+            other = pair[1] if pair[0] in (a, b) else pair[0]
+            if other not in (a, b):
+                neighbours[other] = max(neighbours.get(other, -np.inf), value)
+        for other, value in neighbours.items():
+            pair = (min(a, other), max(a, other))
+            bonus[pair] = value
+            union[pair] = room_scores(tuple(sorted(joined + members[other])))
+    rooms = [Room(members[k], TYPES[types[k]]) for k in sorted(members)]
     return rooms, evidence
 
 
@@ -375,38 +397,107 @@ def join_log_odds(segments: list[SegmentFacts], evidence: Evidence, knowledge: K
     return link
 
 
-def _best_typing(scores: list[list[float]], count_term: list[list[float]],
-                 start: list[int] | None = None) -> tuple[float, list[int]]:
-    """Types of the rooms maximising ``sum of room scores + sum_t log P(count_t)`` (coordinate ascent).
+def _best_moves(scores: np.ndarray, typing: np.ndarray, counts: np.ndarray, count_term: np.ndarray) -> np.ndarray:
+    """Each room's type after one step of the ascent, every room seen alone against the counts ``counts``.
 
-    ``count_term[t][n]`` is ``log P(n rooms of type t)``; the ascent starts from ``start``
-    or, without it, from each room's own best type.
+    ``scores`` rooms x types; ``counts`` the counts of every type (one row for all rooms
+    or one row per room), rooms counted under their ``typing``; ``count_term[t][n]`` is
+    ``log P(n rooms of type t)``. A room moves to the first type that raises the home's
+    score by more than 1e-12 over every type before it.
     """
-    typing = list(start) if start is not None else [max(range(len(TYPES)), key=s.__getitem__) for s in scores]
-    counts = [typing.count(t) for t in range(len(TYPES))]
+    rows = np.arange(len(scores))
+    counts = np.broadcast_to(counts, scores.shape)
+    kinds = np.arange(len(TYPES))
+    own = counts[rows, typing]
+    delta = (scores - scores[rows, typing][:, None] + count_term[typing, own - 1][:, None]
+             - count_term[typing, own][:, None] + count_term[kinds, counts + 1] - count_term[kinds, counts])
+    best_delta, best_type = np.zeros(len(scores)), typing.copy()
+    for new in kinds:
+        better = (delta[:, new] > best_delta + 1e-12) & (typing != new)
+        best_delta = np.where(better, delta[:, new], best_delta)
+        best_type = np.where(better, new, best_type)
+    return best_type
+
+
+def _ascend(scores: np.ndarray, typing: np.ndarray, counts: np.ndarray, count_term: np.ndarray) -> None:
+    """Coordinate ascent of ``sum of room scores + sum_t log P(count_t)`` over the rooms' types, in place.
+
+    Sweeps the rooms in order, moving each to its best type given the others
+    (:func:`_best_moves`), until a sweep moves none, for at most one sweep more than
+    there are rooms. ``counts`` are the counts of ``typing``.
+    """
     for _ in range(len(scores) + 1):
-        changed = False
-        for k, s in enumerate(scores):
-            old = typing[k]
-            best_delta, best_type = 0.0, old
-            for new in range(len(TYPES)):
-                if new == old:
-                    continue
-                delta = (s[new] - s[old]
-                         + count_term[old][counts[old] - 1] - count_term[old][counts[old]]
-                         + count_term[new][counts[new] + 1] - count_term[new][counts[new]])
-                if delta > best_delta + 1e-12:
-                    best_delta, best_type = delta, new
-            if best_type != old:
-                counts[old] -= 1
-                counts[best_type] += 1
-                typing[k] = best_type
-                changed = True
+        changed, start = False, 0
+        while start < len(scores):
+            moves = _best_moves(scores[start:], typing[start:], counts, count_term)
+            moving = np.flatnonzero(moves != typing[start:])
+            if not moving.size:
+                break
+            room = start + int(moving[0])
+            new = int(moves[moving[0]])
+            counts[typing[room]] -= 1
+            counts[new] += 1
+            typing[room] = new
+            changed, start = True, room + 1
         if not changed:
             break
-    value = float(sum(s[t] for s, t in zip(scores, typing)))
-    value += sum(count_term[t][counts[t]] for t in range(len(TYPES)))
-    return value, typing
+
+
+def _join_gains(scores: np.ndarray, typing: np.ndarray, counts: np.ndarray, first: np.ndarray,
+                second: np.ndarray, union: np.ndarray, count_term: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict[int, dict[int, int]]]:
+    """What each candidate join changes in the home's score, before the border's log-odds.
+
+    The rooms ``first[p] < second[p]`` (positions in ``scores``, rooms in order) are
+    replaced by their union (scores ``union[p]``), placed last and starting from the type
+    of ``first[p]``, and the types of all rooms are ascended again (:func:`_ascend`). The
+    other rooms start at an optimum that only the changed type counts can unsettle, so a
+    join is first tried with them kept: checked for all joins at once, for the counts
+    each join leads to; where one of them would move, the ascent is run in full.
+
+    Returns
+    -------
+    gains : change in the home's score per join.
+    merged_type : type of each union.
+    final_counts : type counts after each join (joins x types).
+    changed : join -> position of another room -> its new type, for the joins that retype other rooms.
+    """
+    kinds = np.arange(len(TYPES))
+    start, dropped = typing[first], typing[second]
+    after = counts - (kinds == dropped[:, None])
+    merged_type = _best_moves(union, start, after, count_term)
+    moved = merged_type != start
+    after[moved] += (kinds == merged_type[moved, None]).astype(int) - (kinds == start[moved, None])
+    unsettled: dict[tuple[int, ...], set[int]] = {}
+
+    def unsettled_by(row: np.ndarray) -> set[int]:
+        key = tuple(row.tolist())
+        if key not in unsettled:
+            unsettled[key] = set(np.flatnonzero(_best_moves(scores, typing, row, count_term) != typing).tolist())
+        return unsettled[key]
+
+    changed: dict[int, dict[int, int]] = {}
+    settled = _best_moves(union[moved], merged_type[moved], after[moved], count_term) == merged_type[moved]
+    full = set(np.flatnonzero(moved)[~settled].tolist())
+    for p in range(len(first)):
+        pair = {int(first[p]), int(second[p])}
+        if unsettled_by(counts - (kinds == dropped[p])) - pair or (moved[p] and unsettled_by(after[p]) - pair):
+            full.add(p)
+    gains = np.zeros(len(first))
+    for p in sorted(full):
+        kept = np.flatnonzero((np.arange(len(scores)) != first[p]) & (np.arange(len(scores)) != second[p]))
+        trial_scores = np.vstack([scores[kept], union[p]])
+        trial_typing = np.append(typing[kept], start[p])
+        trial_counts = counts - (kinds == dropped[p])
+        _ascend(trial_scores, trial_typing, trial_counts, count_term)
+        retyped = np.flatnonzero(trial_typing[:-1] != typing[kept])
+        changed[p] = {int(kept[r]): int(trial_typing[r]) for r in retyped}
+        gains[p] = float(np.sum(trial_scores[retyped, trial_typing[retyped]] - scores[kept[retyped], typing[kept[retyped]]]))
+        merged_type[p], after[p] = trial_typing[-1], trial_counts
+    rows = np.arange(len(first))
+    gains += (union[rows, merged_type] - scores[first, start] - scores[second, dropped]
+              + (count_term[kinds, after] - count_term[kinds, counts]).sum(axis=1))
+    return gains, merged_type, after, changed
 
 
 def room_labels(rooms: list[Room]) -> dict[int, str]:
