@@ -468,22 +468,18 @@ def _join_gains(scores: np.ndarray, typing: np.ndarray, counts: np.ndarray, firs
     merged_type = _best_moves(union, start, after, count_term)
     moved = merged_type != start
     after[moved] += (kinds == merged_type[moved, None]).astype(int) - (kinds == start[moved, None])
-    unsettled: dict[tuple[int, ...], set[int]] = {}
-
-    def unsettled_by(row: np.ndarray) -> set[int]:
-        key = tuple(row.tolist())
-        if key not in unsettled:
-            unsettled[key] = set(np.flatnonzero(_best_moves(scores, typing, row, count_term) != typing).tolist())
-        return unsettled[key]
-
-    changed: dict[int, dict[int, int]] = {}
+    first_sweep = _unsettled(scores, typing, counts - (kinds == dropped[:, None]), count_term)
+    second_sweep = _unsettled(scores, typing, after[moved], count_term)
     settled = _best_moves(union[moved], merged_type[moved], after[moved], count_term) == merged_type[moved]
     full = set(np.flatnonzero(moved)[~settled].tolist())
-    for p in range(len(first)):
-        pair = {int(first[p]), int(second[p])}
-        if unsettled_by(counts - (kinds == dropped[p])) - pair or (moved[p] and unsettled_by(after[p]) - pair):
+    for p, rooms in enumerate(first_sweep):
+        if rooms and rooms - {first[p], second[p]}:
+            full.add(p)
+    for p, rooms in zip(np.flatnonzero(moved).tolist(), second_sweep):
+        if rooms and rooms - {first[p], second[p]}:
             full.add(p)
     gains = np.zeros(len(first))
+    changed: dict[int, dict[int, int]] = {}
     for p in sorted(full):
         kept = np.flatnonzero((np.arange(len(scores)) != first[p]) & (np.arange(len(scores)) != second[p]))
         trial_scores = np.vstack([scores[kept], union[p]])
@@ -492,12 +488,26 @@ def _join_gains(scores: np.ndarray, typing: np.ndarray, counts: np.ndarray, firs
         _ascend(trial_scores, trial_typing, trial_counts, count_term)
         retyped = np.flatnonzero(trial_typing[:-1] != typing[kept])
         changed[p] = {int(kept[r]): int(trial_typing[r]) for r in retyped}
-        gains[p] = float(np.sum(trial_scores[retyped, trial_typing[retyped]] - scores[kept[retyped], typing[kept[retyped]]]))
+        gains[p] = float(np.sum(trial_scores[retyped, trial_typing[retyped]]
+                                - scores[kept[retyped], typing[kept[retyped]]]))
         merged_type[p], after[p] = trial_typing[-1], trial_counts
     rows = np.arange(len(first))
     gains += (union[rows, merged_type] - scores[first, start] - scores[second, dropped]
               + (count_term[kinds, after] - count_term[kinds, counts]).sum(axis=1))
     return gains, merged_type, after, changed
+
+
+def _unsettled(scores: np.ndarray, typing: np.ndarray, counts: np.ndarray, count_term: np.ndarray) -> list[set[int]]:
+    """Per row of ``counts`` (type counts), the positions of the rooms that would move under it (:func:`_best_moves`)."""
+    keys = [row.tobytes() for row in counts]
+    row_of = {key: p for p, key in enumerate(keys)}
+    slot = {key: i for i, key in enumerate(row_of)}
+    distinct = counts[list(row_of.values())].reshape(len(row_of), len(TYPES))
+    rooms = len(scores)
+    moves = _best_moves(np.tile(scores, (len(distinct), 1)), np.tile(typing, len(distinct)),
+                        np.repeat(distinct, rooms, axis=0), count_term).reshape(len(distinct), rooms)
+    found = [set(np.flatnonzero(row != typing).tolist()) for row in moves]
+    return [found[slot[key]] for key in keys]
 
 
 def room_labels(rooms: list[Room]) -> dict[int, str]:
