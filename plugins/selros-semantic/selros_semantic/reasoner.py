@@ -402,20 +402,25 @@ def _best_moves(scores: np.ndarray, typing: np.ndarray, counts: np.ndarray, coun
 
     ``scores`` rooms x types; ``counts`` the counts of every type (one row for all rooms
     or one row per room), rooms counted under their ``typing``; ``count_term[t][n]`` is
-    ``log P(n rooms of type t)``. A room moves to the first type that raises the home's
-    score by more than 1e-12 over every type before it.
+    ``log P(n rooms of type t)``. A room stays unless a type raises the home's score by
+    more than 1e-12; of the types in order, each replaces the best before it only when it
+    raises the score by more than 1e-12 more, so the room moves to the type that raises
+    it most unless another comes within 1e-12 (then the types are gone through in order).
     """
     rows = np.arange(len(scores))
-    counts = np.broadcast_to(counts, scores.shape)
     kinds = np.arange(len(TYPES))
-    own = counts[rows, typing]
+    own = counts[typing] if counts.ndim == 1 else counts[rows, typing]
     delta = (scores - scores[rows, typing][:, None] + count_term[typing, own - 1][:, None]
              - count_term[typing, own][:, None] + count_term[kinds, counts + 1] - count_term[kinds, counts])
-    best_delta, best_type = np.zeros(len(scores)), typing.copy()
-    for new in kinds:
-        better = (delta[:, new] > best_delta + 1e-12) & (typing != new)
-        best_delta = np.where(better, delta[:, new], best_delta)
-        best_type = np.where(better, new, best_type)
+    delta[rows, typing] = -np.inf
+    ranked = np.sort(delta, axis=1)
+    moving = ranked[:, -1] > 1e-12
+    best_type = np.where(moving, np.argmax(delta, axis=1), typing)
+    for room in np.flatnonzero(moving & (ranked[:, -1] - ranked[:, -2] <= 1e-9)).tolist():
+        best_delta, best_type[room] = 0.0, typing[room]
+        for new, value in enumerate(delta[room].tolist()):
+            if value > best_delta + 1e-12:
+                best_delta, best_type[room] = value, new
     return best_type
 
 
