@@ -9,9 +9,13 @@
 # checked on tiny-val: VRF's default doorway_threshold (0.1) cuts inside furnished rooms, more pieces
 # than the reasoner joins; 0.7 with pieces up to 20 m2 merged for sharing much border gives mean IoU
 # of S' 88.3 / 80.6 (train / val) against 82.7 / 73.8 with the defaults (plugins/selros-segmenters/README.md).
+# vrf's learned merge of adjacent pieces (on by default since issue 12, for reachable-position maps) is off
+# here, with the border rule it replaced (merge_border_fraction 0.2): on tiny-train S' IoU 89.7 without it
+# against 88.8 with it.
 name: procthor-offline
 description: ProcTHOR house -> VRF -> visibility observations -> offline reasoner (hierarchical) -> merge
-segmenter: {name: vrf, params: {doorway_threshold: 0.7, max_merge_area_m2: 20}}
+segmenter: {name: vrf, params: {doorway_threshold: 0.7, max_merge_area_m2: 20, merge_border_fraction: 0.2,
+                              merge_score_threshold: null}}
 # Eight overlapping views (45 deg apart, 90 deg field of view) see every object twice from each viewpoint,
 # while a detector's false labels rarely recur, so a label reported once is doubted more (false_label_share
 # 0.5). The detections are located (viewpoint.assign: location, the default): each counts for the segment it
