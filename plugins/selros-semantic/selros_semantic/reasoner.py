@@ -27,8 +27,10 @@ behind them, in log-probability units:
   two segments are pieces of one room (:mod:`selros_semantic.joins`).
 
 Rooms are formed greedily: starting from one room per segment, the pair of
-neighbouring rooms whose union raises the home's score most is joined, until no
-union raises it. Types are then the best joint assignment found by coordinate ascent.
+neighbouring rooms whose union raises the home's score most is joined (of pairs
+within 1e-9 of the most, the first by the rooms' smallest segment ids), until no
+union raises it. Types are the best joint assignment found by coordinate ascent,
+again after every join.
 """
 
 from __future__ import annotations
@@ -456,9 +458,11 @@ def _join_gains(scores: np.ndarray, typing: np.ndarray, counts: np.ndarray, firs
     The rooms ``first[p] < second[p]`` (positions in ``scores``, rooms in order) are
     replaced by their union (scores ``union[p]``), placed last and starting from the type
     of ``first[p]``, and the types of all rooms are ascended again (:func:`_ascend`). The
-    other rooms start at an optimum that only the changed type counts can unsettle, so a
-    join is first tried with them kept: checked for all joins at once, for the counts
-    each join leads to; where one of them would move, the ascent is run in full.
+    other rooms rarely move, so the ascent is first followed with them kept: the union's
+    move under the counts of the first sweep and, if it moved, the check of the second
+    sweep, for all joins at once; only the joins where another room would move (found
+    once per distinct type counts, :func:`_unsettled`) or the union would move again get
+    the ascent in full.
 
     Returns
     -------
