@@ -346,9 +346,10 @@ def group_rooms(segments: list[SegmentFacts], knowledge: Knowledge, settings: Re
             np.array([position[a] for a, _ in pairs]), np.array([position[b] for _, b in pairs]),
             np.array([union[pair] for pair in pairs]), count_term)
         gains += np.array([bonus[pair] for pair in pairs])
-        best = int(np.argmax(gains >= gains.max() - 1e-9))  # ties within rounding: the first pair in id order
-        if not gains[best] > 1e-9:
+        if not gains.max() > 1e-9:
             break
+        # ties within rounding: the first pair in id order
+        best = int(np.argmax((gains >= gains.max() - 1e-9) & (gains > 1e-9)))
         a, b = pairs[best]
         for p, new in changed.get(best, {}).items():
             types[keys[p]] = new
