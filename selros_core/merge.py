@@ -65,10 +65,10 @@ def pair_geometry(a: RoomInfo, b: RoomInfo, mean_area_m2: float, segments: int) 
     ])
 
 
-def geometry_log_odds(a: RoomInfo, b: RoomInfo, rooms: dict[int, RoomInfo], weights: dict[str, float]) -> float:
+def geometry_log_odds(a: RoomInfo, b: RoomInfo, mean_area_m2: float, segments: int,
+                      weights: dict[str, float]) -> float:
     """``weights["bias"] + sum_k weights[k] x_k`` over the pair's :func:`pair_geometry` (a missing weight is 0)."""
-    mean_area = sum(r.area_m2 for r in rooms.values()) / max(len(rooms), 1)
-    x = pair_geometry(a, b, mean_area, len(rooms))
+    x = pair_geometry(a, b, mean_area_m2, segments)
     return weights.get("bias", 0.0) + float(sum(weights.get(name, 0.0) * v for name, v in zip(GEOMETRY_FEATURES, x)))
 
 
@@ -182,10 +182,11 @@ class AdjacencyMerger(Merger):
         joinable = None
         if p.evidence == "model":
             threshold = float(np.log(p.join_probability / (1 - p.join_probability)))
+            mean_area = sum(r.area_m2 for r in rooms.values()) / max(len(rooms), 1)
 
             def joinable(a: int, b: int) -> bool:
-                return a in rooms and b in rooms and geometry_log_odds(rooms[a], rooms[b], rooms,
-                                                                       p.join_weights) >= threshold
+                return a in rooms and b in rooms and geometry_log_odds(
+                    rooms[a], rooms[b], mean_area, len(rooms), p.join_weights) >= threshold
         elif p.evidence:
             def joinable(a: int, b: int) -> bool:
                 return a in rooms and b in rooms and one_room_evidence(rooms[a], rooms[b], semantic, p.fragment_m2,
