@@ -474,11 +474,12 @@ def _join_gains(scores: np.ndarray, typing: np.ndarray, counts: np.ndarray, firs
     """
     kinds = np.arange(len(TYPES))
     start, dropped = typing[first], typing[second]
-    after = counts - (kinds == dropped[:, None])
+    without_second = counts - (kinds == dropped[:, None])
+    after = without_second.copy()
     merged_type = _best_moves(union, start, after, count_term)
     moved = merged_type != start
     after[moved] += (kinds == merged_type[moved, None]).astype(int) - (kinds == start[moved, None])
-    first_sweep = _unsettled(scores, typing, counts - (kinds == dropped[:, None]), count_term)
+    first_sweep = _unsettled(scores, typing, without_second, count_term)
     second_sweep = _unsettled(scores, typing, after[moved], count_term)
     settled = _best_moves(union[moved], merged_type[moved], after[moved], count_term) == merged_type[moved]
     full = set(np.flatnonzero(moved)[~settled].tolist())
@@ -494,7 +495,7 @@ def _join_gains(scores: np.ndarray, typing: np.ndarray, counts: np.ndarray, firs
         kept = np.flatnonzero((np.arange(len(scores)) != first[p]) & (np.arange(len(scores)) != second[p]))
         trial_scores = np.vstack([scores[kept], union[p]])
         trial_typing = np.append(typing[kept], start[p])
-        trial_counts = counts - (kinds == dropped[p])
+        trial_counts = without_second[p].copy()
         _ascend(trial_scores, trial_typing, trial_counts, count_term)
         retyped = np.flatnonzero(trial_typing[:-1] != typing[kept])
         changed[p] = {int(kept[r]): int(trial_typing[r]) for r in retyped}
