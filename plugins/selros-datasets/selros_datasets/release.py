@@ -98,12 +98,14 @@ def parse_object_list(path: str | Path) -> ObjectList:
     Raises
     ------
     SelrosError
-        If the file is missing or a ``Room`` or map-size line cannot be read (naming the line).
+        If the file is missing, a ``Room`` or map-size line cannot be read, or a room is listed
+        twice (naming the line).
     """
     path = Path(path)
     if not path.is_file():
         raise SelrosError(f"object list {path} does not exist")
     listed = ObjectList(rooms={})
+    first_line: dict[int, int] = {}
     for line_number, line in enumerate(path.read_text(errors="replace").splitlines(), start=1):
         line = line.strip()
         if line.startswith("Entire"):
@@ -123,6 +125,10 @@ def parse_object_list(path: str | Path) -> ObjectList:
         adjacent = [int(n) for n in re.findall(r"Room\s+(\d+)", match["adjacent"])]
         objects = [name.strip() for name in match["objects"].split(",") if name.strip()]
         number = int(match["number"])
+        if number in listed.rooms:
+            raise SelrosError(f"{path} line {line_number} lists Room {number:03d} a second time (line "
+                              f"{first_line[number]}); each room of an object list must have one line")
+        first_line[number] = line_number
         listed.rooms[number] = ListedRoom(number, float(match["area"]), float(match["length"]),
                                           float(match["width"]), adjacent, objects)
     return listed

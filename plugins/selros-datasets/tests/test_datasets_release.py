@@ -138,6 +138,16 @@ def test_bad_room_line_names_file_and_line(tmp_path):
         parse_object_list(path)
 
 
+def test_a_room_listed_twice_is_an_error_naming_both_lines(tmp_path):
+    path = tmp_path / "list.txt"
+    room = ("Room 00{n} - Area: 50.0 % in entire map, Approximate length and width: (1.0, 1.0), "
+            "Adjacent to: No adjacent rooms, Observed Object = {{{objects}}}\n")
+    path.write_text(room.format(n=1, objects="bed") + room.format(n=2, objects="sofa")
+                    + room.format(n=1, objects="toilet"))
+    with pytest.raises(SelrosError, match=r"list\.txt line 3 lists Room 001 a second time \(line 1\)"):
+        parse_object_list(path)
+
+
 def test_centres_parse_and_reject_garbage(tmp_path):
     path = tmp_path / "c.txt"
     path.write_text("Room #1, center [11.68, 5.06], color [B: 134, G: 137, R: 28]\n")
