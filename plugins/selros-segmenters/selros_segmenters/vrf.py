@@ -316,13 +316,32 @@ def cut_at_doorways(doorways: VRFDoorways, *, doorway_threshold: float = 0.1, mi
     free_cells = int(vrf.skeleton.free.sum())
     if pieces.max(initial=0) == 1 and free_cells >= 2 * min_area_px:
         pieces = _split_at_strongest_doorways(split, doorway[~vrf.nodes.is_junction], doorway_threshold, pieces)
-        if pieces.max(initial=0) == 1:
-            warnings.warn(f"vrf returns the map as one segment ({free_cells * step ** 2:.1f} m² of free space): "
-                          f"no doorway separates pieces of at least {min_room_area_m2} m² that the merge rules keep "
-                          "apart", SegmentationWarning, stacklevel=3)
+        if pieces.max(initial=0) == 1 and likely_several_rooms(vrf.skeleton, step):
+            warnings.warn(f"vrf returns the map as one segment ({free_cells * step ** 2:.1f} m² of free space, "
+                          "larger or longer than one room): no doorway separates pieces of at least "
+                          f"{min_room_area_m2} m² that the merge rules keep apart", SegmentationWarning, stacklevel=3)
     labels[doorways.window] = complete_segmentation(
         np.where(crop, fine_labels(pieces, doorways.factor, crop.shape), 0), crop)
     return labels
+
+
+SEVERAL_ROOMS_AREA_M2 = 40.0  # free space beyond what one room of a home holds
+SEVERAL_ROOMS_SQUARES = 4.0  # free space longer than this many squares as wide as its widest passage
+
+
+def likely_several_rooms(skeleton: FreeSpaceSkeleton, resolution: float) -> bool:
+    """Whether free space is too large or too long to be one room, so one segment for it is suspect.
+
+    One room holds at most ``SEVERAL_ROOMS_AREA_M2`` of free space and at most
+    ``SEVERAL_ROOMS_SQUARES`` squares whose side is twice its largest clearance (a
+    4 m x 6 m room holds 1.5). Measured on the free space with small obstacles
+    filled, so furniture standing free does not make a room look long. On the
+    generated reachable-position maps (ProcTHOR houses, simulator homes) one room
+    of the twenty met either bound, most maps of three or more rooms did.
+    """
+    area = float(skeleton.free.sum())
+    width = 2.0 * float(skeleton.clearance.max(initial=0.0))
+    return area * resolution ** 2 >= SEVERAL_ROOMS_AREA_M2 or area >= SEVERAL_ROOMS_SQUARES * width ** 2
 
 
 def _split_at_strongest_doorways(split, doorway: np.ndarray, threshold: float, unsplit: np.ndarray) -> np.ndarray:
