@@ -85,10 +85,11 @@ REPEAT_BELOW_S = 1.0  # slower calls are timed once
 # score is the mean over the parts of its mean IoU on the training folds.
 CV_GRIDS = {
     "morphological": {"max_room_area_m2": [6.0, 10.0, 15.0, 20.0, 30.0], "clutter_area_m2": [0.1, 0.25, 0.5],
-                      "keep_large_cores": [False, True]},
-    "distance": {"clutter_area_m2": [0.1, 0.25, 0.5], "min_room_area_m2": [0.5, 1.0, 2.0]},
-    "voronoi": {"clutter_area_m2": [0.25, 0.5], "min_critical_spacing_m": [0.3, 0.8],
-                "rise_window_m": [2.5, 3.5, 5.0], "spur_length_m": [0.3, 0.6]},
+                      "free_standing_area_m2": [0.0, 2.0]},
+    "distance": {"clutter_area_m2": [0.1, 0.25, 0.5], "min_room_area_m2": [0.5, 1.0, 2.0],
+                 "free_standing_area_m2": [0.0, 2.0]},
+    "voronoi": {"clutter_area_m2": [0.25, 0.5],
+                "rise_window_m": [2.5, 3.5, 5.0], "free_standing_area_m2": [0.0, 2.0, 4.0]},
 }
 CV_FOLDS = 5
 CORPUS_PLANS = 120

@@ -162,7 +162,7 @@ def area_limits_px(min_m2: float, max_m2: float, resolution: float) -> tuple[flo
     return min_px, max_px
 
 
-def without_clutter(free: np.ndarray, max_area_px: float) -> np.ndarray:
+def without_clutter(free: np.ndarray, max_area_px: float, free_standing_area_px: float = 0.0) -> np.ndarray:
     """Free space with every obstacle blob smaller than ``max_area_px`` pixels counted as free.
 
     Obstacle blobs are the 8-connected components of the non-free pixels (occupied or
@@ -174,19 +174,27 @@ def without_clutter(free: np.ndarray, max_area_px: float) -> np.ndarray:
     ----------
     free : (H, W) bool array
     max_area_px : float
+    free_standing_area_px : float
+        Also blobs smaller than this that are compact, at least half the square of
+        their longer side (round pillars, plants, solid tables standing free), count as
+        free. A wall piece between two doors is as isolated but long and thin.
 
     Returns
     -------
     (H, W) bool array
     """
-    if max_area_px <= 1 or not free.any():
+    if max(max_area_px, free_standing_area_px) <= 1 or not free.any():
         return free
     # Outside the bounding box of free space everything is one obstacle region; a
     # frame of obstacle pixels around the box stands for it.
     window = bounding_slices(free)
     obstacles = np.pad(~free[window], 1, constant_values=True)
     _, blobs, stats, _ = cv2.connectedComponentsWithStats(obstacles.astype(np.uint8), connectivity=8)
-    small = stats[:, cv2.CC_STAT_AREA] < max_area_px
+    area = stats[:, cv2.CC_STAT_AREA]
+    small = area < max_area_px
+    if free_standing_area_px > 0:
+        longer = np.maximum(stats[:, cv2.CC_STAT_WIDTH], stats[:, cv2.CC_STAT_HEIGHT]).astype(np.float64)
+        small |= (area < free_standing_area_px) & (area >= 0.5 * longer**2)
     small[0] = False
     cleared = free.copy()
     cleared[window] |= small[blobs[1:-1, 1:-1]]
@@ -275,13 +283,15 @@ def segment_on_grid(free: np.ndarray, factor: int, find_seeds: Callable[[np.ndar
 
 def segment_by_seeds(occupancy: np.ndarray, resolution: float, min_free_area_m2: float, min_room_area_m2: float,
                      max_room_area_m2: float, step_m: float, clutter_area_m2: float,
-                     find_seeds: Callable[[np.ndarray, float, float], np.ndarray]) -> np.ndarray:
+                     find_seeds: Callable[[np.ndarray, float, float], np.ndarray],
+                     free_standing_area_m2: float = 0.0) -> np.ndarray:
     """The frame of the segmenters that grow seeds found on a coarser grid (morphological, distance).
 
     Checks the map and the area limits, falls back to one segment per free component
     when the whole free space is below the minimum room area, and otherwise runs
     :func:`segment_on_grid` with a grid cell of ``step_m`` (at least one pixel), seeds
-    searched without clutter blobs under ``clutter_area_m2``. ``find_seeds(coarse,
+    searched without clutter blobs under ``clutter_area_m2`` and compact free-standing
+    blobs under ``free_standing_area_m2`` (:func:`without_clutter`). ``find_seeds(coarse,
     min_cells, max_cells)`` gets the room-area limits in coarse cells.
     """
     free = free_space(occupancy, resolution, min_free_area_m2)
@@ -290,7 +300,8 @@ def segment_by_seeds(occupancy: np.ndarray, resolution: float, min_free_area_m2:
         return components(free)
     factor = max(int(round(step_m / resolution)), 1)
     return segment_on_grid(free, factor, lambda coarse: find_seeds(coarse, min_px / factor**2, max_px / factor**2),
-                           seed_space=without_clutter(free, clutter_area_m2 / resolution**2))
+                           seed_space=without_clutter(free, clutter_area_m2 / resolution**2,
+                                                      free_standing_area_m2 / resolution**2))
 
 
 @dataclass

@@ -38,7 +38,7 @@ THRESHOLD_CHOICES = ("per-region", "global")
 def segment_distance(occupancy: np.ndarray, resolution: float, min_room_area_m2: float = 1.0,
                      max_room_area_m2: float = 163.0, min_free_area_m2: float = 0.1,
                      threshold_step_m: float = 0.1, threshold_choice: str = "per-region",
-                     clutter_area_m2: float = 0.25) -> np.ndarray:
+                     clutter_area_m2: float = 0.25, free_standing_area_m2: float = 4.0) -> np.ndarray:
     """Segment a map into rooms at the distance thresholds that yield the most rooms.
 
     Parameters
@@ -66,6 +66,10 @@ def segment_distance(occupancy: np.ndarray, resolution: float, min_room_area_m2:
         Obstacle blobs (occupied or unknown) smaller than this, in m², are ignored
         while room centres are searched (chairs, bins, pillars); segments still
         cover only free pixels. 0 keeps every obstacle.
+    free_standing_area_m2 : float
+        Compact obstacle blobs touching nothing (at least half the square of their longer
+        side: round pillars, plants, solid tables) smaller than this, in m², are ignored
+        too; a wall piece between two doors is long and thin and stays.
 
     Returns
     -------
@@ -86,7 +90,8 @@ def segment_distance(occupancy: np.ndarray, resolution: float, min_room_area_m2:
     return segment_by_seeds(occupancy, resolution, min_free_area_m2, min_room_area_m2, max_room_area_m2,
                             threshold_step_m, clutter_area_m2,
                             lambda coarse, min_cells, max_cells: distance_centres(
-                                coarse, min_cells, max_cells, per_region=threshold_choice == "per-region"))
+                                coarse, min_cells, max_cells, per_region=threshold_choice == "per-region"),
+                            free_standing_area_m2)
 
 
 def distance_centres(free: np.ndarray, min_px: float, max_px: float, per_region: bool = True) -> np.ndarray:
@@ -161,6 +166,8 @@ class DistanceSegmenter(Segmenter):
             "per-region", description="choose the threshold per branch of the component tree, or one for the map")
         clutter_area_m2: float = Field(0.25, ge=0, description="obstacle blobs smaller than this are ignored "
                                        "while room centres are searched, m²")
+        free_standing_area_m2: float = Field(4.0, ge=0, description="compact obstacle blobs touching nothing "
+                                             "(pillars, plants, solid tables) smaller than this are ignored too, m²")
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
         return segment_distance(occupancy.cells, occupancy.resolution, **self.params.model_dump())

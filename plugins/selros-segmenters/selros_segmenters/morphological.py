@@ -30,7 +30,7 @@ from .common import (
 def segment_morphological(occupancy: np.ndarray, resolution: float, min_room_area_m2: float = 0.4,
                           max_room_area_m2: float = 10.0, min_free_area_m2: float = 0.1,
                           erosion_step_m: float = 0.1, clutter_area_m2: float = 0.25,
-                          keep_large_cores: bool = True) -> np.ndarray:
+                          keep_large_cores: bool = True, free_standing_area_m2: float = 4.0) -> np.ndarray:
     """Segment a map into rooms by repeated erosion of its free space.
 
     Parameters
@@ -55,6 +55,10 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, min_room_are
         Obstacle blobs (occupied or unknown) smaller than this, in m², are ignored
         while room cores are searched (chairs, bins, pillars); segments still cover
         only free pixels. 0 keeps every obstacle.
+    free_standing_area_m2 : float
+        Compact obstacle blobs touching nothing (at least half the square of their longer
+        side: round pillars, plants, solid tables) smaller than this, in m², are ignored
+        too; a wall piece between two doors is long and thin and stays.
     keep_large_cores : bool
         A component larger than ``max_room_area_m2`` that erodes away without
         splitting into parts of at least ``min_room_area_m2`` (a corridor network of
@@ -76,7 +80,8 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, min_room_are
     """
     return segment_by_seeds(occupancy, resolution, min_free_area_m2, min_room_area_m2, max_room_area_m2,
                             erosion_step_m, clutter_area_m2,
-                            lambda free, min_px, max_px: erosion_seeds(free, min_px, max_px, keep_large_cores))
+                            lambda free, min_px, max_px: erosion_seeds(free, min_px, max_px, keep_large_cores),
+                            free_standing_area_m2)
 
 
 def erosion_seeds(free: np.ndarray, min_px: float, max_px: float, keep_large_cores: bool = True) -> np.ndarray:
@@ -129,6 +134,8 @@ class MorphologicalSegmenter(Segmenter):
         keep_large_cores: bool = Field(True, description="a component above max_room_area_m2 that erodes "
                                        "away without splitting into room-sized parts (a corridor network) is a "
                                        "room core")
+        free_standing_area_m2: float = Field(4.0, ge=0, description="compact obstacle blobs touching nothing "
+                                             "(pillars, plants, solid tables) smaller than this are ignored too, m²")
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
         return segment_morphological(occupancy.cells, occupancy.resolution, **self.params.model_dump())

@@ -214,7 +214,8 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
                     max_merge_area_m2: float = 12.0, max_passage_width_m: float = 2.6,
                     rise_window_m: float = 3.5, rise_ratio: float = 1.5, min_critical_spacing_m: float = 0.3,
                     merge_border_fraction: float = 0.2, clearance_tolerance_m: float = 0.05, spur_length_m: float = 0.3,
-                    working_resolution_m: float = 0.05, clutter_area_m2: float = 0.25) -> np.ndarray:
+                    working_resolution_m: float = 0.05, clutter_area_m2: float = 0.25,
+                    free_standing_area_m2: float = 4.0) -> np.ndarray:
     """Voronoi room segmentation of a free-space mask.
 
     Parameters
@@ -250,6 +251,10 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
     clutter_area_m2 : float
         Obstacle blobs smaller than this (legs of tables and chairs, bins) count as
         free while the skeleton is computed; segments still cover only free pixels.
+    free_standing_area_m2 : float
+        Compact obstacle blobs touching nothing (at least half the square of their longer
+        side: round pillars, plants, solid tables) smaller than this, in m², are free for
+        the skeleton too; a wall piece between two doors is long and thin and stays.
 
     Returns
     -------
@@ -270,7 +275,8 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
         max_passage_width_m=max_passage_width_m, rise_window_m=rise_window_m, rise_ratio=rise_ratio,
         min_critical_spacing_m=min_critical_spacing_m, merge_border_fraction=merge_border_fraction,
         clearance_tolerance_m=clearance_tolerance_m, spur_length_m=spur_length_m,
-        working_resolution_m=working_resolution_m, clutter_area_m2=clutter_area_m2)
+        working_resolution_m=working_resolution_m, clutter_area_m2=clutter_area_m2,
+        free_standing_area_m2=free_standing_area_m2)
     return labels
 
 
@@ -278,9 +284,10 @@ def _segment_voronoi_crop(free: np.ndarray, resolution: float, *, min_room_area_
                           max_merge_area_m2: float, max_passage_width_m: float, rise_window_m: float,
                           rise_ratio: float, min_critical_spacing_m: float, merge_border_fraction: float,
                           clearance_tolerance_m: float, spur_length_m: float, working_resolution_m: float,
-                          clutter_area_m2: float) -> np.ndarray:
+                          clutter_area_m2: float, free_standing_area_m2: float) -> np.ndarray:
     factor = working_factor(resolution, working_resolution_m, free.shape)
-    coarse = coarse_free(without_clutter(free, clutter_area_m2 / resolution**2), factor)
+    coarse = coarse_free(without_clutter(free, clutter_area_m2 / resolution**2,
+                                         free_standing_area_m2 / resolution**2), factor)
     step = resolution * factor
     min_area_px, max_merge_px = area_limits_px(min_room_area_m2, max(max_merge_area_m2, min_room_area_m2 * 1.001),
                                                step)
@@ -322,6 +329,7 @@ class VoronoiSegmenter(Segmenter):
         spur_length_m: float = Field(0.3, ge=0, description="skeleton side branches shorter than this plus the local clearance are pruned, m")
         working_resolution_m: float = Field(0.05, gt=0, description="the skeleton is computed on a grid downsampled to about this resolution, m/px")
         clutter_area_m2: float = Field(0.25, ge=0, description="obstacle blobs smaller than this count as free while the skeleton is computed, m²")
+        free_standing_area_m2: float = Field(4.0, ge=0, description="compact obstacle blobs touching nothing (pillars, plants, solid tables) smaller than this count as free for the skeleton too, m²")
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
         p = self.params
@@ -331,4 +339,5 @@ class VoronoiSegmenter(Segmenter):
             max_passage_width_m=p.max_passage_width_m, rise_window_m=p.rise_window_m, rise_ratio=p.rise_ratio,
             min_critical_spacing_m=p.min_critical_spacing_m, merge_border_fraction=p.merge_border_fraction,
             clearance_tolerance_m=p.clearance_tolerance_m, spur_length_m=p.spur_length_m,
-            working_resolution_m=p.working_resolution_m, clutter_area_m2=p.clutter_area_m2)
+            working_resolution_m=p.working_resolution_m, clutter_area_m2=p.clutter_area_m2,
+            free_standing_area_m2=p.free_standing_area_m2)

@@ -25,6 +25,7 @@ from selros_segmenters.common import (
 )
 from selros_segmenters.distance import segment_distance
 from selros_segmenters.morphological import segment_morphological
+from selros_segmenters.voronoi import segment_voronoi
 
 SEGMENT_FUNCTIONS = {"morphological": segment_morphological, "distance": segment_distance}
 
@@ -132,6 +133,51 @@ def test_without_clutter_fills_small_obstacle_blobs_only():
     assert not cleared[20:30, 20:30].any()
     assert not cleared[0].any()  # the outline stays
     assert (without_clutter(free, 0) == free).all()
+
+
+def test_without_clutter_fills_compact_free_standing_blobs_not_thin_wall_pieces():
+    free = np.zeros((60, 80), dtype=bool)
+    free[1:59, 1:79] = True
+    cv2.circle(free.view(np.uint8), (20, 20), 6, 0, -1)  # a round pillar, 113 px
+    free[40:43, 10:50] = False  # a wall piece between two doors, 120 px, long and thin
+    free[10:25, 50:53] = False  # a thin partition standing free, 45 px
+    cleared = without_clutter(free, 10, free_standing_area_px=200)
+    assert cleared[14:27, 14:27].all()
+    assert not cleared[40:43, 10:50].any() and not cleared[10:25, 50:53].any()
+    assert not cleared[0].any()
+    kept = without_clutter(free, 10)
+    assert not kept[20, 20] and (kept == free).all()
+    assert not without_clutter(free, 10, free_standing_area_px=100)[20, 20]  # larger than the limit
+
+
+def pillar_plan(resolution: float) -> tuple[np.ndarray, list[np.ndarray]]:
+    """A 2.6 m x 6 m room with two round pillars (1 m across) beside a 4 m x 6 m room, joined by a 0.9 m door."""
+    def px(metres: float) -> int:
+        return int(round(metres / resolution))
+
+    wall, height, narrow, wide = px(0.1), px(6.0), px(2.6), px(4.0)
+    cells = np.full((2 * wall + height, 3 * wall + narrow + wide), OCCUPIED, dtype=np.uint8)
+    cells[wall:wall + height, wall:wall + narrow] = FREE
+    cells[wall:wall + height, 2 * wall + narrow:2 * wall + narrow + wide] = FREE
+    cells[wall + px(2.5):wall + px(3.4), wall + narrow:2 * wall + narrow] = FREE
+    for centre in (1.5, 4.5):
+        cv2.circle(cells, (wall + narrow // 2, wall + px(centre)), px(0.5), int(OCCUPIED), -1)
+    rooms = []
+    for left, width in ((wall, narrow), (2 * wall + narrow, wide)):
+        mask = np.zeros(cells.shape, dtype=bool)
+        mask[wall:wall + height, left:left + width] = True
+        rooms.append(mask & (cells == FREE))
+    return cells, rooms
+
+
+@pytest.mark.parametrize("name", ["morphological", "distance", "voronoi"])
+def test_free_standing_pillars_do_not_split_a_narrow_room(name):
+    cells, rooms = pillar_plan(0.05)
+    segment = {"voronoi": lambda cells, resolution, **kw: segment_voronoi(cells == FREE, resolution, **kw),
+               **SEGMENT_FUNCTIONS}[name]
+    assert_rooms_found(segment(cells, 0.05), cells, rooms)
+    if name != "distance":  # the pillars' narrowings cut the room when they count as walls
+        assert segment(cells, 0.05, free_standing_area_m2=0).max() > len(rooms)
 
 
 def test_area_limits_px():
@@ -261,7 +307,7 @@ def test_a_ring_of_chairs_is_clutter_not_a_room(name):
     add_chair_ring(cells, 0.05)
     rooms = [room & (cells == FREE) for room in rooms]
     assert_rooms_found(SEGMENT_FUNCTIONS[name](cells, 0.05), cells, rooms)
-    assert SEGMENT_FUNCTIONS[name](cells, 0.05, clutter_area_m2=0).max() == 3
+    assert SEGMENT_FUNCTIONS[name](cells, 0.05, clutter_area_m2=0, free_standing_area_m2=0).max() == 3
 
 
 @pytest.mark.parametrize("name", SEGMENT_FUNCTIONS)
