@@ -26,6 +26,12 @@ from selros_core.errors import SelrosError
 
 KINDS = ("office", "lab", "scan")
 CORRIDOR = 1
+# Furniture rates fitted to the dev maps' furniture statistics (benchmarks/segmentation.py prints both):
+# one corridor cabinet per this many metres of corridor, a standing shelf in this share of the rooms,
+# a cabinet or pillar beside this share of the doors.
+CORRIDOR_CABINET_SPACING_M = 40.0
+PARTITION_PROBABILITY = 0.005
+BESIDE_DOOR_PROBABILITY = 0.1
 
 
 @dataclass
@@ -259,7 +265,7 @@ def _furnish(canvas: _Canvas, rng: np.random.Generator, rooms: list[_Room], wall
     out from a wall like a partition, and pillars stand at door sides and corridor walls:
     the furniture that narrows passages and makes new clearance minima.
     """
-    leg = rng.uniform(0.01, 0.08)  # one drawing style per plan: some maps draw legs as single pixels
+    leg = rng.uniform(0.01, 0.06)  # one drawing style per plan: some maps draw legs as single pixels
     opening, approach = np.zeros(canvas.rooms.shape, dtype=np.uint8), np.zeros(canvas.rooms.shape, dtype=np.uint8)
     for x0, y0, x1, y1 in doors:
         canvas.rect(opening, x0 - 0.05, y0 - 0.05, x1 + 0.05, y1 + 0.05, 1)
@@ -270,7 +276,7 @@ def _furnish(canvas: _Canvas, rng: np.random.Generator, rooms: list[_Room], wall
         x0, y0, x1, y1 = room.x0 + wall / 2, room.y0 + wall / 2, room.x1 - wall / 2, room.y1 - wall / 2
         for _ in range(int(rng.integers(0, 3))):
             _cabinet(canvas, rng, x0, y0, x1, y1)
-        if rng.random() < 0.03:
+        if rng.random() < PARTITION_PROBABILITY:
             _partition(canvas, rng, x0, y0, x1, y1)
         if rng.random() < 0.35:  # a pillar or a plant, often in a corner
             radius = rng.uniform(0.2, 0.4)
@@ -278,12 +284,12 @@ def _furnish(canvas: _Canvas, rng: np.random.Generator, rooms: list[_Room], wall
             cx = x0 + radius + gap if rng.random() < 0.5 else x1 - radius - gap
             cy = y0 + radius + gap if rng.random() < 0.5 else y1 - radius - gap
             canvas.disc(cx, cy, radius)
-        for _ in range(int(rng.integers(1, 4))):
+        for _ in range(int(rng.integers(1, 5))):
             _table_with_chairs(canvas, rng, leg, x0, y0, x1, y1)
     for x0, y0, x1, y1 in corridors:  # cabinets, benches, plants and bins along the corridor walls
         along_x = x1 - x0 > y1 - y0
         length, width = (x1 - x0, y1 - y0) if along_x else (y1 - y0, x1 - x0)
-        for _ in range(int(rng.poisson(length / 20))):
+        for _ in range(int(rng.poisson(length / CORRIDOR_CABINET_SPACING_M))):
             depth, size = rng.uniform(0.3, min(0.6, 0.3 * width)), rng.uniform(1.0, 3.0)
             t = rng.uniform(0, max(length - size, 0.0))
             near = wall / 2 if rng.random() < 0.5 else width - wall / 2 - depth
@@ -297,7 +303,7 @@ def _furnish(canvas: _Canvas, rng: np.random.Generator, rooms: list[_Room], wall
             canvas.disc(*((x0 + t, y0 + near) if along_x else (x0 + near, y0 + t)), radius)
     canvas.furniture &= approach == 0  # room and corridor furniture leaves the way to a door free
     for x0, y0, x1, y1 in doors:  # cabinets and pillars beside doors, on either side of the wall
-        if rng.random() < 0.15:
+        if rng.random() < BESIDE_DOOR_PROBABILITY:
             _beside_door(canvas, rng, x0, y0, x1, y1)
     canvas.furniture &= (canvas.rooms > 0) & (opening == 0)
 
@@ -344,7 +350,7 @@ def _partition(canvas: _Canvas, rng: np.random.Generator, x0: float, y0: float, 
 
 def _cabinet(canvas: _Canvas, rng: np.random.Generator, x0: float, y0: float, x1: float, y1: float) -> None:
     """A solid block (cabinet, shelf, desk) against one wall of the room ``x0..x1, y0..y1``."""
-    depth, length = rng.uniform(0.35, 0.8), rng.uniform(0.7, 2.5)
+    depth, length = rng.uniform(0.3, 0.6), rng.uniform(0.8, 3.5)
     side = rng.choice(["top", "bottom", "left", "right"])
     if side in ("top", "bottom"):
         if x1 - x0 < length + 0.2:
