@@ -10,14 +10,17 @@ The maps, grouped by source:
 * the 40 ProcTHOR houses of ``../shared/data/procthor`` drawn as AI2-THOR's reachable
   positions (0.25 m lattice, agent radius 0.2 m, no walls), with and without furniture;
 * homes of the embedded simulator (seeds 9000-9019, never used for training) drawn the
-  same way, with and without furniture.
+  same way, with and without furniture;
+* small homes like 21-25 (``SMALL_HOMES`` simulator homes of the release-like corpus's
+  ``025m`` kind, ``selros_environments.corpus``: rooms of 0.3-0.5 times the usual area,
+  clutter, the 0.25 m lattice; corpus seed ``SMALL_HOMES_SEED``), with and without furniture.
 
 Every combination of ``GRID`` is run on every map. A combination is *chosen* on a set
-of maps by the mean over the five sources (dev homes, Bormann plans, generated
-plans, ProcTHOR houses, simulated homes) of each source's mean IoU. The
+of maps by the mean over the six sources (dev homes, Bormann plans, generated
+plans, ProcTHOR houses, simulated homes, small simulated homes) of each source's mean IoU. The
 cross-validated figure of a map is its score under the combination chosen without
 it: each dev home and each Bormann plan (plain and furnished together) is one fold,
-the generated plans, ProcTHOR houses and simulated homes fall into five folds each
+the generated plans, ProcTHOR houses and (small) simulated homes fall into five folds each
 (a map with and without furniture in the same fold). The in-sample figure is the score under the
 combination chosen on all maps. The VRF weights never saw any of these maps: they are
 trained on generated offices and simulator homes of other seeds
@@ -55,25 +58,28 @@ from segmentation import (DATA, REPO, corpus_cases, fold_choices, grid_candidate
 
 SECTION = "## vrf on release homes"
 # Cut parameters only (the graph is built once per map). Earlier grids on the same maps also
-# tried doorway_threshold 0.05, 0.2 and 0.35, min_room_area_m2 0.5 and 1.5, max_merge_area_m2 10,
+# tried doorway_threshold 0.2 and 0.35, min_room_area_m2 0.5 and 1.5, max_merge_area_m2 10, 20 and 80,
 # merge_border_fraction 0.15,
 # min_cut_spacing_m 0.6 (now 0.35) and small_obstacle_m 4 and 6 (a graph parameter): no fold chose them.
 # merge_score_threshold None skips the learned merge.
-GRID = {"merge_border_fraction": (0.2, 0.3, 0.4), "max_merge_area_m2": (20.0, 40.0, 80.0),
+GRID = {"doorway_threshold": (0.05, 0.1), "merge_border_fraction": (0.2, 0.3, 0.4),
         "merge_score_threshold": (None, 1.0, 1.5, 2.0)}
 SIMULATOR_SEEDS = range(9000, 9020)
+SMALL_HOMES, SMALL_HOMES_SEED = 30, 12  # the semantic benchmarks' release-like corpora use other seeds
 OFFICE_PLANS = 10  # generated Bormann-like plans (selros_segmenters.floorplans), plain and furnished
 GENERATED_FOLDS = 5
 # The authors' VRF output on the release homes (``../shared/data/README.md``; IoU, same metric).
 AUTHORS_VRF = {"dev homes 01-10": 60.2, "dev homes 21-25": 54.7}
 GROUPS = ("dev homes 01-10", "dev homes 21-25", "Bormann plain", "Bormann furnished", "generated offices, plain",
           "generated offices, furnished", "ProcTHOR reachable, furnished", "ProcTHOR reachable, empty",
-          "simulator reachable, furnished", "simulator reachable, empty")
+          "simulator reachable, furnished", "simulator reachable, empty", "small simulated, furnished",
+          "small simulated, empty")
 SOURCE = {"dev homes 01-10": "dev homes", "dev homes 21-25": "dev homes", "Bormann plain": "Bormann",
           "Bormann furnished": "Bormann", "generated offices, plain": "offices",
           "generated offices, furnished": "offices", "ProcTHOR reachable, furnished": "ProcTHOR",
           "ProcTHOR reachable, empty": "ProcTHOR", "simulator reachable, furnished": "simulator",
-          "simulator reachable, empty": "simulator"}
+          "simulator reachable, empty": "simulator", "small simulated, furnished": "small homes",
+          "small simulated, empty": "small homes"}
 
 
 @dataclass
@@ -87,7 +93,8 @@ class Map:
 
 
 def reachable_maps() -> tuple[list[Map], list[str]]:
-    """The ProcTHOR houses and simulated homes as reachable-position maps, with and without furniture."""
+    """The ProcTHOR houses and (small) simulated homes as reachable-position maps, with and without furniture."""
+    from selros_environments.corpus import home_seed, kind_of, room_types
     from selros_environments.reachable import ReachableGrid
     from selros_environments.simulator import generate_home
 
@@ -101,6 +108,17 @@ def reachable_maps() -> tuple[list[Map], list[str]]:
             scene = generate_home(seed, reachable=ReachableGrid(), furniture_in_map=furnished)
             group = f"simulator reachable, {'furnished' if furnished else 'empty'}"
             maps.append(scene_map(scene, group, str(seed), f"simulator {index % GENERATED_FOLDS}"))
+    small = kind_of("025m")
+    for index in range(SMALL_HOMES):
+        seed = home_seed(SMALL_HOMES_SEED, "025m", index)
+        for furnished in (True, False):
+            rng = np.random.default_rng(seed)  # as the corpus draws a simulated home of the kind
+            scale = float(rng.uniform(*small.room_scale))
+            clutter = int(rng.integers(small.clutter[0], small.clutter[1] + 1))
+            scene = generate_home(seed, rooms=room_types(small, rng), reachable=ReachableGrid(),
+                                  furniture_in_map=furnished, room_scale=scale, clutter=clutter)
+            group = f"small simulated, {'furnished' if furnished else 'empty'}"
+            maps.append(scene_map(scene, group, f"small-{index}", f"small homes {index % GENERATED_FOLDS}"))
     try:
         from selros_environments.procthor import house_to_scene, iter_houses
 
@@ -136,8 +154,23 @@ def all_maps() -> tuple[list[Map], list[str]]:
     return maps + generated, notes
 
 
+def perfect_merge(labels: np.ndarray, rooms: np.ndarray) -> np.ndarray:
+    """``labels`` with every segment joined to the others whose free pixels lie mostly in the same true room.
+
+    What an oracle merge of the segments scores tells cuts from merges: a furnished map
+    that loses against the same map empty after the merge, but not before it, was cut
+    well and merged badly.
+    """
+    count, ids = int(labels.max()) + 1, int(rooms.max()) + 1
+    overlap = np.bincount((labels.astype(np.int64) * ids + rooms).ravel(), minlength=count * ids).reshape(count, ids)
+    overlap[:, 0] = 0
+    owner = np.where(overlap.max(axis=1) > 0, overlap.argmax(axis=1), 0)
+    return np.where(labels > 0, owner[labels], 0)
+
+
 def run_grid(maps: list[Map], combos: list[dict], fixed: dict | None = None) -> dict[str, np.ndarray]:
-    """IoU, segment counts, room counts, warned flags and CPU seconds: arrays of (maps, combinations).
+    """IoU, IoU after a perfect merge, segment counts, room counts, warned flags and CPU seconds:
+    arrays of (maps, combinations).
 
     The graph and doorway marginals of a map are computed once (``VRFSegmenter.doorways``;
     ``GRID`` holds cut parameters only) and cut with every combination; a run's CPU
@@ -148,7 +181,7 @@ def run_grid(maps: list[Map], combos: list[dict], fixed: dict | None = None) -> 
     base = registry.create("segmenter", "vrf", fixed or {})
     segmenters = [registry.create("segmenter", "vrf", {**(fixed or {}), **params}) for params in combos]
     shape = (len(maps), len(combos))
-    out = {key: np.zeros(shape) for key in ("iou", "segments", "rooms", "warned", "cpu")}
+    out = {key: np.zeros(shape) for key in ("iou", "perfect", "segments", "rooms", "warned", "cpu")}
     for i, item in enumerate(maps):
         start = time.process_time()
         doorways = base.doorways(OccupancyMap.from_free(item.free, item.resolution))
@@ -159,6 +192,8 @@ def run_grid(maps: list[Map], combos: list[dict], fixed: dict | None = None) -> 
             out["cpu"][i, j] = graph_seconds + time.process_time() - start
             scores = segmentation_metrics(item.rooms, labels, mask=item.free)
             out["iou"][i, j] = scores["iou"]
+            out["perfect"][i, j] = segmentation_metrics(item.rooms, perfect_merge(labels, item.rooms),
+                                                        mask=item.free)["iou"]
             out["segments"][i, j] = scores["segments"]
             out["rooms"][i, j] = scores["gt_rooms"]
             out["warned"][i, j] = bool(notes)
@@ -196,8 +231,9 @@ def home_tables(fixed: dict | None = None) -> list[str]:
              "Generated by `nice .venv/bin/python benchmarks/segmentation_homes.py` (also part of",
              "`benchmarks/segmentation.py`). Mean IoU (%) over free pixels. The parameter grid",
              f"({'; '.join(f'`{k}` {list(v)}' for k, v in GRID.items())}) is run on every map; a",
-             "combination is chosen by the mean over five sources (dev homes, Bormann plans, generated",
-             "Bormann-like plans, ProcTHOR houses, simulated homes) of each source's mean IoU.",
+             "combination is chosen by the mean over six sources (dev homes, Bormann plans, generated",
+             "Bormann-like plans, ProcTHOR houses, simulated homes, small simulated homes) of each source's",
+             "mean IoU.",
              "*Cross-validated*: each map scored with the combination chosen without it",
              "(leave-one-home-out over the 15 dev homes, leave-one-plan-out over the Bormann plans, five",
              "folds over each generated source, a map with and without furniture in the same fold); this is the",
@@ -211,9 +247,16 @@ def home_tables(fixed: dict | None = None) -> list[str]:
              "AI2-THOR reachable positions on a 0.25 m lattice (agent radius 0.2 m) by",
              "`selros_environments.reachable`. `merge_score_threshold` None skips the learned merge of adjacent",
              "pieces (`vrf.learned_merge`). *One segment* counts maps of three or more rooms",
-             "returned as one segment; *warned* counts maps whose result carried a `SegmentationWarning`.",
-             "Earlier grids on the same maps also tried `doorway_threshold` 0.05, 0.2 and 0.35 (against 0.1),",
-             "`min_room_area_m2` 0.5 and 1.5 (against 1.0), `max_merge_area_m2` 10, `merge_border_fraction` 0.15,",
+             "returned as one segment; *warned* counts maps whose result carried a `SegmentationWarning`",
+             "(it fires only for free space larger or longer than one room, `vrf.likely_several_rooms`).",
+             "*Perfect merge*: the shipped defaults' segments joined by their majority true room, what an",
+             "ideal merge step would score: where it stays high on furnished maps, the cuts are right and",
+             "the merge loses. *Small simulated* homes are the simulator homes of the release-like corpus's",
+             "`025m` kind (`selros_environments.corpus`: rooms of 0.3-0.5 times the usual area, clutter, the",
+             "0.25 m lattice), the generated likes of homes 21-30.",
+             "Earlier grids on the same maps also tried `doorway_threshold` 0.2 and 0.35 (against 0.1),",
+             "`min_room_area_m2` 0.5 and 1.5 (against 1.0), `max_merge_area_m2` 10, 20 and 80 (against 40),",
+             "`merge_border_fraction` 0.15,",
              "`min_cut_spacing_m` 0.6 (against 0.35) and",
              "`small_obstacle_m` 4 and 6 (against 2.5); no fold chose them. The",
              "training choices (reachable-position homes at scales 0.6-1.0, `small_obstacle_m` 2.5) were made",
@@ -223,9 +266,9 @@ def home_tables(fixed: dict | None = None) -> list[str]:
              "Before the learned merge (commit c50d6eb) furnished reachable maps lost 14.4 (ProcTHOR) and 11.2",
              "(simulator) points against the same maps empty.",
              "",
-             "| maps | n | cross-validated | in-sample | shipped defaults | authors' VRF | one segment (>= 3 rooms) "
-             "| warned | segments / rooms | median CPU time |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "| maps | n | cross-validated | in-sample | shipped defaults | perfect merge | authors' VRF "
+             "| one segment (>= 3 rooms) | warned | segments / rooms | median CPU time |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     shipped = default if default is not None else best
     for group in GROUPS:
         rows = groups == group
@@ -235,20 +278,24 @@ def home_tables(fixed: dict | None = None) -> list[str]:
         ratio = grid["segments"][rows, shipped].sum() / max(grid["rooms"][rows, shipped].sum(), 1)
         line = (f"| {group} | {int(rows.sum())} | {100 * cv_scores[rows].mean():.1f} "
                 f"| {100 * grid['iou'][rows, best].mean():.1f} | {100 * grid['iou'][rows, shipped].mean():.1f} "
-                f"| {AUTHORS_VRF.get(group, '-')} | {collapsed} | {int(grid['warned'][rows, shipped].sum())} "
+                f"| {100 * grid['perfect'][rows, shipped].mean():.1f} | {AUTHORS_VRF.get(group, '-')} | {collapsed} | {int(grid['warned'][rows, shipped].sum())} "
                 f"| {ratio:.2f} | {statistics.median(grid['cpu'][rows, shipped]):.3f} s |")
         lines.append(line)
     lines += ["", "Furniture: IoU of the furnished maps minus the same maps without furniture "
-              "(shipped defaults, cross-validated in brackets):", ""]
+              "(shipped defaults, cross-validated in brackets; then the same after a perfect merge of the "
+              "segments):", ""]
     for furnished, empty in (("Bormann furnished", "Bormann plain"),
                              ("generated offices, furnished", "generated offices, plain"),
                              ("ProcTHOR reachable, furnished", "ProcTHOR reachable, empty"),
-                             ("simulator reachable, furnished", "simulator reachable, empty")):
+                             ("simulator reachable, furnished", "simulator reachable, empty"),
+                             ("small simulated, furnished", "small simulated, empty")):
         if (groups == furnished).any() and (groups == empty).any():
             loss = 100 * (grid["iou"][groups == furnished, shipped].mean() - grid["iou"][groups == empty, shipped].mean())
             cv_loss = 100 * (cv_scores[groups == furnished].mean() - cv_scores[groups == empty].mean())
+            perfect = 100 * (grid["perfect"][groups == furnished, shipped].mean()
+                             - grid["perfect"][groups == empty, shipped].mean())
             lines.append(f"- {furnished.replace(', furnished', '').replace(' furnished', '')}: {loss:+.1f} "
-                         f"({cv_loss:+.1f}) points")
+                         f"({cv_loss:+.1f}) points; after a perfect merge {perfect:+.1f}")
     counts: dict[int, int] = {}
     for j in chosen.values():
         counts[j] = counts.get(j, 0) + 1

@@ -153,3 +153,22 @@ def test_selros_segment_prints_the_warning_on_stderr(tmp_path, capsys):
     assert "1 segments" in captured.out
     assert "warning: vrf returns the map as one segment" in captured.err
     assert cv2.imread(str(out), cv2.IMREAD_UNCHANGED).max() == 1
+
+
+def test_small_furnished_homes_on_the_release_lattice_are_split():
+    # Like the release's small homes (21-30): rooms of 0.3-0.5 times the usual area, furniture and clutter, the
+    # true 0.25 m lattice (not a shrunk one), so rooms are a few cells wide and doors one cell.
+    ious = []
+    for seed in range(6):
+        scene = generate_home(500 + seed, rooms=4 + seed % 3, reachable=ReachableGrid(), room_scale=0.3 + 0.04 * seed,
+                              clutter=4)
+        free, resolution = scene.map.free, scene.map.resolution
+        rooms = np.where(free, scene.ground_truth.labels, 0)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", SegmentationWarning)
+            labels = segment_vrf(free, resolution)
+        metrics = segmentation_metrics(rooms, labels, mask=free)
+        assert metrics["gt_rooms"] >= 3
+        assert metrics["segments"] >= 2
+        ious.append(metrics["iou"])
+    assert np.mean(ious) >= 0.5
