@@ -10,8 +10,8 @@
 # values that score best over all 15, the figure to expect on other homes is the
 # cross-validated one. One exception: first_guesses is false (the cross-validation
 # picks true): on the dev homes false keeps every home within 0.8 points of S (true:
-# home 22 9.3 below); on 300 release-like corpus homes both give S 69.8 -> S' 72.7 IoU
-# (with the corpus's first detector model false had gained +2.0 against +0.5).
+# home 22 9.3 below); on 300 release-like corpus homes both give S 69.8 -> S' 72.7 IoU,
+# but true leaves 50 homes more than 5 points below their S, false 13.
 name: selros-release-offline
 description: release VRF segmentation + object lists -> room info -> hierarchical query (offline reasoner) -> evidence merge
 segmenter: null   # the release gives S
