@@ -28,6 +28,15 @@ from selros_environments.fit_detector import release_kind
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT.parent / "shared" / "data" / "selros30-dev"
+LLM_RECIPE = ROOT / "examples" / "selros_release_litellm.yaml"
+
+
+def shipped_merger(plain: bool) -> dict:
+    """The merger of ``examples/selros_release_litellm.yaml``; ``plain``: the paper's rule (equal labels) instead."""
+    merger = yaml.safe_load(LLM_RECIPE.read_text())["merger"]
+    if plain:
+        merger = {"name": merger["name"], "params": {"evidence": False}}
+    return merger
 
 
 def recipe(prompt_version: str, backend: dict, merger: dict | None = None) -> dict:
@@ -117,7 +126,8 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--workers", type=int, default=1)
     parser.add_argument("--plain-merge", action="store_true",
                         help="join every pair of neighbours with one label (the paper's rule), not only those "
-                             "whose border, size or objects show they are one room")
+                             "whose border, size or objects show they are one room (the merger of "
+                             "examples/selros_release_litellm.yaml)")
     parser.add_argument("--out", type=Path, default=ROOT / "out" / "llm_prompts")
     args = parser.parse_args(argv)
     dataset = f"selros-release:{args.data}"
@@ -128,7 +138,7 @@ def main(argv: list[str] | None = None) -> None:
                                           "temperature": 0.0}}}}
     else:
         backend = {"name": "replay", "params": {"path": str(args.cassette.resolve())}}
-    spec = recipe(args.prompt_version, backend, {"name": "adjacency", "params": {"evidence": not args.plain_merge}})
+    spec = recipe(args.prompt_version, backend, shipped_merger(args.plain_merge))
     out = args.out / f"{args.command}-{args.prompt_version}{'-plain' if args.plain_merge else ''}"
     metrics = run_eval(spec, out, dataset, args.workers)
     print(report(metrics, grouping(out / "eval", args.data)))

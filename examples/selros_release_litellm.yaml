@@ -21,4 +21,6 @@ backend:
     timeout_s: 60
     retries: 3
     concurrency: 4
-merger: {name: adjacency}
+# The merger of selros_release.yaml, but with first guesses as evidence (an LLM's own
+# room-level answers; docs/llm.md compares the merges on the recorded answers).
+merger: {name: adjacency, params: {fragment_m2: 1.0, wide_border_share: 1.0, first_guesses: true}}
