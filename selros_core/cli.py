@@ -143,7 +143,7 @@ def _segment(args: argparse.Namespace) -> None:
     occupancy = mapio.load_map(args.map, args.resolution, {"topic": args.topic} if args.topic else None)
     params = apply_overrides({}, args.overrides)
     segmenter = default_registry().create("segmenter", args.algorithm, params, where="--set")
-    _check_output_file(args.out)
+    _check_output_file(args.out, args.map)
     labels, notes = collect_segmentation_warnings(segmenter.segment, occupancy)
     labels = check_labels(labels, occupancy.shape, f"segmenter {args.algorithm!r}")
     mapio.save_labels(labels, args.out)
@@ -152,9 +152,14 @@ def _segment(args: argparse.Namespace) -> None:
         print(f"warning: {note}", file=sys.stderr)
 
 
-def _check_output_file(path: Path) -> None:
+def _check_output_file(path: Path, source: Path) -> None:
     if path.suffix.lower() != ".png":
         raise SelrosError(f"--out {path} must be a .png file")
+    if path.is_dir():
+        raise SelrosError(f"--out {path} is a directory; give the path of a .png file to write")
+    written = {path.resolve(), path.with_name(path.stem + "_preview.png").resolve()}
+    if source.resolve() in written:
+        raise SelrosError(f"--out {path} would overwrite the input map {source}; give another .png path")
     from .outputs import check_writable
 
     check_writable(path.parent)

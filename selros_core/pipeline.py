@@ -228,21 +228,24 @@ class Pipeline:
         return rooms
 
     def _check_backend(self, transcript: Transcript, semantic: SemanticInfo) -> None:
-        """A backend that failed every request fails the run (unless the recipe allows fallback labels);
-        failures of some requests become a warning."""
+        """A backend that failed every request, or whose answers gave no segment a label, fails the run (unless
+        the recipe allows fallback labels); failures of some requests become a warning."""
         failed = transcript.errors()
-        if not failed:
-            return
         source, total = self._source("backend"), len(transcript.entries)
-        if len(failed) == total:
-            if not (self.recipe is not None and self.recipe.fallback_labels):
-                raise SelrosError(f"{source} failed every one of its {total} requests (first: {failed[0]}); "
-                                  "fix the backend, or set fallback_labels: true in the recipe to keep the "
-                                  "labeler's fallback labels")
-            semantic.warnings.insert(0, f"{source} failed every one of its {total} requests (first: {failed[0]}); "
-                                        "every label is a fallback (fallback_labels: true)")
-            return
-        semantic.warnings.insert(0, f"{source} failed {len(failed)} of its {total} requests (first: {failed[0]})")
+        if failed and len(failed) == total:
+            self._all_fallback(semantic, f"{source} failed every one of its {total} requests (first: {failed[0]})")
+        elif semantic.labels and set(semantic.labels) <= set(semantic.fallback):
+            first = next((w for w in semantic.warnings if "fallback" in w), "")
+            self._all_fallback(semantic, f"{source} gave no usable answer for any of the {len(semantic.labels)} "
+                                         f"segments in its {total} answers" + (f" (first: {first})" if first else ""))
+        elif failed:
+            semantic.warnings.insert(0, f"{source} failed {len(failed)} of its {total} requests (first: {failed[0]})")
+
+    def _all_fallback(self, semantic: SemanticInfo, what: str) -> None:
+        if not (self.recipe is not None and self.recipe.fallback_labels):
+            raise SelrosError(f"{what}; fix the backend, or set fallback_labels: true in the recipe to keep the "
+                              "labeler's fallback labels")
+        semantic.warnings.insert(0, f"{what}; every label is a fallback (fallback_labels: true)")
 
     def run(self, scene: Scene, on_stage: Callable[[str], None] | None = None) -> RunResult:
         """Run every stage on one scene."""

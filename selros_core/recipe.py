@@ -98,8 +98,9 @@ class Recipe(_Strict):
     labeler: StageConfig | None = Field(default_factory=lambda: StageConfig(name="hierarchical"))
     backend: StageConfig = Field(default_factory=lambda: StageConfig(name="offline"))
     merger: StageConfig = Field(default_factory=lambda: StageConfig(name="adjacency"))
-    fallback_labels: bool = Field(False, description="when the backend fails every request, keep the labeler's "
-                                                     "fallback labels with a warning instead of failing the run")
+    fallback_labels: bool = Field(False, description="when the backend fails every request or none of its "
+                                                     "answers labels a segment, keep the labeler's fallback labels "
+                                                     "with a warning instead of failing the run")
 
     @field_validator("name")
     @classmethod

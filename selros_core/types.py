@@ -174,6 +174,8 @@ class SemanticInfo(BaseModel):
     labels: dict[int, str]
     first_guess: dict[int, str] = Field(default_factory=dict)
     warnings: list[str] = Field(default_factory=list)
+    fallback: list[int] = Field(default_factory=list, description="segments whose label is the labeler's own "
+                                "fallback because the backend gave no usable answer for them")
 
 
 class Segmentation(_ArrayModel):

@@ -118,6 +118,17 @@ def test_segment_bad_input(tmp_path, test_plugins, capsys, args, message):
     assert not out.exists()
 
 
+def test_segment_refuses_to_overwrite_its_map_or_write_to_a_directory(tmp_path, test_plugins, capsys):
+    map_path = _write_map(tmp_path)
+    before = map_path.read_bytes()
+    (tmp_path / "folder.png").mkdir()
+    for out, message in ((map_path, "would overwrite the input map"), (tmp_path / "folder.png", "is a directory")):
+        assert main(["segment", str(map_path), "--algorithm", "test-components", "--resolution", "0.05",
+                     "--out", str(out)]) == 2
+        assert message in capsys.readouterr().err
+    assert map_path.read_bytes() == before
+
+
 def test_segment_missing_map(tmp_path, test_plugins, capsys):
     assert main(["segment", str(tmp_path / "none.png"), "--algorithm", "test-components", "--resolution", "0.05",
                  "--out", str(tmp_path / "o.png")]) == 2

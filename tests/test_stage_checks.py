@@ -86,6 +86,13 @@ class HalfBrokenBackend(LLMBackend):
         return Completion(text="\n".join(f"Room {s.info.id:03d}: Kitchen{s.info.id}" for s in request.query.segments))
 
 
+class OffTopicBackend(LLMBackend):
+    """Answers every request, but never with anything a labeler can read."""
+
+    def complete(self, request):
+        return Completion(text="I like turtles.")
+
+
 class ConflictingBackend(LLMBackend):
     """Labels segment 1 twice, differently, in every environment-level answer."""
 
@@ -107,6 +114,7 @@ PLUGINS = {
     ("backend", "check-broken"): BrokenBackend,
     ("backend", "check-half-broken"): HalfBrokenBackend,
     ("backend", "check-conflicting"): ConflictingBackend,
+    ("backend", "check-off-topic"): OffTopicBackend,
 }
 
 
@@ -173,6 +181,8 @@ def test_the_segment_limit_is_settable(tmp_path, map_png, capsys, monkeypatch):
     ({"merger": {"name": "check-forgetful"}}, "merger 'check-forgetful' returned a mapping with no room for"),
     ({"backend": {"name": "check-broken"}}, "backend 'check-broken' failed every one of its 12 requests (first: "
                                             "TypeError: 'Message' object is not subscriptable)"),
+    ({"backend": {"name": "check-off-topic"}, "labeler": {"name": "hierarchical", "params": {"max_retries": 0}}},
+     "backend 'check-off-topic' gave no usable answer for any of the 3 segments in its 4 answers (first: "),
 ])
 def test_bad_stage_output_names_the_plugin(tmp_path, map_png, capsys, stages, message):
     out_dir = tmp_path / "run"
@@ -186,6 +196,16 @@ def test_fallback_labels_keep_a_broken_backend_run_with_a_loud_warning(tmp_path,
     assert "warning: backend 'check-broken' failed every one of its 12 requests" in err
     semantic = json.loads((tmp_path / "run" / "semantic.json").read_text())
     assert semantic["llm_usage"]["failed_requests"] == semantic["llm_usage"]["requests"] == 12
+
+
+def test_fallback_labels_keep_a_run_whose_answers_never_parse(tmp_path, map_png, capsys):
+    recipe = _recipe(tmp_path, map_png, backend={"name": "check-off-topic"}, fallback_labels=True)
+    assert main(["run", str(recipe), "--out", str(tmp_path / "run")]) == 0
+    assert "warning: backend 'check-off-topic' gave no usable answer for any of the 3 segments" \
+        in capsys.readouterr().err
+    semantic = json.loads((tmp_path / "run" / "semantic.json").read_text())
+    assert semantic["llm_usage"]["failed_requests"] == 0
+    assert len(semantic["segments"]) == 3
 
 
 def test_partial_backend_failures_are_counted(tmp_path, map_png, capsys):

@@ -175,6 +175,11 @@ class LiteLLMBackend(LLMBackend):
             raise SelrosError(f"backend litellm: the environment variable {settings.api_key_env} (api_key_env) is not "
                               f"set; export the API key for model {self.model!r} in it")
         self._litellm = load_litellm()
+        missing = self._missing_key_variables()
+        if missing:  # litellm would refuse every request; say so once, before any work
+            raise SelrosError(f"backend litellm: no API key for model {self.model!r}; export "
+                              f"{' or '.join(missing)}, or name the variable holding the key in api_key_env (a "
+                              "keyless OpenAI-compatible server works as hosted_vllm/<model> with api_base)")
         self.supports_schema = self._schema_enabled(settings.structured_output)
         self._in_flight = threading.BoundedSemaphore(settings.concurrency)
         self._pacer = RequestPacer(settings.requests_per_minute)

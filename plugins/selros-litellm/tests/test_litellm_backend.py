@@ -213,14 +213,14 @@ def test_a_refused_key_is_not_retried_and_names_the_variable_not_the_key(chat_se
     assert api_key not in message and "***" in message
 
 
-def test_a_missing_provider_key_is_reported_without_sending_anything(chat_server, make_backend, monkeypatch):
+def test_a_missing_provider_key_is_an_error_before_any_request(chat_server, make_backend, monkeypatch):
     monkeypatch.delenv("OPENAI_API_KEY", raising=False)
     with pytest.raises(SelrosError) as caught:
-        make_backend(api_key_env=None, retries=3).complete(ask("hello"))
+        make_backend(api_key_env=None, retries=3)
 
     message = str(caught.value)
     assert chat_server.requests == []
-    assert "after 1 attempt (not retried" in message
+    assert "no API key for model 'openai/test-model'" in message
     assert "export OPENAI_API_KEY" in message and "api_key_env" in message
 
 

@@ -36,7 +36,8 @@ def test_bad_parameters_get_one_clear_error(registry, params, expected):
     assert expected in str(caught.value)
 
 
-def test_token_counts_are_options_not_secrets(registry):
+def test_token_counts_are_options_not_secrets(registry, monkeypatch):
+    monkeypatch.setenv("OPENAI_API_KEY", "sk-test-not-a-real-key")
     backend = build(registry, model="openai/o3-mini", temperature=None, max_tokens=None,
                     provider_options={"max_completion_tokens": 4000, "reasoning_effort": "low"})
     assert backend.params.provider_options["max_completion_tokens"] == 4000

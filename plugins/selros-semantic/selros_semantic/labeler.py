@@ -94,8 +94,9 @@ class HierarchicalLabeler(SemanticLabeler):
         check = self._ask_environment(request, segments, backend, transcript, prompts, structured, stage)
         warnings += [f"{stage} answer repaired: {r}" for r in check.repairs]
         warnings += [f"{stage} answer kept the first label given: {c}" for c in check.conflicts]
-        labels = self._final_labels(segments, check, guesses, warnings, stage)
-        return SemanticInfo(labels=labels, first_guess=guesses, warnings=warnings)
+        fallback: list[int] = []
+        labels = self._final_labels(segments, check, guesses, warnings, stage, fallback)
+        return SemanticInfo(labels=labels, first_guess=guesses, warnings=warnings, fallback=fallback)
 
     # --- room level -----------------------------------------------------------------
     def _room_request(self, segment: SegmentFacts, prompts: PromptSet, structured: bool,
@@ -188,7 +189,9 @@ class HierarchicalLabeler(SemanticLabeler):
         return best
 
     def _final_labels(self, segments: list[SegmentFacts], check: LabelCheck, guesses: dict[int, str],
-                      warnings: list[str], stage: str) -> dict[int, str]:
+                      warnings: list[str], stage: str, fallback: list[int]) -> dict[int, str]:
+        """Labels from the checked answer; a segment it leaves out gets a fallback, listed in ``fallback``
+        when not even a room-level guess of the backend's stands behind it."""
         numbers_used: dict[str, set[int]] = {t: set() for t in ROOM_TYPES}
         for room_type, number in check.labels.values():
             if number is not None:
@@ -214,6 +217,7 @@ class HierarchicalLabeler(SemanticLabeler):
             if seg in guesses:
                 room_type, source = guesses[seg], "its room-level guess"
             else:
+                fallback.append(seg)
                 knowledge = knowledge or load_knowledge()
                 room_type, _ = room_level_type(segment, knowledge, ReasonerSettings(),
                                                use_area=self.params.mode != "obj_info")
