@@ -41,6 +41,7 @@ from typing import Any, Iterable
 
 from .errors import SelrosError
 from .executors import EXECUTORS, plugin_modules, run_in_process, start_fork_server
+from .limits import limit, over_limit
 from .outputs import check_writable, write_json
 from .progress import Progress
 from .recipe import Recipe, apply_overrides, load_recipe
@@ -249,6 +250,8 @@ def run_eval(recipes: list[Path], dataset: str, out_dir: Path, overrides: list[s
     home_ids = reader.home_ids(location)
     if not home_ids:
         raise SelrosError(f"dataset {dataset} holds no homes")
+    if len(home_ids) > limit("homes"):
+        raise over_limit("homes", f"dataset {dataset} holds {len(home_ids):,} homes")
     repeated = sorted(home for home, times in Counter(home_ids).items() if times > 1)
     if repeated:
         raise SelrosError(f"dataset {dataset} lists the home ids {', '.join(repeated[:5])} more than once; "

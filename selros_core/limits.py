@@ -36,7 +36,7 @@ LIMITS = {
     "document_values": Limit("SELROS_MAX_DOCUMENT_VALUES", 1_000_000, "values in one YAML or JSON document, "
                              "YAML aliases counted each time they are used"),
     "nesting_depth": Limit("SELROS_MAX_NESTING_DEPTH", 64, "nesting depth of one YAML or JSON document"),
-    "homes": Limit("SELROS_MAX_HOMES", 100_000, "homes of one dataset (e.g. generated:COUNT)"),
+    "homes": Limit("SELROS_MAX_HOMES", 100_000, "homes of one dataset (any kind: generated:COUNT, a folder, a file)"),
 }
 
 

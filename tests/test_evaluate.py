@@ -164,6 +164,17 @@ def test_bad_datasets_fail_before_any_work(tmp_path, test_plugins, capsys, datas
     assert not out.exists()
 
 
+def test_the_homes_limit_holds_for_every_dataset_kind(tmp_path, test_plugins, capsys, monkeypatch):
+    data = write_map_folder(tmp_path / "maps")
+    recipe = write_recipe(tmp_path / "components.yaml")
+    monkeypatch.setenv("SELROS_MAX_HOMES", "2")
+    out = tmp_path / "out"
+    assert main(["eval", str(recipe), "--dataset", f"map-folder:{data}", "--out", str(out)]) == 2
+    assert "holds 3 homes, more than the limit of 2; raise it with the environment variable SELROS_MAX_HOMES" \
+        in capsys.readouterr().err
+    assert not out.exists()
+
+
 def test_dataset_params_come_from_dataset_overrides(tmp_path, test_plugins, capsys):
     data = write_map_folder(tmp_path / "maps", names=("alpha",))
     recipe = write_recipe(tmp_path / "components.yaml")
