@@ -30,7 +30,8 @@ def _build_parser() -> argparse.ArgumentParser:
     segment.add_argument("map", type=Path, help="PNG/PGM image (with --resolution), ROS map_server YAML, or a file "
                                                 "a map-reader plugin reads (a bag, with --topic)")
     segment.add_argument("--algorithm", required=True, help="segmenter plugin name (see `selros plugins`)")
-    segment.add_argument("--resolution", type=float, help="metres per pixel of an image map")
+    segment.add_argument("--resolution", type=float, help="metres per pixel of an image map (given with a "
+                                                          "map_server YAML, it replaces the YAML's resolution)")
     segment.add_argument("--topic", help="topic of a recording (bag) that carries the map (its map reader's default)")
     segment.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                          help="segmenter parameter, e.g. --set min_room_area_m2=2")

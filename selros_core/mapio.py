@@ -157,8 +157,8 @@ def load_map(path: str | os.PathLike, resolution: float | None = None,
     if path.suffix.lower() in (".yaml", ".yml"):
         return _load_map_yaml(path, resolution)
     if resolution is None:
-        raise SelrosError(f"{path} is an image without a resolution; pass --resolution METRES_PER_PIXEL "
-                          "or give a ROS map_server YAML")
+        raise SelrosError(f"{path} is an image without a resolution; pass --resolution METRES_PER_PIXEL (in a "
+                          "recipe: input.map.resolution) or give a ROS map_server YAML")
     resolution = check_resolution(resolution, str(path))
     grey = _to_grey(read_image(path))
     return _checked(OccupancyMap(cells=cells_from_grey(grey), resolution=resolution), path)
