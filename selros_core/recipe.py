@@ -27,10 +27,30 @@ class StageConfig(_Strict):
     name: str
     params: dict[str, Any] = Field(default_factory=dict)
 
+    @model_validator(mode="before")
+    @classmethod
+    def _name_alone(cls, value: Any) -> Any:
+        """``segmenter: vrf`` is short for ``segmenter: {name: vrf}``."""
+        if isinstance(value, str):
+            return {"name": value}
+        if not isinstance(value, (dict, StageConfig)):
+            raise ValueError(f"must be a plugin name or {{name: PLUGIN, params: {{...}}}}, got {value!r:.40}")
+        return value
+
 
 class MapInput(_Strict):
     path: Path = Field(description="ROS map_server YAML, or PNG/PGM with a resolution")
     resolution: float | None = Field(default=None, gt=0, description="metres per pixel (images only)")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _path_alone(cls, value: Any) -> Any:
+        """``map: office.yaml`` is short for ``map: {path: office.yaml}``."""
+        if isinstance(value, str):
+            return {"path": value}
+        if not isinstance(value, (dict, MapInput)):
+            raise ValueError(f"must be a map file path or {{path: FILE, resolution: M}}, got {value!r:.40}")
+        return value
 
 
 class GroundTruthInput(_Strict):

@@ -385,7 +385,7 @@ def describe_validation_error(error: ValidationError, prefix: str = "", model: t
     problems = []
     for item in error.errors():
         path = ".".join(str(part) for part in (prefix, *item["loc"]) if part != "")
-        message = item["msg"]
+        message = item["msg"].removeprefix("Value error, ")  # our validators' own sentences, as written
         parent = _model_at(model, item["loc"][:-1]) if model is not None else None
         if item["type"] == "extra_forbidden" and parent is not None:
             message = f"unknown key; valid keys: {', '.join(parent.model_fields)}"

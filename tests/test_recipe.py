@@ -43,6 +43,17 @@ def test_stage_typo_names_valid_stages(tmp_path):
         load_recipe(path)
 
 
+def test_a_stage_or_a_map_may_be_given_by_name_alone():
+    recipe = parse_recipe({"segmenter": "distance", "detector": None, "input": {"map": "office.yaml"}})
+    assert recipe.segmenter.name == "distance" and recipe.segmenter.params == {}
+    assert recipe.detector is None and str(recipe.input.map.path) == "office.yaml"
+    with pytest.raises(SelrosError, match=r"segmenter: .*must be a plugin name or \{name: PLUGIN, params: "
+                                          r"\{\.\.\.\}\}, got 3"):
+        parse_recipe({"segmenter": 3})
+    with pytest.raises(SelrosError, match=r"input.map: .*must be a map file path or \{path: FILE"):
+        parse_recipe({"input": {"map": ["a.png"]}})
+
+
 def test_input_needs_exactly_one_source():
     with pytest.raises(SelrosError, match="exactly one of input.map or input.environment"):
         parse_recipe({"input": {}})
