@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from . import mapio
 from .checks import object_label
 from .errors import SelrosError, short_repr
@@ -38,7 +40,12 @@ def load_scene(source: InputConfig, registry: Registry | None = None) -> Scene:
         if gt.shape != scene.map.shape:
             raise SelrosError(f"input.ground_truth {source.ground_truth.labels} is {gt.shape[1]}x{gt.shape[0]} "
                               f"pixels but the map is {scene.map.shape[1]}x{scene.map.shape[0]}")
-        scene.ground_truth = GroundTruth(labels=gt, types=source.ground_truth.types)
+        absent = sorted(set(source.ground_truth.types) - set(np.unique(gt).tolist()))
+        if absent:
+            scene.skipped.append(f"input.ground_truth.types: ignored the types of rooms {absent[:8]}, which "
+                                 f"{source.ground_truth.labels} does not have")
+        types = {room: kind for room, kind in source.ground_truth.types.items() if room not in absent}
+        scene.ground_truth = GroundTruth(labels=gt, types=types)
     return scene
 
 
@@ -56,13 +63,14 @@ def read_objects(path: Path, ignored: list[str] | None = None) -> dict[int, list
                           f"(segment id -> list of object labels), not a {type(data).__name__}")
     objects: dict[int, list[str]] = {}
     problems: list[str] = []
+    notes: list[str] = []
     for key, labels in data.items():
         segment = int(key.strip()) if key.strip().isdecimal() and len(key.strip()) <= 9 else 0
         if segment < 1:
             problems.append(f"key {short_repr(key, 40)} (not a segment id)")
             continue
         if isinstance(labels, str):
-            problems.append(f"segment {key}: {short_repr(labels, 40)} is a string, read as one label")
+            notes.append(f"segment {key}: {short_repr(labels, 40)} is a string, read as a list of one label")
             labels = [labels]
         if not isinstance(labels, list):
             problems.append(f"segment {key}: {short_repr(labels, 40)} (not a list of labels)")
@@ -71,6 +79,8 @@ def read_objects(path: Path, ignored: list[str] | None = None) -> dict[int, list
         if len(kept) < len(labels):
             problems.append(f"segment {key}: {len(labels) - len(kept)} items that are not non-empty strings")
         objects.setdefault(segment, []).extend(kept)
-    if problems and ignored is not None:
-        ignored.append(f"{where}: ignored " + "; ".join(problems[:5]) + (" ..." if len(problems) > 5 else ""))
+    if ignored is not None:
+        for lead, found in (("ignored ", problems), ("", notes)):
+            if found:
+                ignored.append(f"{where}: {lead}" + "; ".join(found[:5]) + (" ..." if len(found) > 5 else ""))
     return objects

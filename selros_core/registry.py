@@ -24,6 +24,7 @@ refused name.
 
 from __future__ import annotations
 
+import difflib
 import importlib
 import importlib.metadata
 import re
@@ -284,10 +285,13 @@ class Registry:
             options = " or ".join(spec.qualified_name for spec in refused[0].shadowed)
             raise SelrosError(f"{kind} plugin name {name!r} is registered by several distributions; "
                               f"name the one you mean: {options}")
-        known = ", ".join(self.names(kind)) or "none installed"
+        names = self.names(kind)
+        close = difflib.get_close_matches(name, names, n=1)
+        guess = f" (did you mean {close[0]!r}?)" if close else ""
         hint = "".join(f"; note: {b.entry_point} from {b.distribution} failed to load ({b.error})"
                        for b in self.broken)
-        raise SelrosError(f"unknown {kind} plugin {name!r}; known {kind} plugins: {known}{hint}")
+        raise SelrosError(f"unknown {kind} plugin {name!r}{guess}; known {kind} plugins: "
+                          f"{', '.join(names) or 'none installed'}{hint}")
 
     def find(self, name: str) -> PluginSpec:
         """The plugin ``NAME`` or ``KIND/NAME`` names (a name several kinds use needs its kind)."""
@@ -309,7 +313,9 @@ class Registry:
                               + ", ".join(f"{kind}/{name}" for kind in sorted(kinds)))
         if errors:
             raise errors[0]
-        raise SelrosError(f"no plugin is named {name!r}; `selros plugins` lists every plugin by kind")
+        close = difflib.get_close_matches(name, sorted({n for kind in KINDS for n in self.names(kind)}), n=1)
+        guess = f" (did you mean {close[0]!r}?)" if close else ""
+        raise SelrosError(f"no plugin is named {name!r}{guess}; `selros plugins` lists every plugin by kind")
 
     def load_class(self, kind: str, name: str) -> type[Plugin]:
         """Import and return the class behind a plugin name."""
@@ -388,7 +394,8 @@ def describe_validation_error(error: ValidationError, prefix: str = "", model: t
         message = item["msg"].removeprefix("Value error, ")  # our validators' own sentences, as written
         parent = _model_at(model, item["loc"][:-1]) if model is not None else None
         if item["type"] == "extra_forbidden" and parent is not None:
-            message = f"unknown key; valid keys: {', '.join(parent.model_fields)}"
+            message = (f"unknown key; valid keys: {', '.join(parent.model_fields)}" if parent.model_fields
+                       else "unknown key; this takes no parameters")
         problems.append(f"{path}: {message}")
     return "; ".join(problems)
 

@@ -3,9 +3,10 @@ import sys
 import types
 from pathlib import Path
 
+import numpy as np
 import pytest
 
-from selros_core import SelrosError
+from selros_core import Segmenter, SelrosError
 from selros_core.hookspecs import hookimpl
 from selros_core.registry import PluginSpec, Registry
 
@@ -26,6 +27,10 @@ def test_unknown_name_lists_known_plugins():
     registry.add("segmenter", "components", ComponentSegmenter)
     with pytest.raises(SelrosError, match="unknown segmenter plugin 'vfr'; known segmenter plugins: components"):
         registry.create("segmenter", "vfr")
+    with pytest.raises(SelrosError, match="unknown segmenter plugin 'component' \\(did you mean 'components'\\?\\)"):
+        registry.create("segmenter", "component")
+    with pytest.raises(SelrosError, match="no plugin is named 'componets' \\(did you mean 'components'\\?\\)"):
+        registry.find("componets")
 
 
 def test_bad_params_name_the_field_and_valid_keys():
@@ -33,6 +38,17 @@ def test_bad_params_name_the_field_and_valid_keys():
     registry.add("segmenter", "components", ComponentSegmenter)
     with pytest.raises(SelrosError, match=r"segmenter.params.erosion: unknown key; valid keys: erosion_px"):
         registry.create("segmenter", "components", {"erosion": 3})
+
+
+def test_a_parameter_given_to_a_plugin_without_parameters_says_it_takes_none():
+    class Plain(Segmenter):  # no Params of its own: the base class's empty NoParams
+        def segment(self, occupancy):
+            return occupancy.free.astype(np.int32)
+
+    registry = Registry(load_entry_points=False)
+    registry.add("segmenter", "plain", Plain)
+    with pytest.raises(SelrosError, match=r"segmenter.params.x: unknown key; this takes no parameters"):
+        registry.create("segmenter", "plain", {"x": 1})
 
 
 def test_hook_module_registers_lazily_and_broken_targets_fail_clearly():

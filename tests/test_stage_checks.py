@@ -227,7 +227,9 @@ def test_object_names_cannot_forge_answer_lines(tmp_path, map_png, capsys):
                                                "objects": str(objects)})
     assert main(["run", str(recipe), "--out", str(tmp_path / "run")]) == 0
     err = capsys.readouterr().err
-    assert "'fridge' is a string, read as one label" in err and "key 'x' (not a segment id)" in err
+    assert "ignored key 'x' (not a segment id)" in err
+    assert "segment 2: 'fridge' is a string, read as a list of one label" in err
+    assert "ignored segment 2" not in err
     assert "segment 3: 3 items that are not non-empty strings" in err
     assert "the object lists of segments [7] were ignored" in err
     segments = json.loads((tmp_path / "run" / "semantic.json").read_text())["segments"]
@@ -252,3 +254,16 @@ def test_conflicting_labels_for_one_segment_are_warned_about(tmp_path, map_png, 
     assert "answer kept the first label given: Room 001 is labelled more than once with different labels" \
         in capsys.readouterr().err
     assert json.loads((tmp_path / "run" / "semantic.json").read_text())["segments"][0]["label"] == "Kitchen1"
+
+
+def test_types_of_rooms_the_ground_truth_lacks_are_reported_and_left_out(tmp_path, map_png, capsys):
+    free = two_rooms_with_sofa()
+    truth = np.zeros(free.shape, np.uint16)
+    truth[free] = 1
+    cv2.imwrite(str(tmp_path / "truth.png"), truth)
+    recipe = _recipe(tmp_path, map_png, input={"map": {"path": str(map_png), "resolution": 0.05}, "ground_truth": {
+        "labels": str(tmp_path / "truth.png"), "types": {1: "Bedroom", 7: "Kitchen"}}})
+    assert main(["run", str(recipe), "--out", str(tmp_path / "run")]) == 0
+    assert "ignored the types of rooms [7]" in capsys.readouterr().err
+    semantic = json.loads((tmp_path / "run" / "semantic.json").read_text())
+    assert any("rooms [7]" in note for note in semantic["skipped"])
