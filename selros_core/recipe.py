@@ -21,6 +21,15 @@ class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
 
+def _shorthand(value: Any, key: str, model: type, expected: str) -> Any:
+    """A plain string stands for ``{key: value}``; anything but a mapping is refused naming ``expected``."""
+    if isinstance(value, str):
+        return {key: value}
+    if not isinstance(value, (dict, model)):
+        raise ValueError(f"must be {expected}, got {value!r:.40}")
+    return value
+
+
 class StageConfig(_Strict):
     """A plugin by name and its parameters (validated against the plugin's own Params)."""
 
@@ -31,11 +40,7 @@ class StageConfig(_Strict):
     @classmethod
     def _name_alone(cls, value: Any) -> Any:
         """``segmenter: vrf`` is short for ``segmenter: {name: vrf}``."""
-        if isinstance(value, str):
-            return {"name": value}
-        if not isinstance(value, (dict, StageConfig)):
-            raise ValueError(f"must be a plugin name or {{name: PLUGIN, params: {{...}}}}, got {value!r:.40}")
-        return value
+        return _shorthand(value, "name", cls, "a plugin name or {name: PLUGIN, params: {...}}")
 
 
 class MapInput(_Strict):
@@ -46,11 +51,7 @@ class MapInput(_Strict):
     @classmethod
     def _path_alone(cls, value: Any) -> Any:
         """``map: office.yaml`` is short for ``map: {path: office.yaml}``."""
-        if isinstance(value, str):
-            return {"path": value}
-        if not isinstance(value, (dict, MapInput)):
-            raise ValueError(f"must be a map file path or {{path: FILE, resolution: M}}, got {value!r:.40}")
-        return value
+        return _shorthand(value, "path", cls, "a map file path or {path: FILE, resolution: M}")
 
 
 class GroundTruthInput(_Strict):
