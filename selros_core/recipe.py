@@ -177,6 +177,13 @@ def parse_recipe(data: Any, source: str = "recipe", overrides: list[str] | None 
         if len(problems) > 600:
             cut = problems.rfind("; ", 0, 600)
             problems = problems[:cut if cut > 0 else 600] + "; ... (and more; fix these first)"
+        keys = [o.partition("=")[0].strip() for o in overrides or []]
+        located = [(".".join(str(part) for part in item["loc"]), item) for item in error.errors()]
+        overridden = [item for path, item in located for key in keys if path == key or path.startswith(key + ".")]
+        if overridden:
+            source += " with its --set overrides"
+            if any(item["type"] == "string_type" for item in overridden):
+                problems += " (--set values are read as YAML: quote a string, e.g. --set \"name='123'\")"
         raise SelrosError(f"{source} is invalid: {problems}") from None
 
 

@@ -54,6 +54,18 @@ def test_a_stage_or_a_map_may_be_given_by_name_alone():
         parse_recipe({"input": {"map": ["a.png"]}})
 
 
+def test_a_bad_override_is_blamed_on_the_overrides_and_a_number_for_a_string_explained(tmp_path):
+    path = tmp_path / "r.yaml"
+    path.write_text("segmenter: {name: vrf}\n")
+    with pytest.raises(SelrosError, match=r"r\.yaml with its --set overrides is invalid: foo: unknown key"):
+        load_recipe(path, ["foo=1"])
+    with pytest.raises(SelrosError, match=r"name: Input should be a valid string \(--set values are read as YAML"):
+        load_recipe(path, ["name=123"])
+    with pytest.raises(SelrosError, match=r"r\.yaml is invalid: segmentor"):
+        path.write_text("segmentor: {name: vrf}\n")
+        load_recipe(path, ["name=x"])
+
+
 def test_input_needs_exactly_one_source():
     with pytest.raises(SelrosError, match="exactly one of input.map or input.environment"):
         parse_recipe({"input": {}})
