@@ -335,7 +335,7 @@ class Registry:
                     f"{kind} plugin {name!r} from {spec.distribution} failed to import {spec.target}: "
                     f"{type(error).__name__}: {error}") from error
         if not (isinstance(obj, type) and issubclass(obj, BASE_CLASSES[kind])):
-            raise SelrosError(f"{kind} plugin {name!r} ({spec.target}) is not a {BASE_CLASSES[kind].__name__} class")
+            raise SelrosError(f"{kind} plugin {name!r} ({spec.target}) is not a subclass of selros_core.{BASE_CLASSES[kind].__name__}")
         self._classes[key] = obj
         return obj
 

@@ -69,7 +69,7 @@ def test_hook_module_registers_lazily_and_broken_targets_fail_clearly():
 def test_target_of_wrong_kind_is_rejected():
     registry = Registry(load_entry_points=False)
     registry.add("detector", "not-a-detector", ComponentSegmenter)
-    with pytest.raises(SelrosError, match="is not a ObjectDetector class"):
+    with pytest.raises(SelrosError, match="is not a subclass of selros_core.ObjectDetector"):
         registry.create("detector", "not-a-detector")
 
 
