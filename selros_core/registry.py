@@ -288,6 +288,9 @@ class Registry:
         names = self.names(kind)
         close = difflib.get_close_matches(name, names, n=1)
         guess = f" (did you mean {close[0]!r}?)" if close else ""
+        if not close and (kind, name) in RECIPE_DEFAULTS_FROM:
+            distribution = RECIPE_DEFAULTS_FROM[(kind, name)]
+            guess = f" (a recipe's default; it comes with {distribution}: pip install plugins/{distribution})"
         hint = "".join(f"; note: {b.entry_point} from {b.distribution} failed to load ({b.error})"
                        for b in self.broken)
         raise SelrosError(f"unknown {kind} plugin {name!r}{guess}; known {kind} plugins: "
@@ -384,6 +387,12 @@ def _type_name(annotation: Any) -> str:
     if isinstance(annotation, type) and not typing.get_args(annotation):
         return annotation.__name__
     return str(annotation).replace("typing.", "")
+
+
+# Plugins a recipe uses when it leaves a stage out, and the distribution of this repository that
+# provides each: a minimal install (the core alone) names them in its error.
+RECIPE_DEFAULTS_FROM = {("segmenter", "vrf"): "selros-segmenters", ("detector", "visibility"): "selros-environments",
+                        ("labeler", "hierarchical"): "selros-semantic", ("backend", "offline"): "selros-semantic"}
 
 
 def describe_validation_error(error: ValidationError, prefix: str = "", model: type[BaseModel] | None = None) -> str:

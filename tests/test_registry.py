@@ -305,3 +305,18 @@ def test_clashes_and_api_versions_of_installed_distributions(tmp_path):
     assert chosen.returncode == 0, chosen.stderr
     labels = cv2.imread(str(tmp_path / "out.png"), cv2.IMREAD_UNCHANGED)
     assert sorted(np.unique(labels)) == [0, 1, 2] and labels[20, 14] == 1 and labels[20, 15] == 2
+
+
+def test_a_missing_recipe_default_names_the_distribution_that_provides_it():
+    from selros_core.recipe import Recipe
+    from selros_core.registry import RECIPE_DEFAULTS_FROM, default_registry
+
+    recipe = Recipe()
+    defaults = {(kind, getattr(recipe, kind).name) for kind in ("segmenter", "detector", "labeler", "backend")}
+    assert set(RECIPE_DEFAULTS_FROM) == defaults
+    installed = default_registry()
+    for (kind, name), distribution in RECIPE_DEFAULTS_FROM.items():
+        assert installed.spec(kind, name).distribution == distribution
+    with pytest.raises(SelrosError, match=r"unknown detector plugin 'visibility' \(a recipe's default; it comes "
+                                          r"with selros-environments: pip install plugins/selros-environments\)"):
+        Registry(load_entry_points=False).create("detector", "visibility")
