@@ -14,7 +14,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from .checks import check_detections, check_labels, check_merge, check_semantic, object_label
-from .errors import SelrosError, collect_segmentation_warnings
+from .errors import SelrosError, collect_segmentation_warnings, short_repr
 from .interfaces import (
     LLMBackend,
     Merger,
@@ -235,9 +235,10 @@ class Pipeline:
         if failed and len(failed) == total:
             self._all_fallback(semantic, f"{source} failed every one of its {total} requests (first: {failed[0]})")
         elif semantic.labels and set(semantic.labels) <= set(semantic.fallback):
-            first = next((w for w in semantic.warnings if "fallback" in w), "")
+            answers = [e.completion.text for e in transcript.entries if e.completion is not None]
+            last = f" (the last: {short_repr(answers[-1], 80)})" if answers else ""
             self._all_fallback(semantic, f"{source} gave no usable answer for any of the {len(semantic.labels)} "
-                                         f"segments in its {total} answers" + (f" (first: {first})" if first else ""))
+                                         f"segments in its {total} answers{last}")
         elif failed:
             semantic.warnings.insert(0, f"{source} failed {len(failed)} of its {total} requests (first: {failed[0]})")
 

@@ -182,7 +182,8 @@ def test_the_segment_limit_is_settable(tmp_path, map_png, capsys, monkeypatch):
     ({"backend": {"name": "check-broken"}}, "backend 'check-broken' failed every one of its 12 requests (first: "
                                             "TypeError: 'Message' object is not subscriptable)"),
     ({"backend": {"name": "check-off-topic"}, "labeler": {"name": "hierarchical", "params": {"max_retries": 0}}},
-     "backend 'check-off-topic' gave no usable answer for any of the 3 segments in its 4 answers (first: "),
+     "backend 'check-off-topic' gave no usable answer for any of the 3 segments in its 4 answers (the last: "
+     "'I like turtles.')"),
 ])
 def test_bad_stage_output_names_the_plugin(tmp_path, map_png, capsys, stages, message):
     out_dir = tmp_path / "run"
