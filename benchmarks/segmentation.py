@@ -599,6 +599,21 @@ FURNITURE_NOTES = [
     "five generated plans (and segment a furnished office nearly as its plain version);",
     "`test_segmenters_common.py` that compact free-standing blobs count as free and thin wall pieces do",
     "not, and that two round pillars in a narrow room split it only when they count as walls.",
+    "",
+    "`vrf` on furnished reachable-position maps (the `## vrf on release homes` section below) loses",
+    "about 11 IoU points against the same maps empty. Its cuts are good: merged perfectly, its",
+    "segments would lose 4.2 (ProcTHOR) and 6.6 (simulator). The points are lost in its learned merge",
+    "of pieces. On furnished ProcTHOR maps it merges 64 of the 123 first-round pairs that lie in one",
+    "room, 15 of them wrongly. The pairs it misses are large pieces whose border carries a doorway",
+    "score of about 0.54 (pairs it merges: 0.32; true doorways: 0.90): the node model half-believes",
+    "that narrowings between furniture are doorways. This round, retraining the merge model was not",
+    "kept. Tried: about ten times more generated pairs, balanced or weighted classes,",
+    "depth-2 trees, and features of the obstacles around the border. CV objective 81.5-83.1 against",
+    "82.2 for the shipped model; the furnished ProcTHOR loss was -9.6 to -15.0 against -11.1, and the",
+    "one model at -9.6 cost Bormann 3 points. A generated validation set, the place to choose a model",
+    "without the benchmark, ranked them otherwise (all 0.6-1.4 above the shipped model, its best the",
+    "benchmark's worst). The next lever is evidence of what bounds a narrowing (furniture depth,",
+    "obstacle shape on both sides) in the node model, not more pairs of the same features.",
 ]
 
 
