@@ -94,7 +94,7 @@ class Map:
 
 def reachable_maps() -> tuple[list[Map], list[str]]:
     """The ProcTHOR houses and (small) simulated homes as reachable-position maps, with and without furniture."""
-    from selros_environments.corpus import home_seed, kind_of, room_types
+    from selros_environments.corpus import home_seed, simulated_home
     from selros_environments.reachable import ReachableGrid
     from selros_environments.simulator import generate_home
 
@@ -108,15 +108,10 @@ def reachable_maps() -> tuple[list[Map], list[str]]:
             scene = generate_home(seed, reachable=ReachableGrid(), furniture_in_map=furnished)
             group = f"simulator reachable, {'furnished' if furnished else 'empty'}"
             maps.append(scene_map(scene, group, str(seed), f"simulator {index % GENERATED_FOLDS}"))
-    small = kind_of("025m")
     for index in range(SMALL_HOMES):
         seed = home_seed(SMALL_HOMES_SEED, "025m", index)
         for furnished in (True, False):
-            rng = np.random.default_rng(seed)  # as the corpus draws a simulated home of the kind
-            scale = float(rng.uniform(*small.room_scale))
-            clutter = int(rng.integers(small.clutter[0], small.clutter[1] + 1))
-            scene = generate_home(seed, rooms=room_types(small, rng), reachable=ReachableGrid(),
-                                  furniture_in_map=furnished, room_scale=scale, clutter=clutter)
+            scene, _ = simulated_home("025m", seed, 0.02, ReachableGrid(), furnished)
             group = f"small simulated, {'furnished' if furnished else 'empty'}"
             maps.append(scene_map(scene, group, f"small-{index}", f"small homes {index % GENERATED_FOLDS}"))
     try:
@@ -161,11 +156,9 @@ def perfect_merge(labels: np.ndarray, rooms: np.ndarray) -> np.ndarray:
     that loses against the same map empty after the merge, but not before it, was cut
     well and merged badly.
     """
-    count, ids = int(labels.max()) + 1, int(rooms.max()) + 1
-    overlap = np.bincount((labels.astype(np.int64) * ids + rooms).ravel(), minlength=count * ids).reshape(count, ids)
-    overlap[:, 0] = 0
-    owner = np.where(overlap.max(axis=1) > 0, overlap.argmax(axis=1), 0)
-    return np.where(labels > 0, owner[labels], 0)
+    from selros_segmenters.common import majority_rooms
+
+    return np.where(labels > 0, majority_rooms(labels, rooms)[labels], 0)
 
 
 def run_grid(maps: list[Map], combos: list[dict], fixed: dict | None = None) -> dict[str, np.ndarray]:

@@ -31,6 +31,7 @@ from typing import Any
 import numpy as np
 
 from selros_core.metrics import segmentation_metrics
+from selros_environments.corpus import home_source
 from selros_core.registry import default_registry
 from selros_semantic.crossval import cross_validate, stratified_folds
 from selros_semantic.fit_joins import (PACKAGED_PATH, corpus_homes, fit_models, model_file, pair_scores,
@@ -38,11 +39,9 @@ from selros_semantic.fit_joins import (PACKAGED_PATH, corpus_homes, fit_models, 
 from selros_semantic.joins import FEATURES, load_join_model
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from semantic_release import (DEFAULT_DATA, RECIPE, label_home, objective, oracle_merge, pct,  # noqa: E402
+from semantic_release import (DEFAULT_DATA, HOUSES, RECIPE, label_home, objective, oracle_merge, pct,  # noqa: E402
                               release_homes, run_home, signed, summarise)
 
-ROOT = Path(__file__).resolve().parents[1]
-HOUSES = ROOT.parent / "shared" / "data" / "procthor"
 RULE = {"evidence": True, "fragment_m2": 1.0, "wide_border_share": 1.0, "first_guesses": False}
 # name -> (backend params laid over the recipe's, merger params)
 MERGERS = {"paper merge": {"evidence": False}, "rule merge": RULE,
@@ -75,7 +74,7 @@ def run_candidates(homes, recipe_backend_params: dict, labeler, model_of: dict[s
                 weights = merger_weights(model_of[home.id]) if merger_params["evidence"] == "model" else {}
                 mergers[merger_key] = registry.create("merger", "adjacency", merger_params | (
                     {"join_weights": weights} if weights else {}))
-            table[name][home.id] = run_home(home, labeler, None, mergers[merger_key], labelled[key])
+            table[name][home.id] = run_home(home, mergers[merger_key], labelled[key])
     return table
 
 
@@ -85,9 +84,9 @@ def merger_weights(path: str) -> dict[str, float]:
 
 
 def home_domain(home_id: str) -> str:
-    """Kind and source of a corpus home: mixed corpora take ProcTHOR houses for odd indices, the simulator for even."""
+    """Kind and source of a home of the mixed corpus."""
     kind, index = home_id.split("-")
-    return f"{kind} {'procthor' if int(index) % 2 else 'simulator'}"
+    return f"{kind} {home_source('mixed', int(index))}"
 
 
 def base_rows(homes) -> dict[str, dict]:
@@ -171,8 +170,7 @@ def dev_part(data: Path, pipeline, labeler, recipe_backend_params: dict, chosen:
     packaged = load_join_model()
     table = run_candidates(homes, recipe_backend_params, labeler, {h.id: "" for h in homes})
     for home in homes:
-        rows[home.id]["recipe"] = run_home(home, labeler, pipeline.backend, pipeline.merger,
-                                           label_home(home, labeler, pipeline.backend))
+        rows[home.id]["recipe"] = run_home(home, pipeline.merger, label_home(home, labeler, pipeline.backend))
         for name in CANDIDATES:
             rows[home.id][name] = table[name][home.id]
     ids = sorted(rows)

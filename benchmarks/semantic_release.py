@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from selros_core import SegmentFacts, SemanticInfo, Transcript
+from selros_core import SemanticInfo, Transcript
 from selros_core.mapio import read_label_image
 from selros_core.merge import AdjacencyMerger
 from selros_core.metrics import segmentation_metrics, semantic_accuracy
@@ -39,11 +39,14 @@ from selros_core.recipe import load_recipe
 from selros_core.registry import default_registry
 from selros_datasets.release import read_release_home, release_home_ids
 from selros_environments.fit_detector import release_kind
+from selros_semantic import fit_joins
 from selros_semantic.crossval import best_candidate, cross_validate, stratified_folds
+from selros_semantic.fit_joins import Home, load_homes, true_rooms
 from selros_semantic.labeler import HierarchicalLabeler
 
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_DATA = ROOT.parent / "shared" / "data" / "selros30-dev"
+HOUSES = ROOT.parent / "shared" / "data" / "procthor"
 RECIPE = ROOT / "examples" / "selros_release.yaml"
 START, END = "<!-- results:start -->", "<!-- results:end -->"
 
@@ -56,61 +59,34 @@ KNOBS: dict[str, dict[str, list[Any]]] = {
 ALLOWED_DROP = 0.05
 
 
-@dataclass
-class Home:
-    """One release home, read and interpreted once."""
-
-    id: str
-    kind: str
-    labels: np.ndarray
-    rooms: dict
-    facts: list[SegmentFacts]
-    gt: Any
-    authors: np.ndarray | None
-
-
 def home_kind(home_id: str) -> str:
     """The release's layout variant of a home: homes 21-30 write their centres' colours in double brackets."""
     return {"02m": "single-bracket centres", "025m": "double-bracket centres"}[release_kind(home_id)]
 
 
-def load_homes(scenes, pipeline: Pipeline, kind_of) -> list[Home]:
-    """Interpret and observe every scene the way ``selros eval`` does."""
-    homes = []
-    for scene in scenes:
-        labels = pipeline.segment(scene)
-        rooms = pipeline.interpreter.interpret(labels, scene.map.resolution)
-        viewpoints, observations = pipeline.observe(scene, labels)
-        facts = [SegmentFacts(info=rooms[s], objects=observations[s].objects, viewpoint=viewpoints[s])
-                 for s in rooms]
-        authors = read_label_image(scene.meta["selros_output"], 50) if "selros_output" in scene.meta else None
-        homes.append(Home(scene.id, kind_of(scene.id), labels, rooms, facts, scene.ground_truth, authors))
-    return homes
-
-
 def release_homes(data: Path, pipeline: Pipeline) -> list[Home]:
-    return load_homes((read_release_home(data, h) for h in release_home_ids(data)), pipeline,
-                      home_kind)
+    return load_homes((read_release_home(data, h) for h in release_home_ids(data)), pipeline, home_kind)
 
 
 def corpus_homes(count: int, pipeline: Pipeline) -> list[Home]:
-    """The first ``count`` homes of the release-like synthetic corpus (``release-like:COUNT``, seed 0), drawn from
-    the simulator and the ProcTHOR houses beside the dev data, as its detector model was fitted."""
-    reader = default_registry().create("dataset", "release-like", {"source": "mixed",
-                                                                   "houses": str(DEFAULT_DATA.parent / "procthor")})
-    location = str(count)
-    return load_homes((reader.load(location, h) for h in reader.home_ids(location)), pipeline,
-                      lambda home_id: home_id.split("-")[0])
+    """The first ``count`` homes of the release-like synthetic corpus (``release-like:COUNT``, seed 0, 0.02 m), drawn
+    from the simulator and the ProcTHOR houses beside the dev data, as its detector model was fitted."""
+    return fit_joins.corpus_homes(count, str(HOUSES), pipeline, resolution=0.02)
+
+
+def authors_output(home: Home) -> np.ndarray | None:
+    """The authors' own SeLRoS output of a release home, when the release has one."""
+    path = home.meta.get("selros_output")
+    return read_label_image(path, 50) if path else None
 
 
 def oracle_merge(labels: np.ndarray, gt: np.ndarray) -> np.ndarray:
     """Join exactly the segments whose largest overlap is the same ground-truth room."""
-    merged = labels.copy()
-    for seg in np.unique(labels[labels > 0]):
-        owners = gt[(labels == seg) & (gt > 0)]
-        if owners.size:
-            merged[labels == seg] = labels.max() + 1 + int(np.bincount(owners).argmax())
-    return merged
+    lookup = np.arange(int(labels.max()) + 1)
+    for seg, room in true_rooms(labels, gt).items():
+        if room:
+            lookup[seg] = labels.max() + 1 + room
+    return lookup[labels]
 
 
 def candidates(recipe: dict) -> list[dict[str, dict[str, Any]]]:
@@ -126,29 +102,35 @@ def candidates(recipe: dict) -> list[dict[str, dict[str, Any]]]:
     return result
 
 
-def label_home(home: Home, labeler: HierarchicalLabeler, backend) -> tuple[SemanticInfo, float]:
-    """The labels of one home's segments and the seconds they took."""
+@dataclass
+class Labelled:
+    """One home's labels, the seconds they took and their accuracy on the segments of S."""
+
+    semantic: SemanticInfo
+    seconds: float
+    accuracy: dict
+
+
+def label_home(home: Home, labeler: HierarchicalLabeler, backend) -> Labelled:
+    """The labels of one home's segments (the merger does not change them, so candidates that differ only in the
+    merger share them)."""
     start = time.perf_counter()
     semantic = labeler.label(home.facts, backend, Transcript())
-    return semantic, time.perf_counter() - start
+    seconds = time.perf_counter() - start
+    return Labelled(semantic, seconds, semantic_accuracy(home.gt.labels, home.gt.types, home.labels, semantic.labels))
 
 
-def run_home(home: Home, labeler: HierarchicalLabeler, backend, merger: AdjacencyMerger,
-             labelled: tuple[SemanticInfo, float] | None = None) -> dict:
-    """S' of one home and its scores (IoU, MSIoU, accuracy of the S and S' labels, seconds).
-
-    ``labelled``: the home's :func:`label_home` result when it is already known (the merger does not
-    change the labels, so candidates that differ only in the merger share them).
-    """
-    semantic, seconds = labelled or label_home(home, labeler, backend)
+def run_home(home: Home, merger: AdjacencyMerger, labelled: Labelled) -> dict:
+    """S' of one home and its scores (IoU, MSIoU, accuracy of the S and S' labels, seconds)."""
+    semantic = labelled.semantic
     start = time.perf_counter()
     merged, mapping = merger.merge(home.labels, semantic, home.rooms)
-    seconds += time.perf_counter() - start
+    seconds = labelled.seconds + time.perf_counter() - start
     room_labels: dict[int, str] = {}
     for seg, room in sorted(mapping.items()):
         room_labels.setdefault(room, semantic.labels[seg])
     return segmentation_metrics(home.gt.labels, merged) | {
-        "acc_s": semantic_accuracy(home.gt.labels, home.gt.types, home.labels, semantic.labels),
+        "acc_s": labelled.accuracy,
         "acc_s2": semantic_accuracy(home.gt.labels, home.gt.types, merged, room_labels),
         "seconds": seconds}
 
@@ -164,14 +146,14 @@ def score_table(homes: list[Home], grid: list[dict], recipe, labeler) -> dict[in
     """Scores of every candidate on every home."""
     registry = default_registry()
     table: dict[int, dict[str, dict]] = {}
-    labelled: dict[str, dict[str, tuple[SemanticInfo, float]]] = {}  # backend params -> home -> labels
+    labelled: dict[str, dict[str, Labelled]] = {}  # backend params -> home -> labels
     for index, params in enumerate(grid):
         key = json.dumps(params["backend"], sort_keys=True)
         if key not in labelled:
             backend = registry.create("backend", recipe.backend.name, params["backend"])
             labelled[key] = {home.id: label_home(home, labeler, backend) for home in homes}
         merger = registry.create("merger", recipe.merger.name, params["merger"])
-        table[index] = {home.id: run_home(home, labeler, None, merger, labelled[key][home.id]) for home in homes}
+        table[index] = {home.id: run_home(home, merger, labelled[key][home.id]) for home in homes}
     return table
 
 
@@ -186,9 +168,10 @@ def evaluate(data: Path, recipe_path: Path, cassette: Path | None, corpus: int =
     for home in homes:
         rows[home.id]["input"] = segmentation_metrics(home.gt.labels, home.labels)
         rows[home.id]["oracle"] = segmentation_metrics(home.gt.labels, oracle_merge(home.labels, home.gt.labels))
-        if home.authors is not None:
-            rows[home.id]["authors"] = segmentation_metrics(home.gt.labels, home.authors)
-        rows[home.id]["recipe"] = run_home(home, labeler, pipeline.backend, pipeline.merger)
+        authors = authors_output(home)
+        if authors is not None:
+            rows[home.id]["authors"] = segmentation_metrics(home.gt.labels, authors)
+        rows[home.id]["recipe"] = run_home(home, pipeline.merger, label_home(home, labeler, pipeline.backend))
 
     grid = candidates(recipe_dict)
     table = score_table(homes, grid, recipe, labeler)
@@ -220,9 +203,9 @@ def evaluate(data: Path, recipe_path: Path, cassette: Path | None, corpus: int =
         paper_merge = registry.create("merger", recipe.merger.name, {"evidence": False})
         for home in homes:
             labelled = label_home(home, v1, replay)
-            rows[home.id]["llm_paper_merge"] = run_home(home, v1, replay, paper_merge, labelled)
+            rows[home.id]["llm_paper_merge"] = run_home(home, paper_merge, labelled)
             fitted = registry.create("merger", recipe.merger.name, grid[cv.chosen[home.id]]["merger"])
-            rows[home.id]["llm"] = run_home(home, v1, replay, fitted, labelled)
+            rows[home.id]["llm"] = run_home(home, fitted, labelled)
     return {"rows": rows, "grid": grid, "cv": cv, "kinds": {h.id: h.kind for h in homes}, "folds": folds,
             "corpus": corpus_fit}
 

@@ -162,6 +162,25 @@ def procthor_scene(index: int, kind: str, seed: int, location: str, resolution: 
     return scene
 
 
+def home_source(source: str, index: int) -> str:
+    """Where home ``index`` of a corpus of ``source`` comes from: mixed corpora take ProcTHOR houses for odd
+    indices and simulator homes for even ones."""
+    return "procthor" if source == "procthor" or (source == "mixed" and index % 2) else "simulator"
+
+
+def simulated_home(kind: str, simulator_seed: int, resolution: float, grid: ReachableGrid,
+                   furniture_in_map: bool) -> tuple[Scene, dict[str, Any]]:
+    """A simulator home of a corpus kind (its room scale, clutter and room types drawn from ``simulator_seed``) and
+    how it was drawn."""
+    home_kind = kind_of(kind)
+    rng = np.random.default_rng(simulator_seed)
+    scale = float(rng.uniform(*home_kind.room_scale))
+    clutter = int(rng.integers(home_kind.clutter[0], home_kind.clutter[1] + 1))
+    scene = generate_home(simulator_seed, rooms=room_types(home_kind, rng), resolution=resolution,
+                          reachable=grid, furniture_in_map=furniture_in_map, room_scale=scale, clutter=clutter)
+    return scene, {"simulator_seed": simulator_seed, "room_scale": round(scale, 3), "clutter": clutter}
+
+
 def corpus_home(index: int, kind: str = "025m", seed: int = 0, resolution: float = 0.02,
                 segmenter: str = "vrf", segmenter_params: dict[str, Any] | None = None,
                 detector: DeticLikeModel | None = None, furniture_in_map: bool = True,
@@ -205,19 +224,13 @@ def corpus_home(index: int, kind: str = "025m", seed: int = 0, resolution: float
     home_kind = kind_of(kind)
     if source not in SOURCES:
         raise SelrosError(f"release-like source {source!r} is unknown; use one of {', '.join(SOURCES)}")
-    simulator_seed = home_seed(seed, kind, index)
-    if source == "procthor" or (source == "mixed" and index % 2):
+    if home_source(source, index) == "procthor":
         if not houses:
             raise SelrosError(f"release-like source {source} needs the ProcTHOR houses: a .jsonl.gz file or a folder")
         scene = procthor_scene(index, kind, seed, houses, resolution, grid, furniture_in_map)
         origin = dict(scene.meta["corpus_house"])
     else:
-        rng = np.random.default_rng(simulator_seed)
-        scale = float(rng.uniform(*home_kind.room_scale))
-        clutter = int(rng.integers(home_kind.clutter[0], home_kind.clutter[1] + 1))
-        scene = generate_home(simulator_seed, rooms=room_types(home_kind, rng), resolution=resolution,
-                              reachable=grid, furniture_in_map=furniture_in_map, room_scale=scale, clutter=clutter)
-        origin = {"simulator_seed": simulator_seed, "room_scale": round(scale, 3), "clutter": clutter}
+        scene, origin = simulated_home(kind, home_seed(seed, kind, index), resolution, grid, furniture_in_map)
     scene.id = f"{kind}-{index:05d}"
     if segmenter_params is None:
         segmenter_params = dict(home_kind.vrf_params) if segmenter == "vrf" else {}

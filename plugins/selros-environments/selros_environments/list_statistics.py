@@ -138,20 +138,19 @@ def home_statistics(lists: dict[int, list[str]], contexts: dict[int, SegmentCont
     for segment in segments:
         labels = sorted(set(lists[segment]))
         own = contexts[segment].own
+        kinds = [label_class(label, contexts[segment]) for label in labels]
+        result["labels"] += len(labels)
+        for label, label_kind in zip(labels, kinds):
+            result[label_kind] += 1
+            reports[label] = reports.get(label, 0) + 1
         if own in SIGNATURES:
             result[f"segments_{own}"] += 1
             result[f"signature_own_{own}"] += bool(SIGNATURES[own].intersection(labels))
             result[f"signature_other_{own}"] += any(own not in label_rooms().get(label, ANY_ROOM)
                                                     for room in SIGNATURES if room != own
                                                     for label in SIGNATURES[room].intersection(labels))
-        result["labels"] += len(labels)
-        for label in labels:
-            label_kind = label_class(label, contexts[segment])
-            result[label_kind] += 1
-            reports[label] = reports.get(label, 0) + 1
-            if own in SIGNATURES:
-                result[f"labels_{own}"] += 1
-                result[f"away_{own}"] += label_kind in ("neighbour", "elsewhere")
+            result[f"labels_{own}"] += len(labels)
+            result[f"away_{own}"] += sum(kind in ("neighbour", "elsewhere") for kind in kinds)
     if len(segments) >= MIN_SEGMENTS_HOME_WIDE:
         wide = [label for label, count in reports.items() if count >= HOME_WIDE_SHARE * len(segments)]
         result["home_wide_labels"] = float(len(wide))

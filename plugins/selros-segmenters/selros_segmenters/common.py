@@ -445,6 +445,27 @@ def components(mask: np.ndarray) -> np.ndarray:
     return labels
 
 
+def majority_rooms(labels: np.ndarray, rooms: np.ndarray) -> np.ndarray:
+    """The true room each label overlaps most.
+
+    Parameters
+    ----------
+    labels : (H, W) int array of segment labels (0 = none)
+    rooms : (H, W) int array of true rooms (0 = none), the same shape
+
+    Returns
+    -------
+    (labels.max() + 1,) int64 array: entry ``k`` is the room holding most pixels of label
+    ``k`` (ties: the smaller room id), 0 where label ``k`` touches no room and for 0 itself.
+    """
+    count, ids = int(labels.max(initial=0)) + 1, int(rooms.max(initial=0)) + 1
+    overlap = np.bincount((labels.astype(np.int64) * ids + rooms).ravel(), minlength=count * ids).reshape(count, ids)
+    overlap[:, 0] = 0
+    owner = np.where(overlap.max(axis=1) > 0, overlap.argmax(axis=1), 0)
+    owner[0] = 0
+    return owner
+
+
 def relabel_sequential(labels: np.ndarray) -> np.ndarray:
     """Renumber the positive labels of an image as 1..N in increasing order of their old id.
 

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from importlib import resources
 from pathlib import Path
 
@@ -158,8 +158,7 @@ def doorway_image(vrf: VRFGraph, doorway: np.ndarray, resolution: float) -> np.n
     return cv2.dilate(image, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * reach + 1, 2 * reach + 1)))
 
 
-def learned_merge(pieces: np.ndarray, vrf: VRFGraph, doorway: np.ndarray, resolution: float, model: VRFModel,
-                  threshold: float) -> np.ndarray:
+def learned_merge(pieces: np.ndarray, doorways: "VRFDoorways", threshold: float) -> np.ndarray:
     """Merge adjacent pieces whose learned merge score exceeds ``threshold``, best pairs first, until none does.
 
     Each round scores every pair of adjacent pieces (:func:`.vrf_features.pair_features`)
@@ -168,10 +167,10 @@ def learned_merge(pieces: np.ndarray, vrf: VRFGraph, doorway: np.ndarray, resolu
     (:func:`.vrf_train.merge_examples`).
     """
     labels = relabel_sequential(pieces)
-    doorways = doorway_image(vrf, doorway, resolution)
+    clearance = doorways.vrf.skeleton.clearance
     while labels.max(initial=0) > 1:
-        pairs, features = pair_features(labels, vrf.skeleton.clearance, doorways, resolution)
-        scores = model.merge_scores(features) if pairs else np.zeros(0)
+        pairs, features = pair_features(labels, clearance, doorways.image, doorways.step)
+        scores = doorways.model.merge_scores(features) if pairs else np.zeros(0)
         owner, merged = np.arange(int(labels.max()) + 1), set()
         for index in np.argsort(-scores, kind="stable"):
             a, b = pairs[index]
@@ -262,6 +261,11 @@ class VRFDoorways:
     doorway: np.ndarray
     model: VRFModel
 
+    @cached_property
+    def image(self) -> np.ndarray:
+        """The :func:`doorway_image` of the graph (computed once, for every cut tried)."""
+        return doorway_image(self.vrf, self.doorway, self.step)
+
 
 def vrf_doorways(free: np.ndarray, resolution: float, model: VRFModel | None = None, *, node_spacing_m: float = 0.3,
                  spur_length_m: float = 0.3, small_obstacle_m: float = SMALL_OBSTACLE_M,
@@ -310,7 +314,7 @@ def cut_at_doorways(doorways: VRFDoorways, *, doorway_threshold: float = 0.1, mi
         pieces = cut_pieces(doorways, threshold, min_area_px, max_merge_px, merge_border_fraction, min_cut_spacing_m)
         if merge_score_threshold is None:
             return pieces
-        return learned_merge(pieces, vrf, doorway, step, doorways.model, merge_score_threshold)
+        return learned_merge(pieces, doorways, merge_score_threshold)
 
     pieces = split(doorway_threshold)
     free_cells = int(vrf.skeleton.free.sum())

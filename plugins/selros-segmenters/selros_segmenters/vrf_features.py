@@ -390,7 +390,6 @@ def pair_features(labels: np.ndarray, clearance: np.ndarray, doorway_image: np.n
     hulls = _convex_hulls(labels)
     hull_perimeter = np.array([cv2.arcLength(h, True) if h is not None else 1.0 for h in hulls])
     hull_area = np.array([cv2.contourArea(h) if h is not None else 1.0 for h in hulls])
-    rows, cols = np.indices(labels.shape)
     keys, border_clearance, border_doorway, border_rows, border_cols = [], [], [], [], []
     for first, second in (((slice(None), slice(None, -1)), (slice(None), slice(1, None))),
                           ((slice(None, -1), slice(None)), (slice(1, None), slice(None)))):
@@ -400,8 +399,9 @@ def pair_features(labels: np.ndarray, clearance: np.ndarray, doorway_image: np.n
                     + np.maximum(a[differ], b[differ]))
         border_clearance.append(np.maximum(clearance[first][differ], clearance[second][differ]))
         border_doorway.append(np.maximum(doorway_image[first][differ], doorway_image[second][differ]))
-        border_rows.append(rows[first][differ])
-        border_cols.append(cols[first][differ])
+        row, col = np.nonzero(differ)  # both "first" windows start at (0, 0): their indices are the map's
+        border_rows.append(row)
+        border_cols.append(col)
     keys = np.concatenate(keys)
     if keys.size == 0:
         return [], np.zeros((0, len(PAIR_FEATURE_NAMES)))

@@ -34,9 +34,9 @@ import numpy as np
 
 from selros_core.errors import SelrosError
 
-from .common import area_limits_px, bounding_slices, coarse_free, relabel_sequential
+from .common import area_limits_px, bounding_slices, coarse_free, majority_rooms, relabel_sequential
 from .skeleton import working_factor
-from .vrf import SMALL_OBSTACLE_M, build_vrf_graph, cut_pieces, doorway_image, vrf_doorways
+from .vrf import SMALL_OBSTACLE_M, build_vrf_graph, cut_pieces, vrf_doorways
 from .vrf_features import FEATURE_NAMES, PAIR_FEATURE_NAMES, pair_features
 from .vrf_model import DOORWAY, HALLWAY, IGNORE, LABELS, ROOM, VRFModel, gentle_boost, train_boosting, train_crf
 
@@ -262,21 +262,17 @@ def merge_examples(sample: TrainingMap, model: VRFModel, rng: np.random.Generato
         return np.zeros((0, len(PAIR_FEATURE_NAMES))), np.zeros(0, dtype=bool)
     vrf, step = doorways.vrf, doorways.step
     rooms = coarse_rooms(sample, doorways.window, doorways.factor, vrf.skeleton.free)
-    image = doorway_image(vrf, doorways.doorway, step)
     cut = MERGE_TRAINING_CUT
     labels = relabel_sequential(cut_pieces(doorways, cut["doorway_threshold"],
                                            *area_limits_px(cut["min_room_area_m2"], cut["max_merge_area_m2"], step),
                                            cut["merge_border_fraction"], cut["min_cut_spacing_m"]))
     features, targets = [], []
     for _ in range(rounds):
-        pairs, x = pair_features(labels, vrf.skeleton.clearance, image, step)
+        pairs, x = pair_features(labels, vrf.skeleton.clearance, doorways.image, step)
         if not pairs:
             break
         count = int(labels.max())
-        majority = np.zeros(count + 1, dtype=np.int64)
-        for label in range(1, count + 1):
-            inside = rooms[(labels == label) & (rooms > 0)]
-            majority[label] = np.bincount(inside).argmax() if inside.size else 0
+        majority = majority_rooms(labels, rooms)
         same = np.array([majority[a] == majority[b] and majority[a] > 0 for a, b in pairs])
         features.append(x)
         targets.append(same)

@@ -15,12 +15,13 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from selros_core import GroundTruth, SegmentFacts, SelrosError
+from selros_core.metrics import overlap_table
 from selros_core.pipeline import Pipeline
 from selros_core.recipe import load_recipe
 from selros_core.registry import default_registry
@@ -41,18 +42,23 @@ class Home:
     rooms: dict
     facts: list[SegmentFacts]
     gt: GroundTruth
+    kind: str = ""
+    meta: dict = field(default_factory=dict)
 
 
 def true_rooms(labels: np.ndarray, gt: np.ndarray) -> dict[int, int]:
-    """Segment id -> the true room it overlaps most (0: none)."""
-    owners = {}
-    for seg in np.unique(labels[labels > 0]):
-        inside = gt[(labels == seg) & (gt > 0)]
-        owners[int(seg)] = int(np.bincount(inside).argmax()) if inside.size else 0
-    return owners
+    """Segment id -> the true room it overlaps most (0: none; ties go to the smaller room id)."""
+    gt_ids, segment_ids, inter, _, _ = overlap_table(gt, labels)
+    return {int(seg): int(gt_ids[inter[:, column].argmax()]) if inter[:, column].max() > 0 else 0
+            for column, seg in enumerate(segment_ids)}
 
 
-def load_homes(scenes, pipeline: Pipeline) -> list[Home]:
+def corpus_kind(home_id: str) -> str:
+    """The kind of a release-like corpus home: the prefix of its id (``02m``, ``025m``)."""
+    return home_id.split("-")[0]
+
+
+def load_homes(scenes, pipeline: Pipeline, kind_of=corpus_kind) -> list[Home]:
     """Segment (or take the given S), interpret and observe every scene the way ``selros eval`` does."""
     homes = []
     for scene in scenes:
@@ -60,7 +66,7 @@ def load_homes(scenes, pipeline: Pipeline) -> list[Home]:
         rooms = pipeline.interpreter.interpret(labels, scene.map.resolution)
         viewpoints, observations = pipeline.observe(scene, labels)
         facts = [SegmentFacts(info=rooms[s], objects=observations[s].objects, viewpoint=viewpoints[s]) for s in rooms]
-        homes.append(Home(scene.id, labels, rooms, facts, scene.ground_truth))
+        homes.append(Home(scene.id, labels, rooms, facts, scene.ground_truth, kind_of(scene.id), scene.meta))
     return homes
 
 

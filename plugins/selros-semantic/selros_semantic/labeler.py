@@ -94,8 +94,8 @@ class HierarchicalLabeler(SemanticLabeler):
         check = self._ask_environment(request, segments, backend, transcript, prompts, structured, stage)
         warnings += [f"{stage} answer repaired: {r}" for r in check.repairs]
         warnings += [f"{stage} answer kept the first label given: {c}" for c in check.conflicts]
-        fallback: list[int] = []
-        labels = self._final_labels(segments, check, guesses, warnings, stage, fallback)
+        labels = self._final_labels(segments, check, guesses, warnings, stage)
+        fallback = [s.info.id for s in segments if s.info.id not in check.labels and s.info.id not in guesses]
         return SemanticInfo(labels=labels, first_guess=guesses, warnings=warnings, fallback=fallback)
 
     # --- room level -----------------------------------------------------------------
@@ -189,9 +189,9 @@ class HierarchicalLabeler(SemanticLabeler):
         return best
 
     def _final_labels(self, segments: list[SegmentFacts], check: LabelCheck, guesses: dict[int, str],
-                      warnings: list[str], stage: str, fallback: list[int]) -> dict[int, str]:
-        """Labels from the checked answer; a segment it leaves out gets a fallback, listed in ``fallback``
-        when not even a room-level guess of the backend's stands behind it."""
+                      warnings: list[str], stage: str) -> dict[int, str]:
+        """Labels from the checked answer; a segment it leaves out gets its room-level guess, or failing that the
+        type its facts support best."""
         numbers_used: dict[str, set[int]] = {t: set() for t in ROOM_TYPES}
         for room_type, number in check.labels.values():
             if number is not None:
@@ -217,7 +217,6 @@ class HierarchicalLabeler(SemanticLabeler):
             if seg in guesses:
                 room_type, source = guesses[seg], "its room-level guess"
             else:
-                fallback.append(seg)
                 knowledge = knowledge or load_knowledge()
                 room_type, _ = room_level_type(segment, knowledge, ReasonerSettings(),
                                                use_area=self.params.mode != "obj_info")

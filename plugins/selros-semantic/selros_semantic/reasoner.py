@@ -334,7 +334,7 @@ def group_rooms(segments: list[SegmentFacts], knowledge: Knowledge, settings: Re
     types = dict(zip(keys, typing.tolist()))
     bonus: dict[tuple[int, int], float] = {}
     for (a, b), value in link.items():
-        if a < b and a in members and b in members and value > -np.inf:
+        if a < b and value > -np.inf:
             bonus[(a, b)] = value
     union = {pair: room_scores(pair) for pair in bonus}
     while bonus:
