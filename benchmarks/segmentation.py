@@ -47,7 +47,7 @@ from selros_core.mapio import read_label_image
 from selros_core.metrics import segmentation_metrics
 from selros_core.registry import default_registry
 from selros_core.types import OccupancyMap
-from selros_segmenters.floorplans import floorplan_corpus
+from selros_segmenters.floorplans import CELLS, floorplan_corpus, generate_floorplan
 from selros_segmenters.furniture import STATISTICS, furniture_statistics
 
 REPO = Path(__file__).resolve().parents[1]
@@ -88,11 +88,12 @@ CV_GRIDS = {
                       "free_standing_area_m2": [0.0, 2.0, 4.0]},
     "distance": {"clutter_area_m2": [0.1, 0.25, 0.5], "min_room_area_m2": [0.5, 1.0, 2.0],
                  "free_standing_area_m2": [0.0, 2.0, 4.0]},
-    "voronoi": {"clutter_area_m2": [0.25, 0.5],
+    "voronoi": {"max_cell_opening_m": [0.0, 2.6],
                 "rise_window_m": [2.5, 3.5, 5.0], "free_standing_area_m2": [0.0, 2.0, 4.0]},
 }
 CV_FOLDS = 5
 CORPUS_PLANS = 120
+CELL_PLANS = 24  # plans of the floorplans generator's "cells" kind (rows of small cells open to aisles)
 CORPUS_SEED = 1
 SIMULATED_HOMES = 20
 VRF_OFFICES = 10
@@ -141,6 +142,16 @@ def corpus_cases(count: int = CORPUS_PLANS, seed: int = CORPUS_SEED) -> list[Cas
     for plan in floorplan_corpus(count, seed):
         cases.append(Case("generated plain", plan.name, plan.free, plan.rooms, plan.resolution))
         cases.append(Case("generated furnished", plan.name, plan.furnished, plan.rooms, plan.resolution))
+    return cases
+
+
+def cell_cases(count: int = CELL_PLANS, seed: int = CORPUS_SEED) -> list[Case]:
+    """Generated plans of rows of small cells open to their aisles (``floorplans.CELLS``), each plain and furnished."""
+    cases = []
+    for index in range(count):
+        plan = generate_floorplan(seed * 10_000 + 5_000 + index, CELLS)
+        cases.append(Case("cell rows plain", plan.name, plan.free, plan.rooms, plan.resolution))
+        cases.append(Case("cell rows furnished", plan.name, plan.furnished, plan.rooms, plan.resolution))
     return cases
 
 
@@ -331,8 +342,10 @@ def simulated_home_cases(count: int = SIMULATED_HOMES, seed: int = CORPUS_SEED) 
     return cases
 
 
-CV_GROUPS = ("empty", "furnished", "generated plain", "generated furnished", "vrf_train offices", "homes",
-             "simulated homes")
+CV_GROUPS = ("empty", "furnished", "generated plain", "generated furnished", "cell rows plain",
+             "cell rows furnished", "vrf_train offices", "homes", "simulated homes")
+FURNISHED_LOSS_GROUPS = (("empty", "furnished"), ("generated plain", "generated furnished"),
+                         ("cell rows plain", "cell rows furnished"))
 
 
 def cv_lines(validations: list[CrossValidation]) -> list[str]:
@@ -342,7 +355,8 @@ def cv_lines(validations: list[CrossValidation]) -> list[str]:
              "over three parts: the five Bormann dev maps (empty and furnished); "
              f"{CORPUS_PLANS} generated Bormann-like plans",
              f"(`selros_segmenters.floorplans.floorplan_corpus({CORPUS_PLANS}, seed={CORPUS_SEED})`: offices, labs, "
-             "scan-like labs),",
+             f"scan-like labs) and {CELL_PLANS} plans of rows of small cells open to their aisles",
+             f"(`generate_floorplan(seed, \"{CELLS}\")`, the *cell rows* columns),",
              f"each plain and furnished, with {VRF_OFFICES} office plans of `selros_segmenters.vrf_train` "
              "(solid tables, every second furnished); homes: the release homes of `selros30-dev` and "
              f"{SIMULATED_HOMES} homes of the home",
@@ -352,9 +366,9 @@ def cv_lines(validations: list[CrossValidation]) -> list[str]:
              "candidate chosen without the map's fold; *in-sample*: the IoU of the shipped defaults (the choice",
              "on all folds). Furnished loss: plain minus furnished IoU of the same maps (defaults).", "",
              "| segmenter | IoU cross-validated / in-sample: dev empty | dev furnished | generated plain "
-             "| generated furnished | vrf_train offices | dev homes | simulated homes "
-             "| furnished loss dev / generated | candidates | defaults | chosen per fold |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| generated furnished | cell rows plain | cell rows furnished | vrf_train offices | dev homes "
+             "| simulated homes | furnished loss dev / generated / cell rows | candidates | defaults | chosen per fold |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for cv in validations:
         groups = np.array([case.group for case in cv.cases])
         cells = []
@@ -366,14 +380,15 @@ def cv_lines(validations: list[CrossValidation]) -> list[str]:
             cells.append(f"{100 * cv.held_out[mask].mean():.1f} / {100 * cv.scores[cv.default, mask].mean():.1f}")
         default_scores = cv.scores[cv.default]
         loss = [100 * (default_scores[groups == plain].mean() - default_scores[groups == furnished].mean())
-                for plain, furnished in (("empty", "furnished"), ("generated plain", "generated furnished"))]
+                for plain, furnished in FURNISHED_LOSS_GROUPS]
         grid = ", ".join(f"`{key}` {values}" for key, values in CV_GRIDS[cv.name].items())
         default = ", ".join(f"{key}={value}" for key, value in cv.candidates[cv.default].items())
         folds = "; ".join(", ".join(f"{value}" for value in cv.candidates[index].values()) for index in cv.chosen)
-        lines.append(f"| `{cv.name}` | " + " | ".join(cells) + f" | {loss[0]:.1f} / {loss[1]:.1f} | {grid} "
+        lines.append(f"| `{cv.name}` | " + " | ".join(cells) + " | " + " / ".join(f"{value:.1f}" for value in loss)
+                     + f" | {grid} "
                      f"| {default} | {folds} |")
         if cv.chosen_on_all != cv.default:
-            lines.append(f"| | all folds would choose {cv.candidates[cv.chosen_on_all]} | | | | | | | | | | |")
+            lines.append(f"| | all folds would choose {cv.candidates[cv.chosen_on_all]} |" + " |" * 12)
     return lines
 
 
@@ -761,7 +776,7 @@ def main() -> None:
     extra: list[str] = []
     if not args.no_cv:
         parts = {"Bormann dev maps": [case for case in cases if case.group in ("empty", "furnished")],
-                 "generated plans": corpus_cases() + office_cases(),
+                 "generated plans": corpus_cases() + cell_cases() + office_cases(),
                  "homes": [case for case in cases if case.group == "homes"] + simulated_home_cases()}
         validations = []
         for name in names:

@@ -25,6 +25,14 @@ import numpy as np
 from selros_core.errors import SelrosError
 
 KINDS = ("office", "lab", "scan")
+# Rows of small cells open to an aisle across most of their width, back to back (as the cubicle rows of the
+# dev map lab_a_scan: 26 of its 43 rooms under 30 m² are 4.6-5.1 m² with an opening as wide as their short
+# side; lab_b_scan 14 of 20, 4.3-28 m²; the three other dev maps 2 of 27). Not in the KINDS rotation.
+CELLS = "cells"
+CELL_SIZE_M = (2.1, 2.7)  # cell width and depth between wall centres: 4.6-5.1 m² as in lab_a_scan
+CELL_OPENING_SHARE = (0.7, 1.0)  # of the door wall between the side walls' jambs
+CELL_BLOCK_PROBABILITY = 0.65  # the other blocks of a "cells" plan hold labs with doors
+HALL_PROBABILITY = 0.15  # a block of a "cells" plan left open as a hall of the corridor network
 CORRIDOR = 1
 # Furniture rates fitted to the dev maps' furniture statistics (benchmarks/segmentation.py prints both):
 # one corridor cabinet per this many metres of corridor, a standing shelf in this share of the rooms,
@@ -88,6 +96,7 @@ class _Room:
     x1: float
     y1: float
     door_side: str  # "top", "bottom", "left" or "right": the wall holding the door
+    open_cell: bool = False  # open to its aisle across most of the door wall's width
 
 
 def _splits(rng: np.random.Generator, length: float, low: float, high: float) -> list[float]:
@@ -137,23 +146,34 @@ def generate_floorplan(seed: int, kind: str | None = None, resolution: float = 0
     SelrosError
         If ``kind`` is unknown or the resolution is not in (0, 0.2] m/px.
     """
-    if kind is not None and kind not in KINDS:
-        raise SelrosError(f"floor-plan kind must be one of {', '.join(KINDS)}, got {kind!r}")
+    if kind is not None and kind not in KINDS + (CELLS,):
+        raise SelrosError(f"floor-plan kind must be one of {', '.join(KINDS + (CELLS,))}, got {kind!r}")
     if not 0 < resolution <= 0.2:
         raise SelrosError(f"floor plans are drawn at 0 < resolution <= 0.2 m/px, got {resolution!r}")
     rng = np.random.default_rng(seed)
     kind = kind or str(rng.choice(KINDS))
-    small_rooms = kind == "office"
+    cells = kind == CELLS
+    small_rooms = kind in ("office", CELLS)
     width, height = rng.uniform(22, 55), rng.uniform(14, 34)
     wall = rng.uniform(0.1, 0.3)
-    corridor_width = rng.uniform(1.3, 2.6)
+    corridor_width = rng.uniform(1.0, 1.8) if cells else rng.uniform(1.3, 2.6)
     canvas = _Canvas(width, height, resolution)
-    horizontal = _corridor_positions(rng, height, int(rng.integers(1, 4)), corridor_width, 3.0)
+    if cells:  # aisles between blocks two cells deep
+        depth = 2 * rng.uniform(*CELL_SIZE_M)
+        horizontal = list(np.arange(rng.uniform(0.0, 2.0), height - corridor_width, depth + corridor_width))
+    else:
+        horizontal = _corridor_positions(rng, height, int(rng.integers(1, 4)), corridor_width, 3.0)
     vertical = _corridor_positions(rng, width, int(rng.integers(0, 3)), corridor_width, 3.0)
     if not horizontal:
         horizontal = [height / 2 - corridor_width / 2]
     corridors = [(0.0, y, width, y + corridor_width) for y in horizontal]
     corridors += [(x, 0.0, x + corridor_width, height) for x in vertical]
+    xs = sorted({0.0, width} | {x for x in vertical} | {x + corridor_width for x in vertical})
+    ys = sorted({0.0, height} | {y for y in horizontal} | {y + corridor_width for y in horizontal})
+    blocks = [(bx0, by0, bx1, by1) for bx0, bx1 in zip(xs[:-1], xs[1:]) for by0, by1 in zip(ys[:-1], ys[1:])]
+    if cells:  # some blocks are open halls, part of the corridor network (the cell rows open onto them)
+        corridors += [(x0, y0, x1, y1) for x0, y0, x1, y1 in blocks
+                      if min(x1 - x0, y1 - y0) >= 3.0 and rng.random() < HALL_PROBABILITY]
     for x0, y0, x1, y1 in corridors:
         canvas.rect(canvas.rooms, x0 + wall / 2, y0 + wall / 2, x1 - wall / 2, y1 - wall / 2, CORRIDOR)
     corridor_mask = canvas.rooms == CORRIDOR
@@ -167,47 +187,46 @@ def generate_floorplan(seed: int, kind: str | None = None, resolution: float = 0
         strip = corridor_mask[max(r0, 0):max(r1, 0), max(c0, 0):max(c1, 0)]
         return strip.size > 0 and strip.mean() > 0.5
 
-    xs = sorted({0.0, width} | {x for x in vertical} | {x + corridor_width for x in vertical})
-    ys = sorted({0.0, height} | {y for y in horizontal} | {y + corridor_width for y in horizontal})
     rooms: list[_Room] = []
     next_id = CORRIDOR + 1
-    for bx0, bx1 in zip(xs[:-1], xs[1:]):
-        for by0, by1 in zip(ys[:-1], ys[1:]):
-            cx, cy = (bx0 + bx1) / 2, (by0 + by1) / 2
-            if corridor_mask[canvas.px(cy + canvas.margin), canvas.px(cx + canvas.margin)]:
-                continue
-            if bx1 - bx0 < 2.0 or by1 - by0 < 2.0:
-                continue
-            if kind != "office" and rng.random() < 0.08:
-                continue  # a solid block (a closed area of the building)
-            sides = [s for s in ("top", "bottom", "left", "right") if touches_corridor(bx0, by0, bx1, by1, s)]
-            if not sides:
-                continue  # cut off from the corridors: not part of the plan
-            along_x = any(s in ("top", "bottom") for s in sides)
-            depth = (by1 - by0) if along_x else (bx1 - bx0)
-            facing = [s for s in sides if (s in ("top", "bottom")) == along_x]
-            rows = 2 if (len(facing) == 2 and depth > 6.0) or depth > (6.0 if small_rooms else 8.0) else 1
-            row_edges = [0.0, depth / 2, depth] if rows == 2 else [0.0, depth]
-            low, high = (2.5, 5.0) if small_rooms else (3.0, 8.0)
-            for row in range(rows):
-                near, far = row_edges[row], row_edges[row + 1]
-                length = (bx1 - bx0) if along_x else (by1 - by0)
-                first_side = "top" if along_x else "left"
-                second_side = "bottom" if along_x else "right"
-                if rows == 2:
-                    side = first_side if row == 0 else second_side
+    for bx0, by0, bx1, by1 in blocks:
+        cx, cy = (bx0 + bx1) / 2, (by0 + by1) / 2
+        if corridor_mask[canvas.px(cy + canvas.margin), canvas.px(cx + canvas.margin)]:
+            continue
+        if bx1 - bx0 < 2.0 or by1 - by0 < 2.0:
+            continue
+        if kind != "office" and rng.random() < 0.08:
+            continue  # a solid block (a closed area of the building)
+        sides = [s for s in ("top", "bottom", "left", "right") if touches_corridor(bx0, by0, bx1, by1, s)]
+        if not sides:
+            continue  # cut off from the corridors: not part of the plan
+        cell_block = cells and rng.random() < CELL_BLOCK_PROBABILITY
+        along_x = any(s in ("top", "bottom") for s in sides)
+        depth = (by1 - by0) if along_x else (bx1 - bx0)
+        facing = [s for s in sides if (s in ("top", "bottom")) == along_x]
+        rows = 2 if (len(facing) == 2 and depth > (4.0 if cell_block else 6.0)) or depth > (
+            6.0 if small_rooms else 8.0) else 1
+        row_edges = [0.0, depth / 2, depth] if rows == 2 else [0.0, depth]
+        low, high = CELL_SIZE_M if cell_block else (2.5, 5.0) if kind == "office" else (3.0, 8.0)
+        for row in range(rows):
+            near, far = row_edges[row], row_edges[row + 1]
+            length = (bx1 - bx0) if along_x else (by1 - by0)
+            first_side = "top" if along_x else "left"
+            second_side = "bottom" if along_x else "right"
+            if rows == 2:
+                side = first_side if row == 0 else second_side
+            else:
+                side = str(rng.choice(facing))
+            if side not in facing:  # a back row: doors through the room in front
+                side = first_side if row == 1 else second_side
+            cuts = _splits(rng, length, low, high)
+            for a, b in zip(cuts[:-1], cuts[1:]):
+                if along_x:
+                    rect = (bx0 + a, by0 + near, bx0 + b, by0 + far)
                 else:
-                    side = str(rng.choice(facing))
-                if side not in facing:  # a back row: doors through the room in front
-                    side = first_side if row == 1 else second_side
-                cuts = _splits(rng, length, low, high)
-                for a, b in zip(cuts[:-1], cuts[1:]):
-                    if along_x:
-                        rect = (bx0 + a, by0 + near, bx0 + b, by0 + far)
-                    else:
-                        rect = (bx0 + near, by0 + a, bx0 + far, by0 + b)
-                    rooms.append(_Room(next_id, *rect, door_side=side))
-                    next_id += 1
+                    rect = (bx0 + near, by0 + a, bx0 + far, by0 + b)
+                rooms.append(_Room(next_id, *rect, door_side=side, open_cell=cell_block))
+                next_id += 1
     for room in rooms:
         canvas.rect(canvas.rooms, room.x0 + wall / 2, room.y0 + wall / 2, room.x1 - wall / 2, room.y1 - wall / 2,
                     room.ident)
@@ -222,13 +241,16 @@ def generate_floorplan(seed: int, kind: str | None = None, resolution: float = 0
 
 
 def _draw_doors(canvas: _Canvas, rng: np.random.Generator, rooms: list[_Room], wall: float) -> list[tuple]:
-    """Open a door in every room's door wall (and some between side-by-side rooms); returns the door rectangles."""
+    """Open a door in every room's door wall (and some between side-by-side rooms); returns the door rectangles.
+
+    An open cell's opening takes ``CELL_OPENING_SHARE`` of its door wall between the side walls.
+    """
     doors = []
     reach = wall / 2 + 0.02
     for room in rooms:
-        door = rng.uniform(0.8, 1.3)
         horizontal_wall = room.door_side in ("top", "bottom")
         low, high = (room.x0, room.x1) if horizontal_wall else (room.y0, room.y1)
+        door = rng.uniform(*CELL_OPENING_SHARE) * (high - low - 2 * wall - 0.2) if room.open_cell else rng.uniform(0.8, 1.3)
         if high - low < door + 2 * wall + 0.2:
             continue
         start = rng.uniform(low + wall + 0.1, high - wall - 0.1 - door)

@@ -210,12 +210,104 @@ def merge_pieces(labels: np.ndarray, min_area_px: float, max_merge_area_px: floa
     return graph.result()
 
 
+def wall_tips(free: np.ndarray, radius_px: float, max_obstacle_share: float = 0.22,
+              min_offset: float = 0.3) -> np.ndarray:
+    """Free ends of thin walls (door jambs, the side walls of cells open to an aisle).
+
+    An obstacle pixel on the edge of free space is a tip when the obstacle covers at most
+    ``max_obstacle_share`` of the disc of ``radius_px`` around it (a thin wall, not a wall
+    block or the middle of a wall) and the obstacle's centroid in that disc lies at least
+    ``min_offset`` times the radius away (the wall runs off to one side). Adjacent tip
+    pixels count once: the one whose centroid lies farthest away.
+
+    Returns
+    -------
+    (N, 2) int array of (row, col).
+    """
+    obstacle = (~free).astype(np.float32)
+    radius = max(1, int(round(radius_px)))
+    rows, cols = np.mgrid[-radius:radius + 1, -radius:radius + 1].astype(np.float32)
+    disc = (rows**2 + cols**2 <= radius**2).astype(np.float32)
+    count = cv2.filter2D(obstacle, -1, disc, borderType=cv2.BORDER_CONSTANT)
+    spread = np.maximum(count, 1)
+    offset = np.hypot(cv2.filter2D(obstacle, -1, disc * rows, borderType=cv2.BORDER_CONSTANT) / spread,
+                      cv2.filter2D(obstacle, -1, disc * cols, borderType=cv2.BORDER_CONSTANT) / spread)
+    edge = (obstacle > 0) & (cv2.dilate(free.astype(np.uint8), np.ones((3, 3), np.uint8)) > 0)
+    tip = edge & (count <= max_obstacle_share * disc.sum()) & (offset >= min_offset * radius)
+    tip[:radius], tip[-radius:], tip[:, :radius], tip[:, -radius:] = False, False, False, False
+    labels = cv2.connectedComponents(tip.astype(np.uint8), connectivity=8, ltype=cv2.CV_32S)[1]
+    pixels = np.argwhere(tip)
+    label = labels[pixels[:, 0], pixels[:, 1]]
+    order = np.lexsort((-offset[pixels[:, 0], pixels[:, 1]], label))
+    first = np.ones(order.size, dtype=bool)
+    first[1:] = label[order][1:] != label[order][:-1]
+    return pixels[order[first]]
+
+
+def open_cells(pieces: np.ndarray, free: np.ndarray, tips: np.ndarray, max_opening_px: float,
+               min_area_px: float, max_area_px: float, max_opening_share: float) -> np.ndarray:
+    """Split off small rooms whose opening runs between two wall tips (cells open to an aisle or hall).
+
+    Every straight line through free space between two wall tips at most ``max_opening_px``
+    apart is drawn; a part of a piece that these lines bound is made a segment of its own when
+    its area is within ``min_area_px``-``max_area_px``, the lines make at most
+    ``max_opening_share`` of its perimeter (walls close it on the other sides) and the rest of
+    its piece keeps at least ``min_area_px``. Other parts stay with their piece, so a line
+    across a corridor cuts nothing.
+
+    Parameters
+    ----------
+    pieces : (H, W) int array, pieces tiling ``free``
+    free : (H, W) bool array
+    tips : (N, 2) int array, from :func:`wall_tips`
+    max_opening_px, min_area_px, max_area_px, max_opening_share : float
+
+    Returns
+    -------
+    (H, W) int32 array, sequential labels tiling ``free``.
+    """
+    barrier = np.zeros(free.shape, dtype=np.uint8)
+    gaps = tips[None, :, :] - tips[:, None, :]
+    distance = np.hypot(gaps[..., 0], gaps[..., 1])
+    steps = np.linspace(0.15, 0.85, 16)
+    for i, j in zip(*np.nonzero(np.triu(distance <= max_opening_px, 1))):
+        along = tips[i] + steps[:, None] * gaps[i, j]
+        if free[np.round(along[:, 0]).astype(int), np.round(along[:, 1]).astype(int)].all():
+            cv2.line(barrier, (int(tips[i, 1]), int(tips[i, 0])), (int(tips[j, 1]), int(tips[j, 0])), 1, 1,
+                     cv2.LINE_8)
+    if not barrier.any():
+        return relabel_sequential(pieces)
+    parts = components(free & (barrier == 0))
+    count = int(parts.max())
+    area = np.bincount(parts.ravel(), minlength=count + 1)
+    on_line = np.zeros(count + 1, dtype=np.int64)
+    padded = np.pad(barrier, 1)
+    for d_row, d_col in ((-1, 0), (1, 0), (0, -1), (0, 1)):
+        beside = padded[1 + d_row:1 + d_row + free.shape[0], 1 + d_col:1 + d_col + free.shape[1]] > 0
+        on_line += np.bincount(parts[(parts > 0) & beside], minlength=count + 1)
+    owner = np.zeros(count + 1, dtype=np.int64)
+    owner[parts.ravel()] = pieces.ravel()
+    piece_area = np.bincount(pieces.ravel(), minlength=int(pieces.max()) + 1)
+    cell = ((area >= min_area_px) & (area <= max_area_px) & (on_line > 0)
+            & (on_line <= max_opening_share * piece_perimeters(parts)) & (piece_area[owner] - area >= min_area_px))
+    cell[0] = False
+    new_label = np.zeros(count + 1, dtype=np.int64)
+    new_label[cell] = int(pieces.max()) + 1 + np.arange(int(cell.sum()))
+    split = np.where(cell[parts], new_label[parts], pieces)
+    split[barrier > 0] = 0
+    return relabel_sequential(grow_regions(np.where(free, split, 0), free))
+
+
+CELL_TIP_RADIUS_M = 0.5  # wall tips are found in discs of this radius: walls up to about 0.25 m thick
+CELL_OPENING_SHARE = 0.35  # an open cell's opening makes at most this share of its perimeter
+
+
 def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: float = 1.5,
                     max_merge_area_m2: float = 12.0, max_passage_width_m: float = 2.6,
                     rise_window_m: float = 3.5, rise_ratio: float = 1.5, min_critical_spacing_m: float = 0.3,
                     merge_border_fraction: float = 0.2, clearance_tolerance_m: float = 0.05, spur_length_m: float = 0.3,
                     working_resolution_m: float = 0.05, clutter_area_m2: float = 0.25,
-                    free_standing_area_m2: float = 4.0) -> np.ndarray:
+                    free_standing_area_m2: float = 4.0, max_cell_opening_m: float = 2.6) -> np.ndarray:
     """Voronoi room segmentation of a free-space mask.
 
     Parameters
@@ -255,6 +347,11 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
         Compact obstacle blobs touching nothing (at least half the square of their longer
         side: round pillars, plants, solid tables) smaller than this, in m², are free for
         the skeleton too; a wall piece between two doors is long and thin and stays.
+    max_cell_opening_m : float
+        A room of up to ``max_merge_area_m2`` whose opening runs between two wall tips at
+        most this far apart, and makes at most a third of its perimeter, is split off (cells
+        open to an aisle across most of their width, where the clearance never narrows);
+        0 turns this off (see :func:`open_cells`).
 
     Returns
     -------
@@ -276,7 +373,7 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
         min_critical_spacing_m=min_critical_spacing_m, merge_border_fraction=merge_border_fraction,
         clearance_tolerance_m=clearance_tolerance_m, spur_length_m=spur_length_m,
         working_resolution_m=working_resolution_m, clutter_area_m2=clutter_area_m2,
-        free_standing_area_m2=free_standing_area_m2)
+        free_standing_area_m2=free_standing_area_m2, max_cell_opening_m=max_cell_opening_m)
     return labels
 
 
@@ -284,7 +381,8 @@ def _segment_voronoi_crop(free: np.ndarray, resolution: float, *, min_room_area_
                           max_merge_area_m2: float, max_passage_width_m: float, rise_window_m: float,
                           rise_ratio: float, min_critical_spacing_m: float, merge_border_fraction: float,
                           clearance_tolerance_m: float, spur_length_m: float, working_resolution_m: float,
-                          clutter_area_m2: float, free_standing_area_m2: float) -> np.ndarray:
+                          clutter_area_m2: float, free_standing_area_m2: float,
+                          max_cell_opening_m: float) -> np.ndarray:
     factor = working_factor(resolution, working_resolution_m, free.shape)
     coarse = coarse_free(without_clutter(free, clutter_area_m2 / resolution**2,
                                          free_standing_area_m2 / resolution**2), factor)
@@ -297,6 +395,10 @@ def _segment_voronoi_crop(free: np.ndarray, resolution: float, *, min_room_area_
                              min_critical_spacing_m / step, clearance_tolerance_m / step)
     pieces = cut_at_critical_points(skeleton, points)
     pieces = merge_pieces(pieces, min_area_px, max_merge_px, merge_border_fraction)
+    if max_cell_opening_m > 0:
+        tips = wall_tips(coarse, CELL_TIP_RADIUS_M / step)
+        pieces = open_cells(pieces, coarse, tips, max_cell_opening_m / step, min_area_px, max_merge_px,
+                            CELL_OPENING_SHARE)
     seeds = fine_labels(pieces, factor, free.shape)
     return complete_segmentation(np.where(free, seeds, 0), free)
 
@@ -330,6 +432,7 @@ class VoronoiSegmenter(Segmenter):
         working_resolution_m: float = Field(0.05, gt=0, description="the skeleton is computed on a grid downsampled to about this resolution, m/px")
         clutter_area_m2: float = Field(0.25, ge=0, description="obstacle blobs smaller than this count as free while the skeleton is computed, m²")
         free_standing_area_m2: float = Field(4.0, ge=0, description="compact obstacle blobs touching nothing (pillars, plants, solid tables) smaller than this count as free for the skeleton too, m²")
+        max_cell_opening_m: float = Field(2.6, ge=0, description="a small room whose opening runs between two wall tips at most this far apart is split off (cells open to an aisle); 0 turns this off, m")
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
         p = self.params
@@ -340,4 +443,4 @@ class VoronoiSegmenter(Segmenter):
             min_critical_spacing_m=p.min_critical_spacing_m, merge_border_fraction=p.merge_border_fraction,
             clearance_tolerance_m=p.clearance_tolerance_m, spur_length_m=p.spur_length_m,
             working_resolution_m=p.working_resolution_m, clutter_area_m2=p.clutter_area_m2,
-            free_standing_area_m2=p.free_standing_area_m2)
+            free_standing_area_m2=p.free_standing_area_m2, max_cell_opening_m=p.max_cell_opening_m)
