@@ -210,8 +210,15 @@ def merge_pieces(labels: np.ndarray, min_area_px: float, max_merge_area_px: floa
     return graph.result()
 
 
+# Open cells (:func:`open_cells`); set on lab_a_scan and the offices of vrf_train, then left alone:
+OPENING_TOLERANCE = 0.45  # cosine: a wall running more than this towards the other tip is not a cell's side
+CELL_DEPTH_RATIO = 3.0  # a cell's area is at most this times the square of its width (not a corridor's dead end)
+CELL_TIP_RADIUS_M = 0.5  # wall tips are found in discs of this radius: walls up to about 0.25 m thick
+CELL_OPENING_SHARE = 0.35  # an open cell's opening makes at most this share of its perimeter
+
+
 def wall_tips(free: np.ndarray, radius_px: float, max_obstacle_share: float = 0.22,
-              min_offset: float = 0.3) -> np.ndarray:
+              min_offset: float = 0.3) -> tuple[np.ndarray, np.ndarray]:
     """Free ends of thin walls (door jambs, the side walls of cells open to an aisle).
 
     An obstacle pixel on the edge of free space is a tip when the obstacle covers at most
@@ -222,7 +229,8 @@ def wall_tips(free: np.ndarray, radius_px: float, max_obstacle_share: float = 0.
 
     Returns
     -------
-    (N, 2) int array of (row, col).
+    tips : (N, 2) int array of (row, col)
+    directions : (N, 2) float array, the unit (row, col) direction from each tip into its wall
     """
     obstacle = (~free).astype(np.float32)
     radius = max(1, int(round(radius_px)))
@@ -230,8 +238,9 @@ def wall_tips(free: np.ndarray, radius_px: float, max_obstacle_share: float = 0.
     disc = (rows**2 + cols**2 <= radius**2).astype(np.float32)
     count = cv2.filter2D(obstacle, -1, disc, borderType=cv2.BORDER_CONSTANT)
     spread = np.maximum(count, 1)
-    offset = np.hypot(cv2.filter2D(obstacle, -1, disc * rows, borderType=cv2.BORDER_CONSTANT) / spread,
-                      cv2.filter2D(obstacle, -1, disc * cols, borderType=cv2.BORDER_CONSTANT) / spread)
+    centre_row = cv2.filter2D(obstacle, -1, disc * rows, borderType=cv2.BORDER_CONSTANT) / spread
+    centre_col = cv2.filter2D(obstacle, -1, disc * cols, borderType=cv2.BORDER_CONSTANT) / spread
+    offset = np.hypot(centre_row, centre_col)
     edge = (obstacle > 0) & (cv2.dilate(free.astype(np.uint8), np.ones((3, 3), np.uint8)) > 0)
     tip = edge & (count <= max_obstacle_share * disc.sum()) & (offset >= min_offset * radius)
     tip[:radius], tip[-radius:], tip[:, :radius], tip[:, -radius:] = False, False, False, False
@@ -241,25 +250,30 @@ def wall_tips(free: np.ndarray, radius_px: float, max_obstacle_share: float = 0.
     order = np.lexsort((-offset[pixels[:, 0], pixels[:, 1]], label))
     first = np.ones(order.size, dtype=bool)
     first[1:] = label[order][1:] != label[order][:-1]
-    return pixels[order[first]]
+    tips = pixels[order[first]]
+    directions = np.stack([centre_row[tips[:, 0], tips[:, 1]], centre_col[tips[:, 0], tips[:, 1]]], axis=1)
+    return tips, directions / np.maximum(np.linalg.norm(directions, axis=1, keepdims=True), 1e-9)
 
 
-def open_cells(pieces: np.ndarray, free: np.ndarray, tips: np.ndarray, max_opening_px: float,
-               min_area_px: float, max_area_px: float, max_opening_share: float) -> np.ndarray:
+def open_cells(pieces: np.ndarray, free: np.ndarray, clearance: np.ndarray, tips: np.ndarray, directions: np.ndarray,
+               max_opening_px: float, min_area_px: float, max_area_px: float, max_opening_share: float) -> np.ndarray:
     """Split off small rooms whose opening runs between two wall tips (cells open to an aisle or hall).
 
     Every straight line through free space between two wall tips at most ``max_opening_px``
-    apart is drawn; a part of a piece that these lines bound is made a segment of its own when
+    apart is drawn where neither wall runs along the line towards the other tip (the cosine of
+    their angle at most ``OPENING_TOLERANCE``): the side walls of a cell, with or without jambs.
+    Of an oblique line between door jambs on the two walls of a corridor, one wall runs towards
+    the other tip. A part of a piece that these lines bound is made a segment of its own when
     its area is within ``min_area_px``-``max_area_px``, the lines make at most
     ``max_opening_share`` of its perimeter (walls close it on the other sides) and the rest of
-    its piece keeps at least ``min_area_px``. Other parts stay with their piece, so a line
-    across a corridor cuts nothing.
+    its piece keeps at least ``min_area_px``, and :func:`_open_cell` holds. Other parts stay
+    with their piece, so a line across a corridor cuts nothing.
 
     Parameters
     ----------
     pieces : (H, W) int array, pieces tiling ``free``
     free : (H, W) bool array
-    tips : (N, 2) int array, from :func:`wall_tips`
+    tips, directions : (N, 2) arrays, from :func:`wall_tips`
     max_opening_px, min_area_px, max_area_px, max_opening_share : float
 
     Returns
@@ -267,19 +281,25 @@ def open_cells(pieces: np.ndarray, free: np.ndarray, tips: np.ndarray, max_openi
     (H, W) int32 array, sequential labels tiling ``free``.
     """
     barrier = np.zeros(free.shape, dtype=np.uint8)
-    gaps = tips[None, :, :] - tips[:, None, :]
-    distance = np.hypot(gaps[..., 0], gaps[..., 1])
-    steps = np.linspace(0.15, 0.85, 16)
-    for i, j in zip(*np.nonzero(np.triu(distance <= max_opening_px, 1))):
-        along = tips[i] + steps[:, None] * gaps[i, j]
-        if free[np.round(along[:, 0]).astype(int), np.round(along[:, 1]).astype(int)].all():
-            cv2.line(barrier, (int(tips[i, 1]), int(tips[i, 0])), (int(tips[j, 1]), int(tips[j, 0])), 1, 1,
-                     cv2.LINE_8)
+    steps = np.linspace(0.15, 0.85, 16)[None, :, None]
+    for first in range(len(tips) - 1):
+        gaps = tips[first + 1:] - tips[first]
+        distance = np.hypot(gaps[:, 0], gaps[:, 1])
+        unit = gaps / np.maximum(distance, 1e-9)[:, None]
+        opening = ((distance <= max_opening_px) & (unit @ directions[first] <= OPENING_TOLERANCE)
+                   & (np.einsum("ij,ij->i", unit, directions[first + 1:]) >= -OPENING_TOLERANCE))
+        if not opening.any():
+            continue
+        along = np.round(tips[first] + steps * gaps[opening][:, None, :]).astype(int)  # (lines, steps, 2)
+        for second in (first + 1 + np.flatnonzero(opening))[free[along[..., 0], along[..., 1]].all(axis=1)]:
+            cv2.line(barrier, (int(tips[first, 1]), int(tips[first, 0])), (int(tips[second, 1]), int(tips[second, 0])),
+                     1, 1, cv2.LINE_8)
     if not barrier.any():
         return relabel_sequential(pieces)
-    parts = components(free & (barrier == 0))
-    count = int(parts.max())
-    area = np.bincount(parts.ravel(), minlength=count + 1)
+    count, parts, stats, _ = cv2.connectedComponentsWithStats((free & (barrier == 0)).astype(np.uint8),
+                                                              connectivity=4, ltype=cv2.CV_32S)
+    count -= 1
+    area = stats[:, cv2.CC_STAT_AREA].astype(np.int64)
     on_line = np.zeros(count + 1, dtype=np.int64)
     padded = np.pad(barrier, 1)
     for d_row, d_col in ((-1, 0), (1, 0), (0, -1), (0, 1)):
@@ -291,6 +311,10 @@ def open_cells(pieces: np.ndarray, free: np.ndarray, tips: np.ndarray, max_openi
     cell = ((area >= min_area_px) & (area <= max_area_px) & (on_line > 0)
             & (on_line <= max_opening_share * piece_perimeters(parts)) & (piece_area[owner] - area >= min_area_px))
     cell[0] = False
+    for label in np.flatnonzero(cell):
+        left, top, width, height = stats[label, :4]
+        window = (slice(max(top - 1, 0), top + height + 1), slice(max(left - 1, 0), left + width + 1))
+        cell[label] = _open_cell(parts[window] == label, barrier[window], clearance[window])
     new_label = np.zeros(count + 1, dtype=np.int64)
     new_label[cell] = int(pieces.max()) + 1 + np.arange(int(cell.sum()))
     split = np.where(cell[parts], new_label[parts], pieces)
@@ -298,8 +322,13 @@ def open_cells(pieces: np.ndarray, free: np.ndarray, tips: np.ndarray, max_openi
     return relabel_sequential(grow_regions(np.where(free, split, 0), free))
 
 
-CELL_TIP_RADIUS_M = 0.5  # wall tips are found in discs of this radius: walls up to about 0.25 m thick
-CELL_OPENING_SHARE = 0.35  # an open cell's opening makes at most this share of its perimeter
+def _open_cell(part: np.ndarray, barrier: np.ndarray, clearance: np.ndarray) -> bool:
+    """Whether a part bounded by opening lines is a cell: the line pixels beside it form one run (one opening,
+    not a stretch of corridor between two lines) and it is no longer than ``CELL_DEPTH_RATIO`` times its widest
+    passage (twice its largest clearance) is wide, as a square (not the dead end of a narrow corridor)."""
+    beside = cv2.dilate(part.astype(np.uint8), np.ones((3, 3), np.uint8)) & barrier
+    width = 2.0 * float(clearance[part].max())
+    return cv2.connectedComponents(beside, connectivity=8)[0] == 2 and part.sum() <= CELL_DEPTH_RATIO * width**2
 
 
 def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: float = 1.5,
@@ -396,8 +425,8 @@ def _segment_voronoi_crop(free: np.ndarray, resolution: float, *, min_room_area_
     pieces = cut_at_critical_points(skeleton, points)
     pieces = merge_pieces(pieces, min_area_px, max_merge_px, merge_border_fraction)
     if max_cell_opening_m > 0:
-        tips = wall_tips(coarse, CELL_TIP_RADIUS_M / step)
-        pieces = open_cells(pieces, coarse, tips, max_cell_opening_m / step, min_area_px, max_merge_px,
+        tips, directions = wall_tips(coarse, CELL_TIP_RADIUS_M / step)
+        pieces = open_cells(pieces, coarse, skeleton.clearance, tips, directions, max_cell_opening_m / step, min_area_px, max_merge_px,
                             CELL_OPENING_SHARE)
     seeds = fine_labels(pieces, factor, free.shape)
     return complete_segmentation(np.where(free, seeds, 0), free)
