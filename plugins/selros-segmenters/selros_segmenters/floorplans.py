@@ -163,7 +163,8 @@ def generate_floorplan(seed: int, kind: str | None = None, resolution: float = 0
         horizontal = list(np.arange(rng.uniform(0.0, 2.0), height - corridor_width, depth + corridor_width))
     else:
         horizontal = _corridor_positions(rng, height, int(rng.integers(1, 4)), corridor_width, 3.0)
-    vertical = _corridor_positions(rng, width, int(rng.integers(0, 3)), corridor_width, 3.0)
+    # A cells plan's aisles are joined by one cross corridor at least.
+    vertical = _corridor_positions(rng, width, int(rng.integers(1 if cells else 0, 3)), corridor_width, 3.0)
     if not horizontal:
         horizontal = [height / 2 - corridor_width / 2]
     corridors = [(0.0, y, width, y + corridor_width) for y in horizontal]
@@ -171,11 +172,14 @@ def generate_floorplan(seed: int, kind: str | None = None, resolution: float = 0
     xs = sorted({0.0, width} | {x for x in vertical} | {x + corridor_width for x in vertical})
     ys = sorted({0.0, height} | {y for y in horizontal} | {y + corridor_width for y in horizontal})
     blocks = [(bx0, by0, bx1, by1) for bx0, bx1 in zip(xs[:-1], xs[1:]) for by0, by1 in zip(ys[:-1], ys[1:])]
-    if cells:  # some blocks are open halls, part of the corridor network (the cell rows open onto them)
-        corridors += [(x0, y0, x1, y1) for x0, y0, x1, y1 in blocks
-                      if min(x1 - x0, y1 - y0) >= 3.0 and rng.random() < HALL_PROBABILITY]
     for x0, y0, x1, y1 in corridors:
         canvas.rect(canvas.rooms, x0 + wall / 2, y0 + wall / 2, x1 - wall / 2, y1 - wall / 2, CORRIDOR)
+    if cells:  # some blocks are open halls of the corridor network, without walls to it (cell rows open onto them)
+        halls = [(x0, y0, x1, y1) for x0, y0, x1, y1 in blocks
+                 if min(x1 - x0, y1 - y0) >= 3.0 and rng.random() < HALL_PROBABILITY]
+        for x0, y0, x1, y1 in halls:
+            canvas.rect(canvas.rooms, x0 - wall / 2, y0 - wall / 2, x1 + wall / 2, y1 + wall / 2, CORRIDOR)
+        corridors += halls
     corridor_mask = canvas.rooms == CORRIDOR
 
     def touches_corridor(x0: float, y0: float, x1: float, y1: float, side: str) -> bool:

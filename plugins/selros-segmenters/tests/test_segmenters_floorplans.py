@@ -8,7 +8,7 @@ from selros_core.metrics import segmentation_metrics
 from selros_core.registry import default_registry
 from selros_core.types import OccupancyMap
 
-from selros_segmenters.floorplans import CORRIDOR, KINDS, floorplan_corpus, generate_floorplan
+from selros_segmenters.floorplans import CELLS, CORRIDOR, KINDS, floorplan_corpus, generate_floorplan
 from selros_segmenters.furniture import furniture_statistics
 
 
@@ -24,7 +24,7 @@ def test_same_seed_same_plan_and_seeds_differ():
     assert first.free.shape != other.free.shape or (first.free != other.free).any()
 
 
-@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("kind", KINDS + (CELLS,))
 def test_plan_has_one_corridor_network_rooms_and_furniture(kind):
     plan = generate_floorplan(3, kind)
     # Ground truth exactly on the free pixels; furniture only takes free pixels away.
@@ -44,6 +44,22 @@ def test_plan_has_one_corridor_network_rooms_and_furniture(kind):
         assert cv2.connectedComponents((plan.rooms == room).astype(np.uint8), connectivity=4)[0] - 1 == 1
     assert cv2.connectedComponents(plan.free.astype(np.uint8), connectivity=4)[0] - 1 == 1
     assert plan.hallways == frozenset({CORRIDOR})
+
+
+def test_cell_plans_have_rows_of_small_cells_open_across_their_width():
+    plan = generate_floorplan(4, CELLS)
+    areas = np.bincount(plan.rooms.ravel()) * plan.resolution**2
+    rooms = np.flatnonzero(areas[CORRIDOR + 1:] > 0) + CORRIDOR + 1
+    cells = rooms[(areas[rooms] >= 3.5) & (areas[rooms] <= 6.5)]
+    assert cells.size >= 0.5 * rooms.size and cells.size >= 20
+    # An open cell shares most of its width with the aisle (an office's door takes a third at most).
+    pairs = [(plan.rooms[:, :-1], plan.rooms[:, 1:]), (plan.rooms[:-1, :], plan.rooms[1:, :])]
+    shared = sum(np.bincount(np.where(a == CORRIDOR, b, a)[(a != b) & ((a == CORRIDOR) | (b == CORRIDOR))],
+                             minlength=plan.rooms.max() + 1) for a, b in pairs) * plan.resolution
+    assert np.median(shared[cells] / np.sqrt(areas[cells])) >= 0.6
+    offices = generate_floorplan(4, "office")
+    office_areas = np.bincount(offices.rooms.ravel()) * offices.resolution**2
+    assert np.median(office_areas[CORRIDOR + 1:][office_areas[CORRIDOR + 1:] > 0]) > 6.5
 
 
 def test_corpus_cycles_through_the_kinds_and_bad_input_is_refused():

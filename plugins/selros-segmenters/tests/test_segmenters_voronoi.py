@@ -144,3 +144,42 @@ def test_plain_function_rejects_masks_without_free_space_or_pixels():
         segment_voronoi(np.zeros((0, 30), dtype=bool), 0.05)
     with pytest.raises(SelrosError, match="resolution"):
         segment_voronoi(np.ones((30, 30), dtype=bool), -1.0)
+
+
+def hall_with_open_cells(resolution: float = 0.05) -> np.ndarray:
+    """Ground truth of a 13 m x 8 m hall with a row of five 2.2 m x 2.2 m cells in its top, each open to the hall
+    across its whole width (0.2 m side walls without jambs), and a corridor below the hall with a door from
+    the hall and two door openings in its far wall."""
+    def px(metres: float) -> int:
+        return int(round(metres / resolution))
+
+    rooms = np.zeros((px(14.0), px(13.6)), dtype=np.int32)
+    rooms[px(0.2):px(8.6), px(0.2):px(13.4)] = 1  # the hall, around the row of cells
+    rooms[px(0.2):px(2.6), px(0.8):px(12.8)] = 0  # the row's walls
+    for index in range(5):
+        x0 = 1.0 + index * 2.36
+        rooms[px(0.4):px(2.6), px(x0):px(x0 + 2.16)] = 2 + index
+    rooms[px(9.8):px(11.8), px(0.2):px(13.4)] = 7  # a corridor, entered through a door from the hall
+    rooms[px(8.6):px(9.8), px(6.0):px(6.9)] = 7
+    rooms[px(12.0):px(13.8), px(0.2):px(6.6)] = 8  # two rooms beyond it, their doors' jambs 2 m from the
+    rooms[px(12.0):px(13.8), px(6.8):px(13.4)] = 9  # hall door's across the corridor
+    rooms[px(11.8):px(12.0), px(5.0):px(5.9)] = 8
+    rooms[px(11.8):px(12.0), px(7.5):px(8.4)] = 9
+    return rooms
+
+
+def test_cells_open_across_their_width_are_split_off_and_corridors_are_not():
+    rooms = hall_with_open_cells()
+    cells = np.where(rooms > 0, FREE, OCCUPIED).astype(np.uint8)
+    occupancy = OccupancyMap(cells=cells, resolution=0.05)
+    labels = VoronoiSegmenter().segment(occupancy)
+    without = VoronoiSegmenter(VoronoiSegmenter.Params(max_cell_opening_m=0.0)).segment(occupancy)
+    for cell in range(2, 7):  # each cell its own segment, not part of the hall's
+        segment = np.bincount(labels[rooms == cell]).argmax()
+        assert (labels == segment).sum() <= 1.2 * (rooms == cell).sum()
+    assert_rooms_found(labels, rooms, 0.9)
+    # Without the rule the clearance never narrows at a cell's opening: cells stay with the hall.
+    assert segmentation_metrics(rooms, without, mask=rooms > 0)["iou"] < 0.5
+    # The corridor and the hall each stay whole, and the rooms beyond it are found.
+    for room in (1, 7, 8, 9):
+        assert np.bincount(labels[rooms == room]).max() >= 0.9 * (rooms == room).sum()
