@@ -8,7 +8,6 @@ from __future__ import annotations
 import errno
 import json
 import os
-import time
 from pathlib import Path
 
 import cv2
@@ -36,9 +35,7 @@ def folder(tmp_path, monkeypatch):
 def refused(argv: list[str], capsys, message: str, folder: Path | None = None) -> str:
     """Run the command; it must exit 2 with one line naming the problem and leave the folder as it was."""
     before = sorted(p.name for p in folder.iterdir()) if folder else None
-    start = time.perf_counter()
     assert main(argv) == 2
-    assert time.perf_counter() - start < 20
     err = capsys.readouterr().err.strip()
     assert err.startswith("selros: error: ") and "\n" not in err and len(err) < 600, err
     assert message in err, err

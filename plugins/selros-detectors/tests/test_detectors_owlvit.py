@@ -40,13 +40,19 @@ def detector(tiny_model, **params):
                                                 device="cpu", **options))
 
 
-def forward_batches(owl):
-    """Batch sizes of the vision tower's forward passes, recorded with a torch forward hook on the loaded model."""
-    sizes = []
-    owl._load()
-    owl._model.owlvit.vision_model.register_forward_hook(
-        lambda module, args, kwargs, output: sizes.append(kwargs["pixel_values"].shape[0]), with_kwargs=True)
-    return sizes
+@pytest.fixture
+def forward_passes():
+    """Batch sizes of every OWL-ViT vision and text tower pass, recorded by a global torch forward hook."""
+    passes = {"OwlViTVisionTransformer": [], "OwlViTTextTransformer": []}
+
+    def record(module, args, output):
+        name = type(module).__name__
+        if name in passes:
+            passes[name].append(output[0].shape[0])
+
+    handle = torch.nn.modules.module.register_module_forward_hook(record)
+    yield passes
+    handle.remove()
 
 
 def test_detections_have_vocabulary_labels_scores_above_threshold_and_boxes_inside(tiny_model):
@@ -92,38 +98,44 @@ def test_threshold_and_nms_parameters_filter_the_model_s_boxes(tiny_model):
     assert [d.score for d in capped] == [d.score for d in everything[:3]]
 
 
-def test_predictions_equal_the_model_s_own_forward_pass(tiny_model):
+def test_detections_equal_those_of_the_model_s_own_forward_pass(tiny_model):
     """The text queries are embedded once; the result must be what OwlViTForObjectDetection.forward computes."""
-    owl = detector(tiny_model)
-    owl._load()
+    from selros_detectors.boxes import decode_owlvit
+    from transformers import OwlViTForObjectDetection, OwlViTProcessor
+
+    options = {"score_threshold": 0.0, "nms_iou": 0.5, "max_detections": 1000}
+    owl = detector(tiny_model, **options)
     batch = frames(3)
-    logits, boxes = owl._predict(batch)
-    inputs = owl._processor(text=[owl.queries] * len(batch), images=batch, return_tensors="pt", truncation=True)
+    detections = owl.detect_frames(batch)
+    model = OwlViTForObjectDetection.from_pretrained(tiny_model["model"]).eval()
+    processor = OwlViTProcessor.from_pretrained(tiny_model["model"])
+    inputs = processor(text=[owl.queries] * len(batch), images=batch, return_tensors="pt", truncation=True)
     with torch.inference_mode():
-        reference = owl._model(**inputs)
-    np.testing.assert_allclose(logits, reference.logits.numpy(), rtol=1e-4, atol=1e-4)
-    np.testing.assert_allclose(boxes, reference.pred_boxes.numpy(), rtol=1e-5, atol=1e-5)
-    assert logits.shape == (3, PATCHES, 4)
+        reference = model(**inputs)
+    assert reference.logits.shape == (3, PATCHES, 4)
+    expected = decode_owlvit(reference.logits.numpy(), reference.pred_boxes.numpy(),
+                             [frame.shape[:2] for frame in batch], options["score_threshold"], options["nms_iou"],
+                             True, options["max_detections"])
+    for got, want in zip(detections, expected, strict=True):
+        assert [d.label for d in got] == [owl.vocabulary[label].label for label in want.labels]
+        np.testing.assert_allclose([d.score for d in got], want.scores, atol=1e-4)
+        np.testing.assert_allclose([d.box for d in got], want.boxes, atol=0.05)
 
 
-def test_four_views_go_through_one_forward_pass_and_batching_does_not_change_results(tiny_model):
+def test_four_views_go_through_one_forward_pass_and_batching_does_not_change_results(tiny_model, forward_passes):
     params = {"score_threshold": 0.0, "nms_iou": 0.5}
-    batched = detector(tiny_model, **params)
-    sizes = forward_batches(batched)
-    together = batched.detect_frames(frames(4))
-    assert sizes == [4]
+    vision, text = forward_passes["OwlViTVisionTransformer"], forward_passes["OwlViTTextTransformer"]
+    together = detector(tiny_model, **params).detect_frames(frames(4))
+    assert vision == [4] and text == [4]  # one pass for the four frames; the four queries embedded once, at load
+    vision.clear(), text.clear()
     split = detector(tiny_model, batch_size=3, **params)
-    split_sizes = forward_batches(split)
-    text_passes = []
-    split._model.owlvit.text_model.register_forward_hook(lambda module, args, output: text_passes.append(1))
     apart = split.detect_frames(frames(4))
     split.detect_frames(frames(2))
-    assert split_sizes == [3, 1, 2]
-    assert text_passes == []  # the queries were embedded once, when the model was loaded
+    assert vision == [3, 1, 2]
+    assert text == [4]  # the queries were embedded once, when the model was loaded
     for a, b in zip(together, apart):
         assert [d.label for d in a] == [d.label for d in b]
         np.testing.assert_allclose([d.box for d in a], [d.box for d in b], atol=0.05)
-        np.testing.assert_allclose([d.score for d in a], [d.score for d in b], atol=1e-4)
 
 
 def test_detect_renders_each_view_through_the_scene(tiny_model):

@@ -1,4 +1,3 @@
-import time
 
 import cv2
 import numpy as np
@@ -103,15 +102,6 @@ def test_bad_room_requests_are_clear_errors():
         generate_home(0, rooms=11)
     with pytest.raises(SelrosError, match="Hallway"):
         generate_home(0, rooms=["Kitchen", "Hallway"])
-
-
-def test_generation_is_fast():
-    # a loose guard on a shared machine; benchmarks/procthor_pipeline.py measures the 50 homes/s target
-    generate_home(0)
-    start = time.perf_counter()
-    for seed in range(20):
-        generate_home(seed)
-    assert 20 / (time.perf_counter() - start) > 15
 
 
 def test_registered_environment_builds_the_same_home():

@@ -45,9 +45,13 @@ def test_pacer_spaces_concurrent_callers_evenly():
     assert all(later - earlier >= 0.095 for earlier, later in zip(starts, starts[1:]))
 
 
-def test_pacer_without_a_limit_never_waits():
-    pacer = RequestPacer(requests_per_minute=None)
-    started = time.monotonic()
+def test_pacer_without_a_limit_never_waits(monkeypatch):
+    sleeps = []
+    monkeypatch.setattr(time, "sleep", sleeps.append)
     for _ in range(100):
-        pacer.wait()
-    assert time.monotonic() - started < 0.05
+        RequestPacer(requests_per_minute=None).wait()
+    assert sleeps == []
+    limited = RequestPacer(requests_per_minute=60)
+    for _ in range(3):
+        limited.wait()
+    assert sleeps == pytest.approx([1.0, 2.0], abs=0.1)  # the same hook sees a limit's waits (no time passes)

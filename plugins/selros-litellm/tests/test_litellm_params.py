@@ -21,8 +21,10 @@ def build(registry: Registry, **params):
     ({}, "give exactly one of model"),
     ({"model": "openai/gpt-4o-mini", "model_env": "SELROS_LLM_MODEL"}, "give exactly one of model"),
     ({"model": "openai/gpt-4o-mini", "temprature": 0.3}, "backend.params.temprature: unknown key; valid keys: model,"),
-    ({"model": "openai/gpt-4o-mini", "structured_output": "yes"}, "backend.params.structured_output"),
-    ({"model": "openai/gpt-4o-mini", "concurrency": 0}, "backend.params.concurrency"),
+    ({"model": "openai/gpt-4o-mini", "structured_output": "yes"},
+     "backend.params.structured_output: Input should be 'auto', 'on' or 'off'"),
+    ({"model": "openai/gpt-4o-mini", "concurrency": 0}, "backend.params.concurrency: Input should be greater than or "
+                                                        "equal to 1"),
     ({"model": "openai/gpt-4o-mini", "provider_options": {"api_key": "abc"}}, "use api_key_env instead"),
     ({"model": "openai/gpt-4o-mini", "provider_options": {"timeout": 3}}, "use timeout_s instead"),
     ({"model": "openai/gpt-4o-mini", "provider_options": {"aws_secret_access_key": "abc"}}, "looks like a secret"),
@@ -36,11 +38,13 @@ def test_bad_parameters_get_one_clear_error(registry, params, expected):
     assert expected in str(caught.value)
 
 
-def test_token_counts_are_options_not_secrets(registry, monkeypatch):
-    monkeypatch.setenv("OPENAI_API_KEY", "sk-test-not-a-real-key")
-    backend = build(registry, model="openai/o3-mini", temperature=None, max_tokens=None,
-                    provider_options={"max_completion_tokens": 4000, "reasoning_effort": "low"})
-    assert backend.params.provider_options["max_completion_tokens"] == 4000
+def test_token_counts_are_options_not_secrets(chat_server, make_backend):
+    from selros_core import CompletionRequest, Message
+
+    backend = make_backend(provider_options={"max_completion_tokens": 4000, "top_logprobs": 2}, max_tokens=None)
+    backend.complete(CompletionRequest(messages=[Message(role="user", content="Room 1 has a bed.")]))
+    body = chat_server.requests[0].body
+    assert (body["max_completion_tokens"], body["top_logprobs"]) == (4000, 2)
 
 
 def test_a_key_given_where_a_variable_name_belongs_is_refused_without_echoing_it(registry):

@@ -203,7 +203,7 @@ def test_bad_bag_contents_get_one_clear_error(tmp_path, two_rooms, make_grid, to
 
 def test_missing_bag_and_bad_targets_fail_before_any_work(tmp_path, two_rooms, make_grid, capsys):
     assert main(["run", str(bag_recipe(tmp_path, tmp_path / "nowhere.mcap")), "--out", str(tmp_path / "o")]) == 2
-    assert "bag " in capsys.readouterr().err
+    assert "nowhere.mcap does not exist; give" in capsys.readouterr().err
     bag = record(tmp_path / "run.mcap", [("/map", 10**9, make_grid(two_rooms))])
     existing = tmp_path / "existing"
     existing.mkdir()
@@ -257,7 +257,7 @@ def test_listing_plugins_imports_no_ros_library():
         assert listed in done.stdout
 
 
-def test_example_recipe_on_a_sample_bag_and_its_preview(tmp_path, monkeypatch):
+def test_example_recipe_on_a_sample_bag_and_its_preview(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     assert sample_bag_main(["run.mcap", "--seed", "7"]) == 0
     recipe = Path(__file__).resolve().parents[3] / "examples" / "ros_bag.yaml"
@@ -270,4 +270,8 @@ def test_example_recipe_on_a_sample_bag_and_its_preview(tmp_path, monkeypatch):
         max(grid.info.width, grid.info.height) / min(grid.info.width, grid.info.height), rel=0.01)
     tints = {tuple(pixel) for pixel in image.reshape(-1, 3)[::97]}
     assert len(semantic["rooms"]) >= 2 and len(tints) > len(semantic["rooms"])
+    capsys.readouterr()
     assert preview_main([str(tmp_path / "run.mcap"), "x.png"]) == 2  # the input bag holds no results
+    assert "run.mcap has no /map and /selros/rooms; write one with `selros run ... --bag`" in \
+        capsys.readouterr().err
+    assert not (tmp_path / "x.png").exists()

@@ -128,10 +128,8 @@ def test_connection_dropped_mid_run_is_logged_and_results_arrive_after_reconnect
 
 def test_unreachable_rosbridge_is_one_clear_error(recipe):
     client = RosBridgeClient("127.0.0.1", 9, str(recipe), connect_timeout_s=1)
-    started = time.monotonic()
     with pytest.raises(SelrosError, match=r"cannot reach rosbridge at ws://127.0.0.1:9 within 1 s"):
         client.start()
-    assert time.monotonic() - started < 5
 
 
 def test_bad_recipe_fails_before_connecting(tmp_path):

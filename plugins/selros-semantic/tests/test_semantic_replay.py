@@ -4,7 +4,6 @@ import pytest
 
 from selros_core import SelrosError, Transcript, default_registry
 from selros_semantic.labeler import HierarchicalLabeler
-from selros_semantic.prompts import PromptSet
 from selros_semantic.replay import ReplayBackend
 
 
@@ -35,11 +34,10 @@ def test_a_miss_names_the_request(tmp_path, home, segment):
     _run(ReplayBackend(ReplayBackend.Params(path=str(cassette), mode="record")), home)
     player = ReplayBackend(ReplayBackend.Params(path=str(cassette), mode="replay"))
     other = [segment(1, ["sofa"], area_m2=20.0)]
-    with pytest.raises(SelrosError, match=r"has no answer for the room-level request 'room_guess' starting "
-                                          r"'Room-level question: consider this one segment"):
-        player.complete(HierarchicalLabeler()._room_request(other[0], PromptSet(), True))
     info, transcript = _run(player, other)  # inside a run, a miss becomes a fallback with a warning
     assert transcript.entries[0].error.startswith("SelrosError: replay cassette")
+    assert "has no answer for the room-level request 'room_guess' starting 'Room-level question: consider this " \
+           "one segment" in transcript.entries[0].error
     assert any("not labelled" in w for w in info.warnings)
 
 
