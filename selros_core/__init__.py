@@ -16,7 +16,7 @@ _MODULE_OF = {
         "Command", "Completion", "CompletionRequest", "DatasetReader", "Environment", "Exporter", "LLMBackend",
         "MapReader", "Merger", "Message", "ObjectDetector", "Plugin", "Query", "RoomInterpreter", "Segmenter",
         "SemanticLabeler", "Transcript", "TranscriptEntry"), "interfaces"),
-    **dict.fromkeys(("PluginSpec", "Registry", "default_registry"), "registry"),
+    **dict.fromkeys(("PluginSpec", "Registry", "default_registry", "use_registry"), "registry"),
     **dict.fromkeys((
         "FREE", "OCCUPIED", "ROOM_TYPES", "UNKNOWN", "Boundary", "DetectedObject", "GroundTruth",
         "ImprovedSegmentation", "OccupancyMap", "RoomInfo", "Scene", "SegmentFacts", "Segmentation", "SemanticInfo",

@@ -30,6 +30,8 @@ import importlib.metadata
 import re
 import types
 import typing
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -434,3 +436,14 @@ def default_registry() -> Registry:
     if _default is None:
         _default = Registry()
     return _default
+
+
+@contextmanager
+def use_registry(registry: Registry) -> Iterator[Registry]:
+    """Make ``registry`` the one :func:`default_registry` returns (recipes, the command line) inside the block."""
+    global _default
+    previous, _default = _default, registry
+    try:
+        yield registry
+    finally:
+        _default = previous

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from pydantic import BaseModel, ConfigDict
 
-from selros_core import OccupancyMap, SelrosError, registry as registry_module
+from selros_core import OccupancyMap, SelrosError, use_registry
 from selros_core.cli import main
 from selros_core.hookspecs import hookimpl
 from selros_core.interfaces import Command, Exporter, MapReader
@@ -66,7 +66,7 @@ class GreetCommand(Command):
 
 
 @pytest.fixture
-def extended(monkeypatch):
+def extended():
     """A fresh process-wide registry with the core's plugins, the in-test stages and the extensions above."""
     registry = Registry()
     for (kind, name), cls in TEST_PLUGINS.items():
@@ -76,8 +76,8 @@ def extended(monkeypatch):
     registry.add("exporter", "summary", SummaryExporter)
     registry.add("command", "greet", GreetCommand)
     registry.add("command", "run", GreetCommand)  # a core command's name: the core command keeps it
-    monkeypatch.setattr(registry_module, "_default", registry)
-    return registry
+    with use_registry(registry):
+        yield registry
 
 
 def test_map_reader_found_by_suffix_and_by_a_file_a_folder_holds(tmp_path, extended):
@@ -138,24 +138,25 @@ def test_plugin_command_parses_its_own_arguments(extended, capsys):
 def test_core_commands_keep_their_names_and_reject_unknown_arguments(tmp_path, extended, capsys):
     with pytest.raises(SystemExit):
         main(["run", "--name", "robot"])
-    assert "hello" not in capsys.readouterr().out
+    out, err = capsys.readouterr()
+    assert "hello" not in out and "unrecognized arguments: --name" in err
     with pytest.raises(SystemExit):
         main(["plugins", "--bogus"])
     assert "unrecognized arguments: --bogus" in capsys.readouterr().err
 
 
-def test_listing_and_help_never_import_plugin_targets(monkeypatch, capsys):
+def test_listing_and_help_never_import_plugin_targets(capsys):
     registry = Registry(load_entry_points=False)
     registry.register(type("Lazy", (), {"selros_plugins": staticmethod(_lazy_specs)})(), "lazy-dist")
-    monkeypatch.setattr(registry_module, "_default", registry)
-    assert main(["plugins"]) == 0
-    listing = capsys.readouterr().out
-    assert "map-reader:" in listing and ".never" in listing and "ghost" in listing
-    with pytest.raises(SystemExit):
-        main(["--help"])
-    assert "ghost" in capsys.readouterr().out
-    assert main(["ghost"]) == 2
-    assert "failed to import no_such_module_abc:Ghost" in capsys.readouterr().err
+    with use_registry(registry):
+        assert main(["plugins"]) == 0
+        listing = capsys.readouterr().out
+        assert "map-reader:" in listing and ".never" in listing and "ghost" in listing
+        with pytest.raises(SystemExit):
+            main(["--help"])
+        assert "ghost" in capsys.readouterr().out
+        assert main(["ghost"]) == 2
+        assert "failed to import no_such_module_abc:Ghost" in capsys.readouterr().err
 
 
 @hookimpl

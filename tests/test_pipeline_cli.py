@@ -4,6 +4,7 @@ import cv2
 import numpy as np
 import pytest
 
+from selros_core import SelrosError
 from selros_core.cli import main
 from selros_core.inputs import load_scene
 from selros_core.outputs import write_outputs
@@ -209,7 +210,7 @@ def test_metrics_do_not_depend_on_how_ids_are_numbered():
     small = segmentation_metrics(gt, pred)
     big = segmentation_metrics(gt * 30000, np.where(pred == 2, 65000, pred))
     assert small == big
-    with pytest.raises(Exception, match="no ground-truth room pixel lies inside the evaluation mask"):
+    with pytest.raises(SelrosError, match="no ground-truth room pixel lies inside the evaluation mask"):
         segmentation_metrics(gt, pred, mask=np.zeros(gt.shape, bool))
 
 

@@ -8,7 +8,7 @@ import pytest
 
 from selros_core import Segmenter, SelrosError
 from selros_core.hookspecs import hookimpl
-from selros_core.registry import PluginSpec, Registry
+from selros_core.registry import PluginSpec, Registry, default_registry, use_registry
 
 from core_fixtures import ComponentSegmenter
 
@@ -320,3 +320,16 @@ def test_a_missing_recipe_default_names_the_distribution_that_provides_it():
     with pytest.raises(SelrosError, match=r"unknown detector plugin 'visibility' \(a recipe's default; it comes "
                                           r"with selros-environments: pip install plugins/selros-environments\)"):
         Registry(load_entry_points=False).create("detector", "visibility")
+
+
+def test_use_registry_makes_a_registry_the_default_inside_the_block_only():
+    before = default_registry()
+    mine = Registry(load_entry_points=False)
+    mine.add("segmenter", "components", ComponentSegmenter)
+    with use_registry(mine) as active:
+        assert default_registry() is mine is active
+        assert default_registry().names("segmenter") == ["components"]
+    assert default_registry() is before
+    with pytest.raises(RuntimeError), use_registry(mine):
+        raise RuntimeError("a failing block")
+    assert default_registry() is before

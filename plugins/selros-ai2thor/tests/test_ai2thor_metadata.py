@@ -47,7 +47,8 @@ def test_in_frame_source_reports_what_the_instance_segmentation_shows():
 def test_segmentation_dependent_options_need_the_segmentation():
     with pytest.raises(SelrosError, match="render_instance_segmentation"):
         detections_from_metadata(OBJECTS, None, None, source="in_frame")
-    with pytest.raises(SelrosError, match="min_pixels"):
+    with pytest.raises(SelrosError, match="min_pixels needs the frame's instance segmentation; set render_instance_segmentation: true .* or "
+                       "min_pixels: 0"):
         detections_from_metadata(OBJECTS, None, None, source="visible", min_pixels=10)
     assert [d.label for d in detections_from_metadata(OBJECTS, None, None, source="visible")] == [
         "Sofa", "Floor", "Television"]

@@ -96,5 +96,5 @@ def test_registered_with_params(tmp_path):
     reader = default_registry().create("dataset", "map-folder", {"maps": "furnished", "resolution": 0.1})
     assert reader.home_ids(str(tmp_path)) == ["office_furnitures"]
     assert reader.load(str(tmp_path), "office_furnitures").map.resolution == 0.1
-    with pytest.raises(SelrosError, match="maps"):
+    with pytest.raises(SelrosError, match="dataset.params.maps: Input should be 'plain', 'furnished' or 'both'"):
         default_registry().create("dataset", "map-folder", {"maps": "all"})

@@ -30,5 +30,5 @@ def test_reader_gives_release_like_homes():
         "seed": 5, "resolution": 0.05, "overrides": {"own_rate": 0, "neighbour_rate": 0, "far_rate": 0,
                                                      "home_wide_labels": 0, "fixtures": 0, "hallucinations": 0}})
     assert all(labels == [] for labels in quiet.load("3", ids[2]).objects.values())
-    with pytest.raises(SelrosError, match="kind"):
+    with pytest.raises(SelrosError, match="dataset.params.kind: Input should be 'mixed', '02m' or '025m'"):
         default_registry().create("dataset", "release-like", {"kind": "1m"})

@@ -191,7 +191,7 @@ def test_recipe_parameters_are_validated_by_the_registry(tiny_model, tmp_path):
     registry = Registry()
     with pytest.raises(SelrosError, match="query_template must contain {} exactly once"):
         registry.create("detector", "owlvit", {"query_template": "a photo"})
-    with pytest.raises(SelrosError, match="score_threshold"):
+    with pytest.raises(SelrosError, match="detector.params.score_threshold: Input should be less than or equal to 1"):
         registry.create("detector", "owlvit", {"score_threshold": 1.5})
     with pytest.raises(SelrosError, match="vocabulary file .* does not exist"):
         registry.create("detector", "owlvit", {"vocabulary": str(tmp_path / "none.txt")})

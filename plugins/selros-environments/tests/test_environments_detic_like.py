@@ -65,7 +65,7 @@ def test_detector_plugin_reports_the_viewers_room_over_its_views():
     per_view = detector.detect(scene, views)
     labels = {d.label for detections in per_view for d in detections}
     assert len(per_view) == 4 and labels and labels <= names_of(["Sink", "Toilet"])
-    with pytest.raises(SelrosError, match="own_rate"):
+    with pytest.raises(SelrosError, match=r"overrides \{'own_rate': 2.0\} are not valid rates of own_rate, .*less than or equal to 1"):
         default_registry().create("detector", "detic-like", {"overrides": {"own_rate": 2.0}})
     with pytest.raises(SelrosError, match="kinds are"):
         fitted_model("3m")

@@ -94,7 +94,7 @@ def test_environment_params_select_the_reachable_raster():
     assert scene.meta["raster"]["kind"] == "reachable" and scene.map.resolution == 0.25
     fine = generate_home(4, resolution=0.25)
     assert (scene.map.cells == FREE).sum() < (fine.map.cells == FREE).sum()
-    with pytest.raises(SelrosError, match="raster"):
+    with pytest.raises(SelrosError, match="environment.params.raster: Input should be 'fine' or 'reachable'"):
         registry.create("environment", "home-simulator", {"raster": "blocky"})
     procthor = registry.load_class("environment", "procthor")
     assert procthor.Params(path="x.json", raster="reachable", furniture_in_map=False).reachable_grid() == GRID

@@ -192,5 +192,5 @@ def test_detector_is_seeded_and_deterministic():
 def test_scene_without_objects_gives_empty_lists_and_bad_params_are_rejected():
     scene = Scene(id="empty", map=OccupancyMap(cells=np.zeros((10, 10), np.uint8), resolution=0.1))
     assert VisibilityDetector().detect(scene, [View(x=0.5, y=0.5, heading=0)] * 2) == [[], []]
-    with pytest.raises(SelrosError, match="miss_rate"):
+    with pytest.raises(SelrosError, match="detector.params.miss_rate: Input should be less than or equal to 1"):
         default_registry().create("detector", "visibility", {"miss_rate": 1.5})

@@ -6,13 +6,12 @@ import signal
 import subprocess
 import sys
 import threading
-import time
 
 import numpy as np
 import pytest
 from pydantic import BaseModel, ConfigDict
 
-from selros_core import Segmenter, SelrosError, registry as registry_module
+from selros_core import Segmenter, SelrosError, use_registry
 from selros_core.cli import main
 from selros_core.registry import Registry
 from selros_ros.bridge import RosBridgeClient
@@ -99,31 +98,31 @@ class GatedSegmenter(Segmenter):
 
 
 def test_connection_dropped_mid_run_is_logged_and_results_arrive_after_reconnecting(
-        rosbridge, make_grid, two_rooms, tmp_path, monkeypatch, caplog):
+        rosbridge, make_grid, two_rooms, tmp_path, caplog):
     registry = Registry()
     registry.add("segmenter", "test-gated", GatedSegmenter)
-    monkeypatch.setattr(registry_module, "_default", registry)
-    recipe = tmp_path / "gated.yaml"
-    recipe.write_text("segmenter: {name: test-gated}\ndetector: null\nlabeler: null\n")
-    client = RosBridgeClient("127.0.0.1", rosbridge.port, str(recipe), debounce_s=0.0, connect_timeout_s=5)
-    client.start()
-    try:
-        rosbridge.publish("/map", make_grid(two_rooms))
-        assert GatedSegmenter.entered.wait(10)
-        rosbridge.drop_clients()
-        assert rosbridge.wait_for(lambda: "lost the connection to rosbridge" in caplog.text, 10)
-        GatedSegmenter.gate.set()  # the run ends while the bridge is away or reconnecting
-        assert rosbridge.wait_for(lambda: semantic_count(rosbridge) >= 1, 20)
-        assert rosbridge.connections_opened == 2
-        rooms = rosbridge.published["/selros/rooms"][-1]
-        assert sorted(set(rooms["data"])) == [-1, 0, 1, 2]
-        # after reconnecting the client subscribes again: a new map is served too
-        assert rosbridge.wait_for(lambda: sum(op["op"] == "subscribe" for op in rosbridge.ops) == 2, 10)
-        served = semantic_count(rosbridge)
-        rosbridge.publish("/map", make_grid(two_rooms, stamp=(9, 9)))
-        assert rosbridge.wait_for(lambda: semantic_count(rosbridge) > served)
-    finally:
-        client.close()
+    with use_registry(registry):
+        recipe = tmp_path / "gated.yaml"
+        recipe.write_text("segmenter: {name: test-gated}\ndetector: null\nlabeler: null\n")
+        client = RosBridgeClient("127.0.0.1", rosbridge.port, str(recipe), debounce_s=0.0, connect_timeout_s=5)
+        client.start()
+        try:
+            rosbridge.publish("/map", make_grid(two_rooms))
+            assert GatedSegmenter.entered.wait(10)
+            rosbridge.drop_clients()
+            assert rosbridge.wait_for(lambda: "lost the connection to rosbridge" in caplog.text, 10)
+            GatedSegmenter.gate.set()  # the run ends while the bridge is away or reconnecting
+            assert rosbridge.wait_for(lambda: semantic_count(rosbridge) >= 1, 20)
+            assert rosbridge.connections_opened == 2
+            rooms = rosbridge.published["/selros/rooms"][-1]
+            assert sorted(set(rooms["data"])) == [-1, 0, 1, 2]
+            # after reconnecting the client subscribes again: a new map is served too
+            assert rosbridge.wait_for(lambda: sum(op["op"] == "subscribe" for op in rosbridge.ops) == 2, 10)
+            served = semantic_count(rosbridge)
+            rosbridge.publish("/map", make_grid(two_rooms, stamp=(9, 9)))
+            assert rosbridge.wait_for(lambda: semantic_count(rosbridge) > served)
+        finally:
+            client.close()
 
 
 def test_unreachable_rosbridge_is_one_clear_error(recipe):

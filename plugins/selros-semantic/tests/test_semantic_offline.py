@@ -231,6 +231,8 @@ def test_room_areas_scale_with_a_small_mapped_home(segment):
     # with the everyday areas a 6 m² living room is too small and joins the bedroom it sees
     assert labels(0.0) == {1: "Bathroom1", 2: "Bedroom1", 3: "Bedroom1", 4: "Kitchen1"}
     assert labels(1.0) == {1: "Bathroom1", 2: "Bedroom1", 3: "LivingRoom1", 4: "Kitchen1"}
+    # knowledge/rooms.yaml: typical area x expected count (counts 0, 1, 2, ... weighted by their probabilities):
+    # kitchen 10 m² x 0.97 + living room 20 x 1.1 + bedroom 12 x 1.9 + bathroom 6 x 1.6 = 64.1 m²
     assert load_knowledge().expected_home_area_m2 == pytest.approx(64.1, abs=0.1)
 
 
