@@ -1,0 +1,97 @@
+"""What a run promises beyond its outputs: stage callbacks, the recipe's headings, the default output
+folder, and the input limits raised through their environment variables."""
+
+import json
+
+import pytest
+import yaml
+
+from selros_core import SelrosError, use_registry
+from selros_core.cli import main
+from selros_core.limits import parse_yaml
+from selros_core.pipeline import Pipeline
+from selros_core.recipe import parse_recipe
+from selros_core.registry import Registry
+
+from core_fixtures import TEST_PLUGINS, TEST_RECIPE, FixedEnvironment, NearestObjectDetector
+
+STAGES = ["segment", "interpret", "observe", "label", "merge"]
+
+
+class HeadingRecorder(NearestObjectDetector):
+    """The nearest-object detector, remembering the headings of every call's views."""
+
+    calls: list[list[float]] = []
+
+    def detect(self, scene, views):
+        HeadingRecorder.calls.append([view.heading for view in views])
+        return super().detect(scene, views)
+
+
+@pytest.fixture
+def registry():
+    registry = Registry()
+    for (kind, name), cls in TEST_PLUGINS.items():
+        registry.add(kind, name, cls)
+    registry.add("detector", "test-headings", HeadingRecorder)
+    with use_registry(registry):
+        yield registry
+
+
+def test_on_stage_reports_every_stage_once_in_order(registry):
+    stages = []
+    result = Pipeline.from_recipe(parse_recipe(yaml.safe_load(TEST_RECIPE))).run(FixedEnvironment().load(),
+                                                                                 on_stage=stages.append)
+    assert stages == STAGES and list(result.timings) == STAGES
+    without_labeler = parse_recipe(yaml.safe_load(TEST_RECIPE) | {"labeler": None, "detector": None})
+    stages.clear()
+    Pipeline.from_recipe(without_labeler).run(FixedEnvironment().load(), on_stage=stages.append)
+    assert stages == STAGES
+
+
+def test_the_recipe_s_headings_reach_the_detector_for_every_segment(registry):
+    recipe = yaml.safe_load(TEST_RECIPE) | {"detector": {"name": "test-headings"}, "viewpoint": {"headings": [45, 225]}}
+    HeadingRecorder.calls.clear()
+    result = Pipeline.from_recipe(parse_recipe(recipe)).run(FixedEnvironment().load())
+    assert len(HeadingRecorder.calls) == len(result.segmentation.rooms) >= 2
+    assert all(headings == [45.0, 225.0] for headings in HeadingRecorder.calls)
+
+
+def test_run_without_out_writes_to_out_slash_the_recipe_name(registry, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "tiny.yaml").write_text(TEST_RECIPE)
+    assert main(["run", "tiny.yaml"]) == 0
+    semantic = json.loads((tmp_path / "out" / "tiny" / "semantic.json").read_text())
+    assert {room["label"] for room in semantic["rooms"]} == {"Bedroom1", "Kitchen1"}
+
+
+def test_the_file_size_limit_is_set_by_its_variable(registry, tmp_path, monkeypatch, capsys):
+    recipe = tmp_path / "tiny.yaml"
+    recipe.write_text(TEST_RECIPE)
+    size = recipe.stat().st_size
+    monkeypatch.setenv("SELROS_MAX_FILE_BYTES", str(size - 1))
+    assert main(["run", str(recipe), "--out", str(tmp_path / "out")]) == 2
+    assert (f"recipe {recipe} has {size:,} bytes, more than the limit of {size - 1:,}; raise it with the "
+            "environment variable SELROS_MAX_FILE_BYTES") in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+    monkeypatch.setenv("SELROS_MAX_FILE_BYTES", str(size))
+    assert main(["run", str(recipe), "--out", str(tmp_path / "out")]) == 0
+
+
+def test_document_limits_are_set_by_their_variables(monkeypatch):
+    deep = "a: " + "[" * 70 + "]" * 70
+    with pytest.raises(SelrosError, match="nested too deeply .*limit of 64; raise it with the environment variable "
+                                          "SELROS_MAX_NESTING_DEPTH"):
+        parse_yaml(deep, "recipe r.yaml")
+    monkeypatch.setenv("SELROS_MAX_NESTING_DEPTH", "80")
+    value = parse_yaml(deep, "recipe r.yaml")["a"]
+    for _ in range(69):
+        (value,) = value
+    assert value == []
+    wide = "[" + ", ".join(["1"] * 50) + "]"
+    monkeypatch.setenv("SELROS_MAX_DOCUMENT_VALUES", "40")
+    with pytest.raises(SelrosError, match="holds too many values .*limit of 40; raise it with the environment "
+                                          "variable SELROS_MAX_DOCUMENT_VALUES"):
+        parse_yaml(wide, "recipe r.yaml")
+    monkeypatch.setenv("SELROS_MAX_DOCUMENT_VALUES", "60")
+    assert parse_yaml(wide, "recipe r.yaml") == [1] * 50
