@@ -84,9 +84,9 @@ REPEAT_BELOW_S = 1.0  # slower calls are timed once
 # Each fold holds out a fifth of the maps of every part (dev maps, generated plans, homes); a candidate's
 # score is the mean over the parts of its mean IoU on the training folds.
 CV_GRIDS = {
-    "morphological": {"max_room_area_m2": [6.0, 10.0, 15.0, 20.0, 30.0], "clutter_area_m2": [0.1, 0.25, 0.5],
+    "morphological": {"max_room_area_m2": [6.0, 10.0, 15.0, 20.0, 30.0], "max_cell_opening_m": [0.0, 2.6],
                       "free_standing_area_m2": [0.0, 2.0, 4.0]},
-    "distance": {"clutter_area_m2": [0.1, 0.25, 0.5], "min_room_area_m2": [0.5, 1.0, 2.0],
+    "distance": {"clutter_area_m2": [0.1, 0.25, 0.5], "max_cell_opening_m": [0.0, 2.6],
                  "free_standing_area_m2": [0.0, 2.0, 4.0]},
     "voronoi": {"max_cell_opening_m": [0.0, 2.6],
                 "rise_window_m": [2.5, 3.5, 5.0], "free_standing_area_m2": [0.0, 2.0, 4.0]},

@@ -31,6 +31,7 @@ from .common import (
     segment_by_seeds,
     threshold_levels,
 )
+from .voronoi import split_open_cells
 
 THRESHOLD_CHOICES = ("per-region", "global")
 
@@ -38,7 +39,8 @@ THRESHOLD_CHOICES = ("per-region", "global")
 def segment_distance(occupancy: np.ndarray, resolution: float, min_room_area_m2: float = 1.0,
                      max_room_area_m2: float = 163.0, min_free_area_m2: float = 0.1,
                      threshold_step_m: float = 0.1, threshold_choice: str = "per-region",
-                     clutter_area_m2: float = 0.25, free_standing_area_m2: float = 4.0) -> np.ndarray:
+                     clutter_area_m2: float = 0.25, free_standing_area_m2: float = 4.0,
+                     max_cell_opening_m: float = 2.6) -> np.ndarray:
     """Segment a map into rooms at the distance thresholds that yield the most rooms.
 
     Parameters
@@ -70,6 +72,10 @@ def segment_distance(occupancy: np.ndarray, resolution: float, min_room_area_m2:
         Compact obstacle blobs touching nothing (at least half the square of their longer
         side: round pillars, plants, solid tables) smaller than this, in m², are ignored
         too; a wall piece between two doors is long and thin and stays.
+    max_cell_opening_m : float
+        Rooms of 1.5-12 m² whose opening runs between two wall tips at most this far apart
+        are split off afterwards (cells open to an aisle across most of their width; see
+        :func:`selros_segmenters.voronoi.split_open_cells`); 0 turns this off.
 
     Returns
     -------
@@ -87,11 +93,12 @@ def segment_distance(occupancy: np.ndarray, resolution: float, min_room_area_m2:
     """
     if threshold_choice not in THRESHOLD_CHOICES:
         raise SelrosError(f"threshold_choice must be one of {', '.join(THRESHOLD_CHOICES)}, got {threshold_choice!r}")
-    return segment_by_seeds(occupancy, resolution, min_free_area_m2, min_room_area_m2, max_room_area_m2,
-                            threshold_step_m, clutter_area_m2,
-                            lambda coarse, min_cells, max_cells: distance_centres(
-                                coarse, min_cells, max_cells, per_region=threshold_choice == "per-region"),
-                            free_standing_area_m2)
+    labels = segment_by_seeds(occupancy, resolution, min_free_area_m2, min_room_area_m2, max_room_area_m2,
+                              threshold_step_m, clutter_area_m2,
+                              lambda coarse, min_cells, max_cells: distance_centres(
+                                  coarse, min_cells, max_cells, per_region=threshold_choice == "per-region"),
+                              free_standing_area_m2)
+    return split_open_cells(labels, resolution, max_cell_opening_m, clutter_area_m2, free_standing_area_m2)
 
 
 def distance_centres(free: np.ndarray, min_px: float, max_px: float, per_region: bool = True) -> np.ndarray:
@@ -168,6 +175,9 @@ class DistanceSegmenter(Segmenter):
                                        "while room centres are searched, m²")
         free_standing_area_m2: float = Field(4.0, ge=0, description="compact obstacle blobs touching nothing "
                                              "(pillars, plants, solid tables) smaller than this are ignored too, m²")
+        max_cell_opening_m: float = Field(2.6, ge=0, description="a small room whose opening runs between two "
+                                          "wall tips at most this far apart is split off (cells open to an aisle); "
+                                          "0 turns this off, m")
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
         return segment_distance(occupancy.cells, occupancy.resolution, **self.params.model_dump())

@@ -25,12 +25,14 @@ from .common import (
     segment_by_seeds,
     threshold_levels,
 )
+from .voronoi import split_open_cells
 
 
 def segment_morphological(occupancy: np.ndarray, resolution: float, min_room_area_m2: float = 0.4,
                           max_room_area_m2: float = 10.0, min_free_area_m2: float = 0.1,
                           erosion_step_m: float = 0.1, clutter_area_m2: float = 0.25,
-                          keep_large_cores: bool = True, free_standing_area_m2: float = 4.0) -> np.ndarray:
+                          keep_large_cores: bool = True, free_standing_area_m2: float = 4.0,
+                          max_cell_opening_m: float = 2.6) -> np.ndarray:
     """Segment a map into rooms by repeated erosion of its free space.
 
     Parameters
@@ -64,6 +66,10 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, min_room_are
         splitting into parts of at least ``min_room_area_m2`` (a corridor network of
         even width) is taken as a room core as it was before the last step; without
         this its space goes to the rooms around it.
+    max_cell_opening_m : float
+        Rooms of 1.5-12 m² whose opening runs between two wall tips at most this far apart
+        are split off afterwards (cells open to an aisle across most of their width; see
+        :func:`selros_segmenters.voronoi.split_open_cells`); 0 turns this off.
 
     Returns
     -------
@@ -78,10 +84,11 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, min_room_are
         For an empty, all-occupied or over-large map, a non-positive resolution,
         or area limits that are unordered or smaller than one pixel.
     """
-    return segment_by_seeds(occupancy, resolution, min_free_area_m2, min_room_area_m2, max_room_area_m2,
-                            erosion_step_m, clutter_area_m2,
-                            lambda free, min_px, max_px: erosion_seeds(free, min_px, max_px, keep_large_cores),
-                            free_standing_area_m2)
+    labels = segment_by_seeds(occupancy, resolution, min_free_area_m2, min_room_area_m2, max_room_area_m2,
+                              erosion_step_m, clutter_area_m2,
+                              lambda free, min_px, max_px: erosion_seeds(free, min_px, max_px, keep_large_cores),
+                              free_standing_area_m2)
+    return split_open_cells(labels, resolution, max_cell_opening_m, clutter_area_m2, free_standing_area_m2)
 
 
 def erosion_seeds(free: np.ndarray, min_px: float, max_px: float, keep_large_cores: bool = True) -> np.ndarray:
@@ -136,6 +143,9 @@ class MorphologicalSegmenter(Segmenter):
                                        "room core")
         free_standing_area_m2: float = Field(4.0, ge=0, description="compact obstacle blobs touching nothing "
                                              "(pillars, plants, solid tables) smaller than this are ignored too, m²")
+        max_cell_opening_m: float = Field(2.6, ge=0, description="a small room whose opening runs between two "
+                                          "wall tips at most this far apart is split off (cells open to an aisle); "
+                                          "0 turns this off, m")
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
         return segment_morphological(occupancy.cells, occupancy.resolution, **self.params.model_dump())

@@ -215,6 +215,7 @@ OPENING_TOLERANCE = 0.45  # cosine: a wall running more than this towards the ot
 CELL_DEPTH_RATIO = 3.0  # a cell's area is at most this times the square of its width (not a corridor's dead end)
 CELL_TIP_RADIUS_M = 0.5  # wall tips are found in discs of this radius: walls up to about 0.25 m thick
 CELL_OPENING_SHARE = 0.35  # an open cell's opening makes at most this share of its perimeter
+CELL_REST_BORDER_FRACTION = 0.2  # as voronoi's merge_border_fraction
 
 
 def wall_tips(free: np.ndarray, radius_px: float, max_obstacle_share: float = 0.22,
@@ -237,22 +238,28 @@ def wall_tips(free: np.ndarray, radius_px: float, max_obstacle_share: float = 0.
     rows, cols = np.mgrid[-radius:radius + 1, -radius:radius + 1].astype(np.float32)
     disc = (rows**2 + cols**2 <= radius**2).astype(np.float32)
     count = cv2.filter2D(obstacle, -1, disc, borderType=cv2.BORDER_CONSTANT)
-    spread = np.maximum(count, 1)
-    centre_row = cv2.filter2D(obstacle, -1, disc * rows, borderType=cv2.BORDER_CONSTANT) / spread
-    centre_col = cv2.filter2D(obstacle, -1, disc * cols, borderType=cv2.BORDER_CONSTANT) / spread
-    offset = np.hypot(centre_row, centre_col)
     edge = (obstacle > 0) & (cv2.dilate(free.astype(np.uint8), np.ones((3, 3), np.uint8)) > 0)
-    tip = edge & (count <= max_obstacle_share * disc.sum()) & (offset >= min_offset * radius)
-    tip[:radius], tip[-radius:], tip[:, :radius], tip[:, -radius:] = False, False, False, False
-    labels = cv2.connectedComponents(tip.astype(np.uint8), connectivity=8, ltype=cv2.CV_32S)[1]
-    pixels = np.argwhere(tip)
-    label = labels[pixels[:, 0], pixels[:, 1]]
-    order = np.lexsort((-offset[pixels[:, 0], pixels[:, 1]], label))
+    thin = edge & (count <= max_obstacle_share * disc.sum())
+    thin[:radius], thin[-radius:], thin[:, :radius], thin[:, -radius:] = False, False, False, False
+    pixels = np.argwhere(thin)
+    all_windows = np.lib.stride_tricks.sliding_window_view(obstacle, disc.shape)
+    centre = np.zeros((len(pixels), 2))
+    for start in range(0, len(pixels), 4096):  # bounded memory: 4096 windows at a time
+        chunk = pixels[start:start + 4096] - radius
+        windows = all_windows[chunk[:, 0], chunk[:, 1]] * disc
+        centre[start:start + 4096] = np.stack([(windows * rows).sum(axis=(1, 2)), (windows * cols).sum(axis=(1, 2))],
+                                              axis=1) / np.maximum(windows.sum(axis=(1, 2)), 1)[:, None]
+    offset = np.hypot(centre[:, 0], centre[:, 1])
+    keep = offset >= min_offset * radius  # centre: the obstacle's centroid relative to the pixel
+    pixels, centre, offset = pixels[keep], centre[keep], offset[keep]
+    tip = np.zeros(free.shape, dtype=np.uint8)
+    tip[pixels[:, 0], pixels[:, 1]] = 1
+    label = cv2.connectedComponents(tip, connectivity=8, ltype=cv2.CV_32S)[1][pixels[:, 0], pixels[:, 1]]
+    order = np.lexsort((-offset, label))
     first = np.ones(order.size, dtype=bool)
     first[1:] = label[order][1:] != label[order][:-1]
-    tips = pixels[order[first]]
-    directions = np.stack([centre_row[tips[:, 0], tips[:, 1]], centre_col[tips[:, 0], tips[:, 1]]], axis=1)
-    return tips, directions / np.maximum(np.linalg.norm(directions, axis=1, keepdims=True), 1e-9)
+    chosen = order[first]
+    return pixels[chosen], centre[chosen] / np.maximum(offset[chosen], 1e-9)[:, None]
 
 
 def open_cells(pieces: np.ndarray, free: np.ndarray, clearance: np.ndarray, tips: np.ndarray, directions: np.ndarray,
@@ -295,37 +302,91 @@ def open_cells(pieces: np.ndarray, free: np.ndarray, clearance: np.ndarray, tips
             cv2.line(barrier, (int(tips[first, 1]), int(tips[first, 0])), (int(tips[second, 1]), int(tips[second, 0])),
                      1, 1, cv2.LINE_8)
     if not barrier.any():
-        return relabel_sequential(pieces)
+        return pieces
     count, parts, stats, _ = cv2.connectedComponentsWithStats((free & (barrier == 0)).astype(np.uint8),
                                                               connectivity=4, ltype=cv2.CV_32S)
-    count -= 1
-    area = stats[:, cv2.CC_STAT_AREA].astype(np.int64)
-    on_line = np.zeros(count + 1, dtype=np.int64)
-    padded = np.pad(barrier, 1)
-    for d_row, d_col in ((-1, 0), (1, 0), (0, -1), (0, 1)):
-        beside = padded[1 + d_row:1 + d_row + free.shape[0], 1 + d_col:1 + d_col + free.shape[1]] > 0
-        on_line += np.bincount(parts[(parts > 0) & beside], minlength=count + 1)
-    owner = np.zeros(count + 1, dtype=np.int64)
-    owner[parts.ravel()] = pieces.ravel()
-    piece_area = np.bincount(pieces.ravel(), minlength=int(pieces.max()) + 1)
-    cell = ((area >= min_area_px) & (area <= max_area_px) & (on_line > 0)
-            & (on_line <= max_opening_share * piece_perimeters(parts)) & (piece_area[owner] - area >= min_area_px))
-    cell[0] = False
-    for label in np.flatnonzero(cell):
+    beside_line = cv2.dilate(barrier, np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], np.uint8)) > 0
+    area = stats[:, cv2.CC_STAT_AREA]
+    candidates = np.flatnonzero(np.bincount(parts[beside_line], minlength=count) > 0)
+    candidates = candidates[(candidates > 0) & (area[candidates] >= min_area_px) & (area[candidates] <= max_area_px)]
+    piece_area = np.bincount(pieces.ravel())
+    new_label = np.zeros(count, dtype=np.int64)
+    for label in candidates:
         left, top, width, height = stats[label, :4]
         window = (slice(max(top - 1, 0), top + height + 1), slice(max(left - 1, 0), left + width + 1))
-        cell[label] = _open_cell(parts[window] == label, barrier[window], clearance[window])
-    new_label = np.zeros(count + 1, dtype=np.int64)
-    new_label[cell] = int(pieces.max()) + 1 + np.arange(int(cell.sum()))
-    split = np.where(cell[parts], new_label[parts], pieces)
+        part = parts[window] == label
+        rest = piece_area[pieces[window][part].max()] - area[label]
+        if rest >= min_area_px and _open_cell(part, barrier[window], clearance[window], max_opening_share):
+            new_label[label] = int(pieces.max()) + 1 + label
+    if not new_label.any():
+        return pieces
+    split = np.where(new_label[parts] > 0, new_label[parts], pieces)
     split[barrier > 0] = 0
-    return relabel_sequential(grow_regions(np.where(free, split, 0), free))
+    split = np.where(free, split, 0)
+    # What is left of a piece that lost a cell joins the neighbour it shares much of its border with
+    # (a strip of the room the cell's segment had grown into), as merge_pieces would have merged it.
+    shortened = np.unique(pieces[new_label[parts] > 0])
+    area_now = np.bincount(split.ravel())
+    perimeter = piece_perimeters(split)
+    borders: dict[int, tuple[int, int]] = {}
+    for (a, b), length in region_borders(split).items():
+        for source, destination in ((a, b), (b, a)):
+            if length > borders.get(source, (0, 0))[1]:
+                borders[source] = (destination, length)
+    for source in shortened[(shortened > 0) & (shortened < area_now.size)]:
+        if source in borders and area_now[source] <= max_area_px:
+            destination, length = borders[source]
+            if length > CELL_REST_BORDER_FRACTION * perimeter[source]:
+                split[split == source] = destination
+    return relabel_sequential(grow_regions(split, free))
 
 
-def _open_cell(part: np.ndarray, barrier: np.ndarray, clearance: np.ndarray) -> bool:
-    """Whether a part bounded by opening lines is a cell: the line pixels beside it form one run (one opening,
-    not a stretch of corridor between two lines) and it is no longer than ``CELL_DEPTH_RATIO`` times its widest
-    passage (twice its largest clearance) is wide, as a square (not the dead end of a narrow corridor)."""
+def split_open_cells(labels: np.ndarray, resolution: float, max_opening_m: float, clutter_area_m2: float,
+                     free_standing_area_m2: float, min_area_m2: float = 1.5, max_area_m2: float = 12.0) -> np.ndarray:
+    """:func:`open_cells` on a finished segmentation (``morphological``, ``distance``).
+
+    Parameters
+    ----------
+    labels : (H, W) int array, segments on every free pixel, 0 elsewhere
+    resolution : float, metres per pixel
+    max_opening_m : float, the widest opening between two wall tips, m (0 returns ``labels``)
+    clutter_area_m2, free_standing_area_m2 : float
+        Obstacle blobs counted as free while tips and openings are found (see
+        :func:`selros_segmenters.common.without_clutter`), m².
+    min_area_m2, max_area_m2 : float, area limits of a cell, m²
+
+    Returns
+    -------
+    (H, W) int32 array, segments on the same free pixels.
+    """
+    free = labels > 0
+    if max_opening_m <= 0 or not free.any():
+        return labels
+    filled = without_clutter(free, clutter_area_m2 / resolution**2, free_standing_area_m2 / resolution**2)
+    clearance = cv2.distanceTransform(np.pad(filled, 1).astype(np.uint8), cv2.DIST_L2, 5)[1:-1, 1:-1]
+    tips, directions = wall_tips(filled, CELL_TIP_RADIUS_M / resolution)
+    cells = open_cells(labels, filled, clearance, tips, directions, max_opening_m / resolution,
+                       min_area_m2 / resolution**2, max_area_m2 / resolution**2, CELL_OPENING_SHARE)
+    return np.where(free, cells, 0).astype(np.int32)
+
+
+def _open_cell(part: np.ndarray, barrier: np.ndarray, clearance: np.ndarray, max_opening_share: float) -> bool:
+    """Whether a part bounded by opening lines is a cell.
+
+    The lines make at most ``max_opening_share`` of its perimeter (walls close it on the other
+    sides), the line pixels beside it form one run (one opening, not a stretch of corridor between
+    two lines), and its area is at most ``CELL_DEPTH_RATIO`` times the square of its widest passage
+    (twice its largest clearance): not the dead end of a narrow corridor.
+    """
+    padded = np.pad(part, 1)
+    line = np.pad(barrier > 0, 1)
+    perimeter = on_line = 0
+    for d_row, d_col in ((-1, 0), (1, 0), (0, -1), (0, 1)):
+        shifted = (slice(1 + d_row, padded.shape[0] - 1 + d_row), slice(1 + d_col, padded.shape[1] - 1 + d_col))
+        perimeter += int((part & ~padded[shifted]).sum())
+        on_line += int((part & line[shifted]).sum())
+    if on_line > max_opening_share * perimeter:
+        return False
     beside = cv2.dilate(part.astype(np.uint8), np.ones((3, 3), np.uint8)) & barrier
     width = 2.0 * float(clearance[part].max())
     return cv2.connectedComponents(beside, connectivity=8)[0] == 2 and part.sum() <= CELL_DEPTH_RATIO * width**2
