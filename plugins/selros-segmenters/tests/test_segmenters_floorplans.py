@@ -143,3 +143,20 @@ def test_furniture_costs_at_most_three_points_on_generated_plans(name):
             scores.append(segmentation_metrics(plan.rooms, labels, mask=free)["iou"])
     assert np.mean(plain) >= 0.85
     assert np.mean(furnished) >= np.mean(plain) - 0.03
+
+
+@pytest.fixture(scope="module")
+def cell_plan():
+    return generate_floorplan(4, CELLS)
+
+
+@pytest.mark.parametrize("name", ["voronoi", "morphological", "distance"])
+def test_rows_of_open_cells_are_split_into_their_cells(cell_plan, name):
+    occupancy = OccupancyMap.from_free(cell_plan.free, cell_plan.resolution)
+
+    def iou(params: dict) -> float:
+        labels = default_registry().create("segmenter", name, params).segment(occupancy)
+        return segmentation_metrics(cell_plan.rooms, labels, mask=cell_plan.free)["iou"]
+
+    with_cells, without = iou({}), iou({"max_cell_opening_m": 0.0})
+    assert with_cells >= 0.75 and with_cells >= without + 0.15, (with_cells, without)
