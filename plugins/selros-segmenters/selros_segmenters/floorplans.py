@@ -33,6 +33,9 @@ CELL_SIZE_M = (2.1, 2.7)  # cell width and depth between wall centres: 4.6-5.1 m
 CELL_OPENING_SHARE = (0.7, 1.0)  # of the door wall between the side walls' jambs
 CELL_BLOCK_PROBABILITY = 0.65  # the other blocks of a "cells" plan hold labs with doors
 HALL_PROBABILITY = 0.15  # a block of a "cells" plan left open as a hall of the corridor network
+# A cell gets fewer pillars and cabinets than an office (up to one cabinet, pillars at 0.4 times the rate):
+# lab_a_scan has no free-standing blob of 0.25 m² or more and 2 % of its blobs are 0.25-1 m².
+CELL_PILLAR_SHARE = 0.4
 CORRIDOR = 1
 # Furniture rates fitted to the dev maps' furniture statistics (benchmarks/segmentation.py prints both):
 # one corridor cabinet per this many metres of corridor, a standing shelf in this share of the rooms,
@@ -300,11 +303,11 @@ def _furnish(canvas: _Canvas, rng: np.random.Generator, rooms: list[_Room], wall
         if rng.random() < 0.08:
             continue  # an empty room
         x0, y0, x1, y1 = room.x0 + wall / 2, room.y0 + wall / 2, room.x1 - wall / 2, room.y1 - wall / 2
-        for _ in range(int(rng.integers(0, 3))):
+        for _ in range(int(rng.integers(0, 2 if room.open_cell else 3))):
             _cabinet(canvas, rng, x0, y0, x1, y1)
         if rng.random() < PARTITION_PROBABILITY:
             _partition(canvas, rng, x0, y0, x1, y1)
-        if rng.random() < 0.35:  # a pillar or a plant, often in a corner
+        if rng.random() < 0.35 * (CELL_PILLAR_SHARE if room.open_cell else 1.0):  # a pillar or a plant, often in a corner
             radius = rng.uniform(0.2, 0.4)
             gap = rng.uniform(0.0, 0.3) if rng.random() < 0.3 else 0.0
             cx = x0 + radius + gap if rng.random() < 0.5 else x1 - radius - gap
