@@ -38,6 +38,7 @@ Run (from the repository root)::
 from __future__ import annotations
 
 import argparse
+import re
 import statistics
 import sys
 import time
@@ -259,6 +260,33 @@ def home_tables(fixed: dict | None = None) -> list[str]:
              "Before the learned merge (commit c50d6eb) furnished reachable maps lost 14.4 (ProcTHOR) and 11.2",
              "(simulator) points against the same maps empty.",
              "",
+             "Tried for the small homes (issue 12, fifth round) and not kept; the same 225 maps, doorways of",
+             "the shipped node model, the same folds and objective (mean over the six sources; shipped weights",
+             "and defaults: cross-validated 82.2, in-sample 82.4). Merge models were run with `doorway_threshold`",
+             "(0.03, 0.05, 0.1) x `merge_score_threshold` (None, 1.5, 2, 3), the cut rules at the shipped",
+             "defaults beside the shipped cut. Cross-validated / in-sample objective:",
+             "",
+             "- the merge model retrained on pieces cut at `doorway_threshold` 0.03 (the extra cuts it must",
+             "  undo), its maps plus 150 small `025m` homes of another corpus seed: 81.0 / 81.6 (furnished",
+             "  ProcTHOR 72.2, dev homes 21-25 54.3); the same cut at 0.1: 81.6 / 82.1;",
+             "- a merge feature without scale, the border's doorway marginal over the map's largest (true",
+             "  doorways of small homes get marginals of 0.3-0.55, those of large homes about 0.9, so the",
+             "  learned merge undoes them): 82.1 / 82.1 (furnished ProcTHOR 76.6); with the 150 small homes",
+             "  81.2 / 81.9;",
+             "- a room count from the map: where the cut leaves fewer segments than free area / A, cut at the",
+             "  next lower doorway marginals (1, 2, 4, ... more nodes) until it does. For every map (A 6 m²,",
+             "  in-sample) dev homes 21-25 53.0 -> 70.9 but 01-10 78.7 -> 63.1 and furnished ProcTHOR",
+             "  79.4 -> 75.4. Only on maps under 35 / 45 m² of free space or 2.3 / 2.6 m of widest passage",
+             "  (A 5 / 6 / 8; 16 combinations): 82.6 / 82.9, dev homes 01-10 71.7, 21-25 69.3 cross-validated.",
+             "  Not kept: small homes of two rooms (03, 06: 26-29 m²) are cut like small homes of six, so it",
+             "  trades the large homes for the small ones, and its bounds were picked after seeing the dev",
+             "  homes' areas;",
+             "- the one-segment fallback also for two or three segments on maps `likely_several_rooms`: 81.8 / 82.1.",
+             "",
+             "On homes 21-25 several true room borders carry no narrowing (two rooms' lattices touch along a",
+             "straight line): cut at `doorway_threshold` 0.02 without the learned merge, a perfect merge would",
+             "still reach only 71.5 there (small simulated homes 73.8 furnished / 80.9 empty).",
+             "",
              "| maps | n | cross-validated | in-sample | shipped defaults | perfect merge | authors' VRF "
              "| one segment (>= 3 rooms) | warned | segments / rooms | median CPU time |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -305,12 +333,13 @@ def home_tables(fixed: dict | None = None) -> list[str]:
 def write_section(lines: list[str], path: Path = REPO / "docs" / "segmentation.md") -> None:
     """Replace the section of ``path`` (from its heading to the next ``## `` heading) by ``lines``, or append it."""
     text = path.read_text() if path.exists() else ""
-    start = text.find(SECTION)
+    heading = re.search(rf"^{re.escape(SECTION)}$", text, flags=re.MULTILINE)  # the heading, not a mention of it
+    start = heading.start() if heading else -1
     if start < 0:
         text = text.rstrip("\n") + "\n\n" + "\n".join(lines)
     else:
         end = text.find("\n## ", start + len(SECTION))
-        text = text[:start] + "\n".join(lines) + (text[end + 1:] if end >= 0 else "")
+        text = text[:start] + "\n".join(lines).rstrip("\n") + "\n" + ("\n" + text[end + 1:] if end >= 0 else "")
     path.write_text(text)
 
 
