@@ -7,7 +7,10 @@ desks as solid blocks standing against a wall. The layout is a corridor network 
 to three long corridors, up to two cross corridors crossing them) with rows of small offices or
 larger labs and halls between the corridors and the outer walls; rows deeper than
 one room get back rooms entered through the front room. ``kind="scan"`` plans also
-get a few ragged wall pixels and specks, as a laser-scanned map may. The ground truth is one room per
+get a few ragged wall pixels and specks, as a laser-scanned map may. ``kind="cells"`` (``CELLS``, not in the
+``KINDS`` rotation of :func:`floorplan_corpus`) gives blocks of two back-to-back rows of small cells
+(2.1-2.7 m) open to their aisle across most of their width, labs with doors and open halls between
+1.0-1.8 m aisles, as the cubicle rows of a lab. The ground truth is one room per
 office, lab or hall and one for the whole corridor network, as in the Bormann ground
 truth; door openings belong to the room they open.
 
