@@ -242,6 +242,8 @@ def wall_tips(free: np.ndarray, radius_px: float, max_obstacle_share: float = 0.
     thin = edge & (count <= max_obstacle_share * disc.sum())
     thin[:radius], thin[-radius:], thin[:, :radius], thin[:, -radius:] = False, False, False, False
     pixels = np.argwhere(thin)
+    if not len(pixels):  # also every map smaller than the disc
+        return np.zeros((0, 2), dtype=np.int64), np.zeros((0, 2))
     all_windows = np.lib.stride_tricks.sliding_window_view(obstacle, disc.shape)
     centre = np.zeros((len(pixels), 2))
     for start in range(0, len(pixels), 4096):  # bounded memory: 4096 windows at a time
@@ -278,14 +280,15 @@ def open_cells(pieces: np.ndarray, free: np.ndarray, clearance: np.ndarray, tips
 
     Parameters
     ----------
-    pieces : (H, W) int array, pieces tiling ``free``
+    pieces : (H, W) int array, pieces tiling ``free`` (0 on pixels to be grown over)
     free : (H, W) bool array
+    clearance : (H, W) float array, distance of every pixel to the nearest obstacle, px
     tips, directions : (N, 2) arrays, from :func:`wall_tips`
     max_opening_px, min_area_px, max_area_px, max_opening_share : float
 
     Returns
     -------
-    (H, W) int32 array, sequential labels tiling ``free``.
+    (H, W) int array: ``pieces`` itself when no cell is found, else sequential labels tiling ``free``.
     """
     barrier = np.zeros(free.shape, dtype=np.uint8)
     steps = np.linspace(0.15, 0.85, 16)[None, :, None]
