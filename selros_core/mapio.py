@@ -380,16 +380,35 @@ def from_ros_occupancy_grid(data, width: int, height: int, resolution: float,
     resolution : float
         Metres per cell.
     origin : (x, y, yaw)
-        World pose of cell (0, 0).
+        World pose of cell (0, 0); ``selros_ros.messages.grid_from_message`` turns a whole
+        message, with its ``geometry_msgs/Pose`` origin, into a map.
     occupied_threshold, free_threshold : int
-        Cells at or above ``occupied_threshold`` are occupied, at or below
-        ``free_threshold`` free, the rest unknown.
+        Cells from ``occupied_threshold`` to 100 are occupied, from 0 to ``free_threshold``
+        free, the rest unknown (-1, and values outside -1..100, which no map holds).
+
+    Raises
+    ------
+    SelrosError
+        If the size does not match the data, the resolution is outside the supported range
+        or the origin is not three finite numbers.
     """
-    grid = np.asarray(data, dtype=np.int16)
+    check_resolution(resolution, "OccupancyGrid")
+    try:
+        origin = tuple(float(v) for v in origin)
+        grid = np.asarray(data, dtype=np.int16)
+    except (TypeError, ValueError) as error:
+        raise SelrosError(f"OccupancyGrid: origin must be (x, y, yaw) numbers and data whole numbers ({error}); "
+                          "selros_ros.messages.grid_from_message reads a whole message with its Pose") from None
+    if len(origin) != 3:
+        raise SelrosError(f"OccupancyGrid: origin must be (x, y, yaw), got {len(origin)} numbers")
+    if not (isinstance(width, (int, np.integer)) and isinstance(height, (int, np.integer)) and width > 0
+            and height > 0):
+        raise SelrosError(f"OccupancyGrid: the grid is {width} x {height} cells; width and height must be positive "
+                          "whole numbers")
     if grid.size != width * height:
         raise SelrosError(f"OccupancyGrid data has {grid.size} cells but width x height is {width * height}")
     grid = grid.reshape(height, width)[::-1]  # ROS rows start at the bottom; ours at the top
     cells = np.full(grid.shape, UNKNOWN, dtype=np.uint8)
     cells[(grid >= 0) & (grid <= free_threshold)] = FREE
-    cells[grid >= occupied_threshold] = OCCUPIED
-    return OccupancyMap(cells=cells, resolution=resolution, origin=tuple(float(v) for v in origin))
+    cells[(grid >= occupied_threshold) & (grid <= 100)] = OCCUPIED
+    return OccupancyMap.checked(cells=cells, resolution=resolution, origin=origin)

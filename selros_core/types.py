@@ -50,8 +50,26 @@ class OccupancyMap(_ArrayModel):
 
     @classmethod
     def from_free(cls, free: np.ndarray, resolution: float, **kwargs: Any) -> "OccupancyMap":
-        """Build a map from a boolean free-space mask (everything else occupied)."""
-        return cls(cells=np.where(free, FREE, OCCUPIED).astype(np.uint8), resolution=resolution, **kwargs)
+        """Build a map from a boolean free-space mask (everything else occupied); see :meth:`checked`."""
+        return cls.checked(cells=np.where(np.asarray(free, dtype=bool), FREE, OCCUPIED).astype(np.uint8),
+                           resolution=resolution, **kwargs)
+
+    @classmethod
+    def checked(cls, **fields: Any) -> "OccupancyMap":
+        """``OccupancyMap(**fields)``, a bad field reported as one :class:`SelrosError` (not pydantic's error).
+
+        The cells must be a non-empty 2D array of FREE, OCCUPIED and UNKNOWN, the resolution a
+        positive finite number and the origin three finite numbers.
+        """
+        from pydantic import ValidationError
+
+        from .errors import SelrosError
+        from .registry import describe_validation_error
+
+        try:
+            return cls(**fields)
+        except ValidationError as error:
+            raise SelrosError(f"occupancy map: {describe_validation_error(error)}") from None
 
     @property
     def free(self) -> np.ndarray:

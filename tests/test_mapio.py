@@ -127,3 +127,26 @@ def test_ros_occupancy_grid_rows_start_at_the_bottom():
     assert occupancy.pixel_to_world(2, 0) == pytest.approx((1.25, 2.25))
     with pytest.raises(SelrosError, match="has 12 cells but width x height is 15"):
         from_ros_occupancy_grid(data, 5, 3, 0.5)
+    wrapped = from_ros_occupancy_grid([0, 101, 255, -5], 2, 2, 0.5)  # int8 -1 read as uint8 is 255: unknown
+    assert (wrapped.cells[1] == [FREE, UNKNOWN]).all() and (wrapped.cells[0] == UNKNOWN).all()
+
+
+@pytest.mark.parametrize(("call", "message"), [
+    (lambda grid: grid([0] * 4, 2, 2, 0.05, (float("nan"), 0.0, 0.0)),
+     "origin must be three finite numbers (x, y, yaw), got (nan, 0.0, 0.0)"),
+    (lambda grid: grid([0] * 4, 2, 2, 0.0), "resolution must be a positive number of metres per pixel from 0.0001"),
+    (lambda grid: grid([0] * 4, 2, 2, 1e6), "resolution must be a positive number of metres per pixel from 0.0001"),
+    (lambda grid: grid([0] * 4, -2, -2, 0.05), "the grid is -2 x -2 cells; width and height must be positive"),
+    (lambda grid: grid([0] * 4, 2, 2, 0.05, {"position": {"x": 0}}), "grid_from_message reads a whole message"),
+    (lambda grid: OccupancyMap.from_free(np.ones((3, 3), bool), 0.05, origin=(0.0, float("inf"), 0.0)),
+     "occupancy map: origin: origin must be three finite numbers"),
+    (lambda grid: OccupancyMap.from_free(np.ones((0, 0), bool), 0.05), "occupancy map: cells: cells must be a non-empty"),
+    (lambda grid: OccupancyMap.from_free(np.ones((3, 3), bool), float("nan")),
+     "occupancy map: resolution: Input should be a finite number"),
+])
+def test_maps_built_in_code_refuse_bad_fields_with_one_selros_error(call, message):
+    from selros_core.mapio import from_ros_occupancy_grid
+
+    with pytest.raises(SelrosError) as caught:
+        call(from_ros_occupancy_grid)
+    assert message in str(caught.value) and "\n" not in str(caught.value)

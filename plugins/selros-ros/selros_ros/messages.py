@@ -122,9 +122,12 @@ def grid_from_message(message: Any, source: str = "OccupancyGrid") -> tuple[Occu
     if data.size != width * height:
         raise SelrosError(f"{source}: data has {data.size} cells but info.width x info.height is "
                           f"{width} x {height} = {width * height}; the grid is malformed")
-    occupancy = from_ros_occupancy_grid(data, width, height, resolution,
-                                        (origin["position"]["x"], origin["position"]["y"],
-                                         yaw_of(origin["orientation"])))
+    try:
+        occupancy = from_ros_occupancy_grid(data, width, height, resolution,
+                                            (origin["position"]["x"], origin["position"]["y"],
+                                             yaw_of(origin["orientation"])))
+    except SelrosError as error:
+        raise SelrosError(f"{source}: {error}") from None
     if not occupancy.free.any():
         raise SelrosError(f"{source} has no free cell (values 0..20); nothing to segment")
     return occupancy, frame

@@ -191,6 +191,8 @@ def test_corrupt_bags_get_one_clear_error(tmp_path, two_rooms, make_grid, break_
     ("/chatter", None, "topic /chatter of bag .* carries std_msgs/msg/String, not nav_msgs/msg/OccupancyGrid"),
     ("/map", lambda g: g["info"].update(resolution=0.0), "info.resolution is 0.0; it must be a positive number"),
     ("/map", lambda g: g.update(data=g["data"][:100]), "data has 100 cells but info.width x info.height is"),
+    ("/map", lambda g: g["info"]["origin"]["position"].update(x=float("nan")),
+     r"/map in .*run.bag: occupancy map: origin: origin must be three finite numbers \(x, y, yaw\), got \(nan"),
 ])
 def test_bad_bag_contents_get_one_clear_error(tmp_path, two_rooms, make_grid, topic, change, error):
     grid = make_grid(two_rooms)

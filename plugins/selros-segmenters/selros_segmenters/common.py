@@ -16,7 +16,7 @@ import cv2
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 from selros_core.errors import SelrosError
-from selros_core.types import FREE
+from selros_core.types import FREE, OCCUPIED, UNKNOWN
 
 MAX_PIXELS = 10_000 * 10_000
 _CROSS = cv2.getStructuringElement(cv2.MORPH_CROSS, (3, 3))
@@ -90,7 +90,8 @@ def free_space(occupancy: np.ndarray, resolution: float, min_area_m2: float = 0.
     ----------
     occupancy : (H, W) array
         Either a boolean mask (True = free) or occupancy cells (``FREE`` = 0,
-        ``OCCUPIED`` = 1, ``UNKNOWN`` = 2). Unknown cells are not free.
+        ``OCCUPIED`` = 1, ``UNKNOWN`` = 2). Unknown cells are not free. A number
+        array is read as cells, so a 0/1 mask with 1 = free must be passed as bool.
     resolution : float
         Metres per pixel.
     min_area_m2 : float
@@ -104,12 +105,19 @@ def free_space(occupancy: np.ndarray, resolution: float, min_area_m2: float = 0.
     Raises
     ------
     SelrosError
-        If the map is not 2-D, is empty, is larger than 10000 x 10000 pixels, the
-        resolution is not positive, or no free space is left.
+        If the map is not 2-D, is empty, is larger than 10000 x 10000 pixels, holds
+        numbers other than the three cell values, the resolution is not positive, or no
+        free space is left.
     """
     occupancy = np.asarray(occupancy)
     check_map_shape(occupancy)
     resolution = check_resolution(resolution)
+    if occupancy.dtype != bool and not (FREE <= occupancy.min() and occupancy.max() <= UNKNOWN
+                                        and (occupancy.dtype.kind in "iub" or np.all(occupancy % 1 == 0))):
+        values = np.unique(occupancy)
+        shown = ", ".join(str(v) for v in values[:6]) + (", ..." if values.size > 6 else "")
+        raise SelrosError(f"the map holds the values {shown}; give a bool free mask (True = free, e.g. image > 250) "
+                          f"or occupancy cells {FREE} free, {OCCUPIED} occupied, {UNKNOWN} unknown")
     free = occupancy if occupancy.dtype == bool else occupancy == FREE
     if not free.any():
         raise SelrosError("the map has no free space (every pixel is occupied or unknown); "

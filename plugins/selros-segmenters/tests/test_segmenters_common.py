@@ -107,6 +107,17 @@ def test_free_space_rejects_meaningless_resolutions(resolution):
         free_space(np.ones((10, 10), dtype=bool), resolution)
 
 
+def test_free_space_refuses_numbers_that_are_not_cell_values():
+    image = np.zeros((40, 40), np.uint8)
+    image[5:35, 5:35] = 255  # a 0/255 image, white = free
+    for values in (image, image / 255.0 * 0.5):
+        with pytest.raises(SelrosError, match=r"the map holds the values 0(\.0)?, (255|0\.5); give a bool free mask "
+                                              r"\(True = free, e.g. image > 250\) or occupancy cells 0 free"):
+            free_space(values, 0.05)
+    assert free_space(image > 250, 0.05).sum() == 900
+    assert free_space(np.where(image > 250, FREE, UNKNOWN).astype(float), 0.05).sum() == 900
+
+
 def test_free_space_errors():
     with pytest.raises(SelrosError, match="no free space"):
         free_space(np.full((20, 20), OCCUPIED, dtype=np.uint8), 0.05)
