@@ -63,6 +63,12 @@ def over_limit(name: str, what: str) -> SelrosError:
                        f"variable {entry.variable} if this is intended")
 
 
+def check_map_pixels(width: int, height: int, what: str) -> None:
+    """Refuse a map or label image of more than ``SELROS_MAX_MAP_PIXELS`` pixels."""
+    if width * height > limit("map_pixels"):
+        raise over_limit("map_pixels", f"{what} has {width}x{height} = {width * height:,} pixels")
+
+
 def check_input_file(path: str | os.PathLike, what: str) -> int:
     """Refuse anything but an existing regular file within the size limit; return its size in bytes.
 

@@ -12,7 +12,7 @@ import numpy as np
 import yaml
 
 from .errors import SelrosError, short_repr
-from .limits import limit, over_limit, parse_yaml, read_input_bytes, read_input_text
+from .limits import check_map_pixels, parse_yaml, read_input_bytes, read_input_text
 from .types import FREE, OCCUPIED, UNKNOWN, OccupancyMap
 
 ROS_UNKNOWN_GREY = 205
@@ -66,14 +66,11 @@ def read_image(path: str | os.PathLike, flags: int = cv2.IMREAD_UNCHANGED, what:
     size = image_size(data[:65536])
     if size is None:
         raise SelrosError(f"{path} is not a readable image; expected a {IMAGE_FORMATS} file")
-    width, height = size
-    if width * height > limit("map_pixels"):
-        raise over_limit("map_pixels", f"{path} has {width}x{height} = {width * height:,} pixels")
+    check_map_pixels(*size, str(path))
     image = cv2.imdecode(np.frombuffer(data, dtype=np.uint8), flags)
     if image is None or image.size == 0:
         raise SelrosError(f"{path} is not a readable image; expected a {IMAGE_FORMATS} file")
-    if image.shape[0] * image.shape[1] > limit("map_pixels"):
-        raise over_limit("map_pixels", f"{path} has {image.shape[1]}x{image.shape[0]} pixels")
+    check_map_pixels(image.shape[1], image.shape[0], str(path))
     return image
 
 
@@ -405,6 +402,7 @@ def from_ros_occupancy_grid(data, width: int, height: int, resolution: float,
             and height > 0):
         raise SelrosError(f"OccupancyGrid: the grid is {width} x {height} cells; width and height must be positive "
                           "whole numbers")
+    check_map_pixels(width, height, "OccupancyGrid")
     if grid.size != width * height:
         raise SelrosError(f"OccupancyGrid data has {grid.size} cells but width x height is {width * height}")
     grid = grid.reshape(height, width)[::-1]  # ROS rows start at the bottom; ours at the top

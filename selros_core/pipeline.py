@@ -7,6 +7,7 @@ Reading a recipe's input is :mod:`selros_core.inputs`; writing a run's files is
 from __future__ import annotations
 
 import logging
+import os
 import time
 from typing import Any, Callable
 
@@ -24,8 +25,9 @@ from .interfaces import (
     SemanticLabeler,
     Transcript,
 )
+from .limits import check_map_pixels
 from .metrics import segmentation_metrics, semantic_accuracy
-from .recipe import Recipe
+from .recipe import Recipe, load_recipe, parse_recipe
 from .registry import Registry, default_registry
 from .types import (
     DetectedObject,
@@ -33,8 +35,8 @@ from .types import (
     ImprovedSegmentation,
     OccupancyMap,
     Scene,
-    SegmentFacts,
     Segmentation,
+    SegmentFacts,
     SemanticInfo,
     View,
     Viewpoint,
@@ -131,8 +133,19 @@ class Pipeline:
         self.recipe = recipe
 
     @classmethod
-    def from_recipe(cls, recipe: Recipe, registry: Registry | None = None) -> "Pipeline":
-        """Instantiate every stage of a recipe (parameters validated now, not mid-run)."""
+    def from_recipe(cls, recipe: Recipe | dict | str | os.PathLike, registry: Registry | None = None) -> "Pipeline":
+        """Instantiate every stage of a recipe (parameters validated now, not mid-run).
+
+        ``recipe`` is a :class:`Recipe`, a recipe dict (validated by ``parse_recipe``) or the
+        path of a recipe YAML file (read by ``load_recipe``).
+        """
+        if isinstance(recipe, dict):
+            recipe = parse_recipe(recipe)
+        elif isinstance(recipe, (str, os.PathLike)):
+            recipe = load_recipe(recipe)
+        elif not isinstance(recipe, Recipe):
+            raise SelrosError(f"a pipeline is built from a Recipe, a recipe dict or a recipe file path, not "
+                              f"{type(recipe).__name__}")
         registry = registry or default_registry()
 
         def build(kind: str, stage: str):
@@ -262,6 +275,7 @@ class Pipeline:
             if on_stage:
                 on_stage(stage)
 
+        check_map_pixels(scene.map.shape[1], scene.map.shape[0], f"the map of home {scene.id}")
         resolution = scene.map.resolution
         labels, segment_notes = collect_segmentation_warnings(self.segment, scene)
         mark("segment")

@@ -45,7 +45,7 @@ class StageConfig(_Strict):
 
 class MapInput(_Strict):
     path: Path = Field(description="ROS map_server YAML, or PNG/PGM with a resolution")
-    resolution: float | None = Field(default=None, gt=0, description="metres per pixel (images only)")
+    resolution: float | None = Field(default=None, gt=0, description="metres per pixel: needed for a PNG/PGM image; for a map YAML it replaces the YAML's resolution")
 
     @model_validator(mode="before")
     @classmethod

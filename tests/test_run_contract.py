@@ -95,3 +95,32 @@ def test_document_limits_are_set_by_their_variables(monkeypatch):
         parse_yaml(wide, "recipe r.yaml")
     monkeypatch.setenv("SELROS_MAX_DOCUMENT_VALUES", "60")
     assert parse_yaml(wide, "recipe r.yaml") == [1] * 50
+
+
+def test_a_pipeline_is_built_from_a_recipe_dict_or_file_as_from_a_recipe(registry, tmp_path):
+    (tmp_path / "tiny.yaml").write_text(TEST_RECIPE)
+    scene = FixedEnvironment().load()
+    results = [Pipeline.from_recipe(recipe).run(scene).improved.room_labels
+               for recipe in (parse_recipe(yaml.safe_load(TEST_RECIPE)), yaml.safe_load(TEST_RECIPE),
+                              tmp_path / "tiny.yaml", str(tmp_path / "tiny.yaml"))]
+    assert all(labels == results[0] for labels in results) and sorted(results[0].values()) == ["Bedroom1", "Kitchen1"]
+    with pytest.raises(SelrosError, match="built from a Recipe, a recipe dict or a recipe file path, not int"):
+        Pipeline.from_recipe(3)
+    with pytest.raises(SelrosError, match="segmenter.params.erosion: unknown key"):
+        Pipeline.from_recipe(yaml.safe_load(TEST_RECIPE) | {"segmenter": {"name": "test-components",
+                                                                          "params": {"erosion": 6}}})
+
+
+def test_the_map_pixel_limit_holds_for_maps_built_in_code_and_from_ros_grids(registry, monkeypatch):
+    from selros_core.mapio import from_ros_occupancy_grid
+
+    scene = FixedEnvironment().load()
+    height, width = scene.map.shape
+    monkeypatch.setenv("SELROS_MAX_MAP_PIXELS", str(height * width - 1))
+    with pytest.raises(SelrosError, match=f"the map of home fixed has {width}x{height} = {width * height:,} pixels, "
+                                          "more than the limit of .*SELROS_MAX_MAP_PIXELS"):
+        Pipeline.from_recipe(yaml.safe_load(TEST_RECIPE)).run(scene)
+    with pytest.raises(SelrosError, match=f"OccupancyGrid has {width}x{height} = "):
+        from_ros_occupancy_grid([0] * (width * height), width, height, 0.05)
+    monkeypatch.setenv("SELROS_MAX_MAP_PIXELS", str(height * width))
+    assert Pipeline.from_recipe(yaml.safe_load(TEST_RECIPE)).run(scene).improved.rooms
