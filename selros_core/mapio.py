@@ -108,31 +108,44 @@ def _to_grey(image: np.ndarray) -> np.ndarray:
 
 
 def cells_from_grey(grey: np.ndarray, negate: bool = False, occupied_thresh: float = 0.65,
-                    free_thresh: float = 0.196, unknown_grey: int | None = ROS_UNKNOWN_GREY) -> np.ndarray:
-    """Classify grey pixels as in ROS map_server (trinary mode).
+                    free_thresh: float = 0.196, unknown_grey: int | None = ROS_UNKNOWN_GREY,
+                    mode: str = "trinary") -> np.ndarray:
+    """Classify grey pixels as ROS map_server does.
 
     Parameters
     ----------
     grey : (H, W) uint8 array
     negate : bool
-        If true, white means occupied.
+        If true, white means occupied (not in ``raw`` mode).
     occupied_thresh, free_thresh : float
         Occupancy probability above / below which a pixel is occupied / free.
     unknown_grey : int or None
         A grey value that always means unknown (205 in map_server maps).
+    mode : {"trinary", "scale", "raw"}
+        map_server's modes. ``scale`` differs from ``trinary`` only in the values it gives
+        partly occupied pixels, which are not free in either, so both classify alike; in
+        ``raw`` the pixel value is the occupancy in percent (0..100, anything above unknown).
 
     Returns
     -------
     (H, W) uint8 array of FREE, OCCUPIED, UNKNOWN.
     """
-    value = grey.astype(np.float32) / 255.0
-    occupancy = value if negate else 1.0 - value
+    if mode == "raw":
+        occupancy = grey.astype(np.float32) / 100.0
+    else:
+        value = grey.astype(np.float32) / 255.0
+        occupancy = value if negate else 1.0 - value
     cells = np.full(grey.shape, UNKNOWN, dtype=np.uint8)
     cells[occupancy > occupied_thresh] = OCCUPIED
     cells[occupancy < free_thresh] = FREE
-    if unknown_grey is not None:
+    if mode == "raw":
+        cells[grey > 100] = UNKNOWN
+    elif unknown_grey is not None:
         cells[grey == unknown_grey] = UNKNOWN
     return cells
+
+
+MAP_MODES = ("trinary", "scale", "raw")
 
 
 def load_map(path: str | os.PathLike, resolution: float | None = None,
@@ -172,7 +185,7 @@ def map_reader_for(path: Path) -> str | None:
     return suffix if suffix in names else None
 
 
-MAP_YAML_KEYS = "image, resolution (and optionally origin, negate, occupied_thresh, free_thresh)"
+MAP_YAML_KEYS = "image, resolution (and optionally origin, negate, occupied_thresh, free_thresh, mode)"
 
 
 def _load_map_yaml(path: Path, resolution_override: float | None) -> OccupancyMap:
@@ -197,11 +210,15 @@ def _load_map_yaml(path: Path, resolution_override: float | None) -> OccupancyMa
     if not free < occupied:
         raise SelrosError(f"{path}: free_thresh ({free}) must be below occupied_thresh ({occupied}); "
                           "the defaults are 0.196 and 0.65")
+    mode = meta.get("mode", "trinary")
+    if mode not in MAP_MODES:
+        raise SelrosError(f"{path}: mode must be one of map_server's modes {', '.join(MAP_MODES)}, got "
+                          f"{short_repr(mode, 60)}")
     image_path = Path(meta["image"])
     if not image_path.is_absolute():
         image_path = path.parent / image_path
     grey = _to_grey(read_image(image_path, what=f"map image of {path}"))
-    cells = cells_from_grey(grey, negate=bool(negate), occupied_thresh=occupied, free_thresh=free)
+    cells = cells_from_grey(grey, negate=bool(negate), occupied_thresh=occupied, free_thresh=free, mode=mode)
     occupancy = OccupancyMap(cells=cells, resolution=resolution, origin=tuple(float(v) for v in origin))
     return _checked(occupancy, image_path)
 

@@ -49,6 +49,21 @@ def test_yaml_negate_and_thresholds(tmp_path):
     assert (occupancy.cells[:, :5] == FREE).all() and (occupancy.cells[:, 5:] == OCCUPIED).all()
 
 
+def test_yaml_modes_of_map_server(tmp_path):
+    grey = np.array([[0, 10, 30, 100, 255, 205]], np.uint8).repeat(4, axis=0)
+    cv2.imwrite(str(tmp_path / "m.pgm"), grey)
+
+    def cells(mode):
+        (tmp_path / "m.yaml").write_text(yaml.safe_dump({"image": "m.pgm", "resolution": 0.05, "mode": mode}))
+        return load_map(tmp_path / "m.yaml").cells[0].tolist()
+
+    trinary = [OCCUPIED, OCCUPIED, OCCUPIED, UNKNOWN, FREE, UNKNOWN]  # dark is occupied, 205 unknown
+    assert cells("trinary") == cells("scale") == trinary
+    assert cells("raw") == [FREE, FREE, UNKNOWN, OCCUPIED, UNKNOWN, UNKNOWN]  # percent; above 100 unknown
+    with pytest.raises(SelrosError, match="mode must be one of map_server's modes trinary, scale, raw, got 'binary'"):
+        cells("binary")
+
+
 @pytest.mark.parametrize("content, message", [
     (None, "does not exist"),
     (b"", "is empty"),
