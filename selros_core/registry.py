@@ -38,7 +38,7 @@ from typing import TYPE_CHECKING, Any
 import pluggy
 
 from . import hookspecs
-from .errors import SelrosError
+from .errors import SelrosError, short_repr
 from .hookspecs import PLUGIN_API_VERSION
 
 if TYPE_CHECKING:
@@ -168,7 +168,20 @@ class Registry:
         self._specs = None
 
     def add(self, kind: str, name: str, cls: type[Plugin], summary: str = "") -> None:
-        """Register one class in-process, for embedding and tests (adding a name again replaces it)."""
+        """Register one class in-process, for embedding and tests.
+
+        Adding a name again replaces the class added before. A name a built-in plugin has
+        stays the built-in's (the rule for every clash, see the module docstring): the added
+        class is then reachable as ``in-process:NAME``, and ``selros plugins`` lists it as shadowed.
+        """
+        from .interfaces import KINDS as BASE_CLASSES
+
+        if kind not in BASE_CLASSES:
+            raise SelrosError(f"unknown plugin kind {kind!r}; valid kinds: {', '.join(KINDS)}")
+        base = BASE_CLASSES[kind]
+        if not (isinstance(cls, type) and issubclass(cls, base)):
+            raise SelrosError(f"{kind} plugin {name!r} must be a class subclassing selros_core.{base.__name__}, "
+                              f"got {short_repr(cls, 60)}")
         holder = types.SimpleNamespace()
         spec = PluginSpec(kind, name, f"{cls.__module__}:{cls.__qualname__}", summary or (cls.__doc__ or "").strip())
 

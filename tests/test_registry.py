@@ -68,9 +68,15 @@ def test_hook_module_registers_lazily_and_broken_targets_fail_clearly():
 
 def test_target_of_wrong_kind_is_rejected():
     registry = Registry(load_entry_points=False)
-    registry.add("detector", "not-a-detector", ComponentSegmenter)
+    registry.register(hook_module("wrong", PluginSpec("detector", "not-a-detector", "core_fixtures:ComponentSegmenter")),
+                      "wrong-dist")
     with pytest.raises(SelrosError, match="is not a subclass of selros_core.ObjectDetector"):
         registry.create("detector", "not-a-detector")
+    with pytest.raises(SelrosError, match="detector plugin 'not-a-detector' must be a class subclassing "
+                                          "selros_core.ObjectDetector, got <class"):
+        registry.add("detector", "not-a-detector", ComponentSegmenter)
+    with pytest.raises(SelrosError, match="unknown plugin kind 'segmentor'; valid kinds: segmenter, detector"):
+        registry.add("segmentor", "components", ComponentSegmenter)
 
 
 def test_hook_that_raises_is_reported_and_others_still_load():
