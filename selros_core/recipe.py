@@ -45,7 +45,16 @@ class StageConfig(_Strict):
 
 class MapInput(_Strict):
     path: Path = Field(description="ROS map_server YAML, or PNG/PGM with a resolution")
-    resolution: float | None = Field(default=None, gt=0, description="metres per pixel: needed for a PNG/PGM image; for a map YAML it replaces the YAML's resolution")
+    resolution: float | None = Field(default=None, gt=0, description="metres per pixel: needed for a PNG/PGM "
+                                     "image; for a map YAML it replaces the YAML's resolution")
+
+    @field_validator("path", mode="before")
+    @classmethod
+    def _named(cls, path: Any) -> Any:
+        if isinstance(path, str) and not path.strip():
+            raise ValueError("the map path is empty; give a map file (a map_server YAML, or a PNG/PGM with "
+                             "input.map.resolution)")
+        return path
 
     @model_validator(mode="before")
     @classmethod

@@ -27,6 +27,7 @@ from __future__ import annotations
 import difflib
 import importlib
 import importlib.metadata
+import inspect
 import re
 import types
 import typing
@@ -305,7 +306,7 @@ class Registry:
         guess = f" (did you mean {close[0]!r}?)" if close else ""
         if not close and (kind, name) in RECIPE_DEFAULTS_FROM:
             distribution = RECIPE_DEFAULTS_FROM[(kind, name)]
-            guess = f" (a recipe's default; it comes with {distribution}: pip install plugins/{distribution})"
+            guess = f" (it comes with {distribution}, which this registry lacks: pip install plugins/{distribution})"
         hint = "".join(f"; note: {b.entry_point} from {b.distribution} failed to load ({b.error})"
                        for b in self.broken)
         raise SelrosError(f"unknown {kind} plugin {name!r}{guess}; known {kind} plugins: "
@@ -367,6 +368,12 @@ class Registry:
         except ValidationError as error:
             raise SelrosError(describe_validation_error(error, prefix=where or f"{kind}.params",
                                                         model=cls.Params)) from None
+        try:
+            inspect.signature(cls).bind(validated)
+        except TypeError as error:
+            raise SelrosError(f"{kind} plugin {name!r} ({cls.__qualname__}) cannot be built: {error}; a plugin's "
+                              "__init__ takes its validated params, e.g. def __init__(self, params=None): "
+                              "super().__init__(params)") from None
         return cls(validated)
 
 

@@ -323,8 +323,8 @@ def test_a_missing_recipe_default_names_the_distribution_that_provides_it():
     installed = default_registry()
     for (kind, name), distribution in RECIPE_DEFAULTS_FROM.items():
         assert installed.spec(kind, name).distribution == distribution
-    with pytest.raises(SelrosError, match=r"unknown detector plugin 'visibility' \(a recipe's default; it comes "
-                                          r"with selros-environments: pip install plugins/selros-environments\)"):
+    with pytest.raises(SelrosError, match=r"unknown detector plugin 'visibility' \(it comes with selros-environments, "
+                                          r"which this registry lacks: pip install plugins/selros-environments\)"):
         Registry(load_entry_points=False).create("detector", "visibility")
 
 

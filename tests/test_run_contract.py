@@ -124,3 +124,23 @@ def test_the_map_pixel_limit_holds_for_maps_built_in_code_and_from_ros_grids(reg
         from_ros_occupancy_grid([0] * (width * height), width, height, 0.05)
     monkeypatch.setenv("SELROS_MAX_MAP_PIXELS", str(height * width))
     assert Pipeline.from_recipe(yaml.safe_load(TEST_RECIPE)).run(scene).improved.rooms
+
+
+def test_a_plugin_whose_init_takes_no_params_is_one_clear_error(registry):
+    from selros_core import Segmenter
+
+    class NoParams(Segmenter):
+        def __init__(self):
+            super().__init__()
+
+    registry.add("segmenter", "no-params", NoParams)
+    with pytest.raises(SelrosError, match=r"segmenter plugin 'no-params' \(.*NoParams\) cannot be built: too many "
+                                          r"positional arguments; a plugin's __init__ takes its validated params"):
+        registry.create("segmenter", "no-params")
+
+
+def test_an_empty_map_path_is_named_in_the_recipe(registry):
+    with pytest.raises(SelrosError, match=r"input.map.path: the map path is empty; give a map file"):
+        parse_recipe({"input": {"map": ""}})
+    with pytest.raises(SelrosError, match=r"input.map.path: the map path is empty"):
+        parse_recipe({"input": {"map": {"path": "  ", "resolution": 0.05}}})
