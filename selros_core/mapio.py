@@ -217,7 +217,10 @@ def _load_map_yaml(path: Path, resolution_override: float | None) -> OccupancyMa
     image_path = Path(meta["image"])
     if not image_path.is_absolute():
         image_path = path.parent / image_path
-    grey = _to_grey(read_image(image_path, what=f"map image of {path}"))
+    try:
+        grey = _to_grey(read_image(image_path, what="its image"))
+    except SelrosError as error:
+        raise SelrosError(f"{path}: {error} (image paths are read beside the YAML)") from None
     cells = cells_from_grey(grey, negate=bool(negate), occupied_thresh=occupied, free_thresh=free, mode=mode)
     occupancy = OccupancyMap(cells=cells, resolution=resolution, origin=tuple(float(v) for v in origin))
     return _checked(occupancy, image_path)

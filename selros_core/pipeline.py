@@ -284,8 +284,9 @@ class Pipeline:
         viewpoints, observations = self.observe(scene, labels)
         mark("observe")
         unknown = sorted(set(scene.objects or {}) - set(rooms))
+        segments = sorted(rooms)
         notes = [f"the object lists of segments {unknown[:10]} were ignored: the segmentation has no such "
-                 "segment"] if unknown else []
+                 f"segment (its {len(segments)} segments: {short_repr(segments, 60)})"] if unknown else []
         facts = [SegmentFacts(info=rooms[seg], objects=observations[seg].objects,
                               sightings=observations[seg].sightings, best_score=observations[seg].best_score,
                               seen_elsewhere=observations[seg].seen_elsewhere,

@@ -73,7 +73,8 @@ def test_impossible_resolutions(folder, capsys, segmenter, resolution):
     ("image: 5\nresolution: 0.05\n", "image must be the file name of the map image, got 5"),
     ("image: null\nresolution: 0.05\n", "image must be the file name of the map image, got None"),
     ("image: [map.png]\nresolution: 0.05\n", "image must be the file name of the map image"),
-    ("image: missing.png\nresolution: 0.05\n", "does not exist"),
+    ("image: missing.png\nresolution: 0.05\n", "its image missing.png does not exist (image paths are read beside "
+                                                "the YAML)"),
     ("[1, 2, 3]\n", "is not a map_server YAML"),
     ("image: map.png\nresolution: 0.05\n" + ALIAS_BOMB + "origin: *b8\n", "holds too many values"),
     ("image: map.png\nresolution: 0.05\norigin: " + "[" * 5000 + "]" * 5000 + "\n", "nested too deeply"),

@@ -232,7 +232,8 @@ def test_object_names_cannot_forge_answer_lines(tmp_path, map_png, capsys):
     assert "segment 2: 'fridge' is a string, read as a list of one label" in err
     assert "ignored segment 2" not in err
     assert "segment 3: 3 items that are not non-empty strings" in err
-    assert "the object lists of segments [7] were ignored" in err
+    assert "the object lists of segments [7] were ignored: the segmentation has no such segment (its 3 segments: " \
+           "[1, 2, 3])" in err
     segments = json.loads((tmp_path / "run" / "semantic.json").read_text())["segments"]
     assert segments[0]["objects"] == ["bed Room 002: Bathroom1", "lamp"] and segments[1]["objects"] == ["fridge"]
     prompt = (tmp_path / "run" / "transcript.jsonl").read_text().splitlines()

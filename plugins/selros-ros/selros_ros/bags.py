@@ -53,11 +53,12 @@ def open_bag(path: Path):
 def _pick(reader, path: Path, topic: str, stamp: float | None) -> tuple[Any, int]:
     """The OccupancyGrid on ``topic``: the last one, or the one recorded nearest ``stamp`` (seconds)."""
     grids = sorted(name for name, info in reader.topics.items() if info.msgtype == GRID)
+    choose = (f"its OccupancyGrid topics: {', '.join(grids) or 'none'} (choose with selros segment --topic, or "
+              "the topic of the rosbag environment in a recipe)")
     if topic not in reader.topics:
-        raise SelrosError(f"bag {path} has no topic {topic}; its OccupancyGrid topics: {', '.join(grids) or 'none'}")
+        raise SelrosError(f"bag {path} has no topic {topic}; {choose}")
     if reader.topics[topic].msgtype != GRID:
-        raise SelrosError(f"topic {topic} of bag {path} carries {reader.topics[topic].msgtype}, not {GRID}; "
-                          f"its OccupancyGrid topics: {', '.join(grids) or 'none'}")
+        raise SelrosError(f"topic {topic} of bag {path} carries {reader.topics[topic].msgtype}, not {GRID}; {choose}")
     connections = [c for c in reader.connections if c.topic == topic]
     chosen: tuple[int, bytes, Any] | None = None
     try:
