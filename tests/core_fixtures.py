@@ -20,6 +20,7 @@ from selros_core import (
     TranscriptEntry,
 )
 from selros_core.interfaces import Completion, CompletionRequest, Message
+from selros_core.registry import Registry
 
 
 def two_rooms_with_sofa() -> np.ndarray:
@@ -118,6 +119,16 @@ TEST_PLUGINS = {
     ("backend", "test-echo"): EchoBackend,
     ("labeler", "test-oneshot"): OneShotLabeler,
 }
+
+
+def registry_with_test_plugins(*extra: tuple[str, str, type]) -> Registry:
+    """A fresh registry of the installed plugins, the in-test stages and ``extra`` (kind, name, class) entries."""
+    registry = Registry()
+    for (kind, name), cls in TEST_PLUGINS.items():
+        registry.add(kind, name, cls)
+    for kind, name, cls in extra:
+        registry.add(kind, name, cls)
+    return registry
 
 
 TEST_RECIPE = """

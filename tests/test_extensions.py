@@ -16,7 +16,7 @@ from selros_core.mapio import load_map
 from selros_core.outputs import semantic_document
 from selros_core.registry import PluginSpec, Registry
 
-from core_fixtures import TEST_PLUGINS, TEST_RECIPE, two_rooms_with_sofa
+from core_fixtures import TEST_RECIPE, registry_with_test_plugins, two_rooms_with_sofa
 
 
 def write_grid_text(path: Path, free: np.ndarray, layer: str = "floor") -> None:
@@ -68,14 +68,10 @@ class GreetCommand(Command):
 @pytest.fixture
 def extended():
     """A fresh process-wide registry with the core's plugins, the in-test stages and the extensions above."""
-    registry = Registry()
-    for (kind, name), cls in TEST_PLUGINS.items():
-        registry.add(kind, name, cls)
-    registry.add("map-reader", ".grid", GridTextReader)
-    registry.add("map-reader", "grid.txt", GridTextReader)
-    registry.add("exporter", "summary", SummaryExporter)
-    registry.add("command", "greet", GreetCommand)
-    registry.add("command", "run", GreetCommand)  # a core command's name: the core command keeps it
+    registry = registry_with_test_plugins(
+        ("map-reader", ".grid", GridTextReader), ("map-reader", "grid.txt", GridTextReader),
+        ("exporter", "summary", SummaryExporter), ("command", "greet", GreetCommand),
+        ("command", "run", GreetCommand))  # a core command's name: the core command keeps it
     with use_registry(registry):
         yield registry
 

@@ -11,9 +11,8 @@ from selros_core.cli import main
 from selros_core.limits import parse_yaml
 from selros_core.pipeline import Pipeline
 from selros_core.recipe import parse_recipe
-from selros_core.registry import Registry
 
-from core_fixtures import TEST_PLUGINS, TEST_RECIPE, FixedEnvironment, NearestObjectDetector
+from core_fixtures import TEST_RECIPE, FixedEnvironment, NearestObjectDetector, registry_with_test_plugins
 
 STAGES = ["segment", "interpret", "observe", "label", "merge"]
 
@@ -30,11 +29,7 @@ class HeadingRecorder(NearestObjectDetector):
 
 @pytest.fixture
 def registry():
-    registry = Registry()
-    for (kind, name), cls in TEST_PLUGINS.items():
-        registry.add(kind, name, cls)
-    registry.add("detector", "test-headings", HeadingRecorder)
-    with use_registry(registry):
+    with use_registry(registry_with_test_plugins(("detector", "test-headings", HeadingRecorder))) as registry:
         yield registry
 
 
