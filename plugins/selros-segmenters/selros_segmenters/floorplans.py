@@ -260,7 +260,10 @@ def _draw_doors(canvas: _Canvas, rng: np.random.Generator, rooms: list[_Room], w
     for room in rooms:
         horizontal_wall = room.door_side in ("top", "bottom")
         low, high = (room.x0, room.x1) if horizontal_wall else (room.y0, room.y1)
-        door = rng.uniform(*CELL_OPENING_SHARE) * (high - low - 2 * wall - 0.2) if room.open_cell else rng.uniform(0.8, 1.3)
+        if room.open_cell:
+            door = rng.uniform(*CELL_OPENING_SHARE) * (high - low - 2 * wall - 0.2)
+        else:
+            door = rng.uniform(0.8, 1.3)
         if high - low < door + 2 * wall + 0.2:
             continue
         start = rng.uniform(low + wall + 0.1, high - wall - 0.1 - door)
@@ -310,7 +313,7 @@ def _furnish(canvas: _Canvas, rng: np.random.Generator, rooms: list[_Room], wall
             _cabinet(canvas, rng, x0, y0, x1, y1)
         if rng.random() < PARTITION_PROBABILITY:
             _partition(canvas, rng, x0, y0, x1, y1)
-        if rng.random() < 0.35 * (CELL_PILLAR_SHARE if room.open_cell else 1.0):  # a pillar or a plant, often in a corner
+        if rng.random() < 0.35 * (CELL_PILLAR_SHARE if room.open_cell else 1.0):  # a pillar or plant, often in a corner
             radius = rng.uniform(0.2, 0.4)
             gap = rng.uniform(0.0, 0.3) if rng.random() < 0.3 else 0.0
             cx = x0 + radius + gap if rng.random() < 0.5 else x1 - radius - gap
