@@ -138,17 +138,24 @@ def test_bad_recipe_fails_before_connecting(tmp_path):
         RosBridgeClient("127.0.0.1", 9, str(recipe))
 
 
-def test_ros_bridge_command_serves_until_interrupted(rosbridge, recipe, make_grid, two_rooms):
+def test_ros_bridge_command_serves_until_interrupted(rosbridge, recipe, make_grid, two_rooms, tmp_path):
     command = [sys.executable, "-m", "selros_core.cli", "ros-bridge", "--host", "127.0.0.1", "--port",
                str(rosbridge.port), "--recipe", str(recipe), "--debounce", "0", "--rooms-topic", "/level2/rooms"]
-    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
-        assert process.stdout.readline().startswith("serving ros-test over rosbridge")
-        rosbridge.publish("/map", make_grid(two_rooms))
-        assert rosbridge.wait_for(lambda: "/level2/rooms" in rosbridge.published, 30)
-    finally:
-        process.send_signal(signal.SIGINT)
-        assert process.wait(20) == 0
+    log = tmp_path / "stderr.txt"
+    with log.open("w") as stderr:  # a file, not a pipe nobody reads: a chatty process never blocks on it
+        process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=stderr, text=True)
+        try:
+            assert process.stdout.readline().startswith("serving ros-test over rosbridge")
+            rosbridge.publish("/map", make_grid(two_rooms))
+            assert rosbridge.wait_for(lambda: "/level2/rooms" in rosbridge.published, 30)
+        finally:
+            process.send_signal(signal.SIGINT)
+            try:
+                code = process.wait(45)  # closing waits up to 30 s for a run in progress
+            except subprocess.TimeoutExpired:
+                process.kill()
+                code = "no exit 45 s after SIGINT"
+    assert code == 0, f"{code}; stderr: {log.read_text()[-2000:]}"
 
 
 def test_ros_bridge_command_reports_an_unreachable_bridge(recipe, capsys):
