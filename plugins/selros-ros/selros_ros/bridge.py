@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import signal
 import threading
 from typing import Any
 
@@ -118,10 +119,14 @@ class BridgeCommand(Command):
         client.start()
         print(f"serving {client.service.recipe.name} over rosbridge {client.url}: {topics.map} -> "
               f"{', '.join(topic for topic, _ in topics.outputs().values())}; trigger {args.trigger_service}; "
-              "Ctrl-C stops", flush=True)
+              "Ctrl-C (SIGINT) or SIGTERM stops", flush=True)
+        stop = threading.Event()
+        # Handlers of our own: a process started in the background of a shell, or by a supervisor,
+        # may inherit SIGINT ignored, and a supervisor stops it with SIGTERM.
+        previous = {number: signal.signal(number, lambda *_: stop.set()) for number in (signal.SIGINT, signal.SIGTERM)}
         try:
-            threading.Event().wait()
-        except KeyboardInterrupt:
-            pass
+            stop.wait()
         finally:
+            for number, handler in previous.items():
+                signal.signal(number, handler)
             client.close()

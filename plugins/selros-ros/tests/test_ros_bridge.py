@@ -138,23 +138,27 @@ def test_bad_recipe_fails_before_connecting(tmp_path):
         RosBridgeClient("127.0.0.1", 9, str(recipe))
 
 
-def test_ros_bridge_command_serves_until_interrupted(rosbridge, recipe, make_grid, two_rooms, tmp_path):
+@pytest.mark.parametrize("stop", ["SIGINT", "SIGTERM", "SIGINT, inherited ignored"])
+def test_ros_bridge_command_serves_until_interrupted(rosbridge, recipe, make_grid, two_rooms, tmp_path, stop):
     command = [sys.executable, "-m", "selros_core.cli", "ros-bridge", "--host", "127.0.0.1", "--port",
                str(rosbridge.port), "--recipe", str(recipe), "--debounce", "0", "--rooms-topic", "/level2/rooms"]
+    number = signal.SIGTERM if stop == "SIGTERM" else signal.SIGINT
+    ignore_sigint = (lambda: signal.signal(signal.SIGINT, signal.SIG_IGN)) if "ignored" in stop else None
     log = tmp_path / "stderr.txt"
     with log.open("w") as stderr:  # a file, not a pipe nobody reads: a chatty process never blocks on it
-        process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=stderr, text=True)
+        process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=stderr, text=True,
+                                   preexec_fn=ignore_sigint)
         try:
             assert process.stdout.readline().startswith("serving ros-test over rosbridge")
             rosbridge.publish("/map", make_grid(two_rooms))
             assert rosbridge.wait_for(lambda: "/level2/rooms" in rosbridge.published, 30)
         finally:
-            process.send_signal(signal.SIGINT)
+            process.send_signal(number)
             try:
                 code = process.wait(45)  # closing waits up to 30 s for a run in progress
             except subprocess.TimeoutExpired:
                 process.kill()
-                code = "no exit 45 s after SIGINT"
+                code = "no exit 45 s after the signal"
     assert code == 0, f"{code}; stderr: {log.read_text()[-2000:]}"
 
 
