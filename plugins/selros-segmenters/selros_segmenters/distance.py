@@ -36,7 +36,7 @@ from .voronoi import split_open_cells
 THRESHOLD_CHOICES = ("per-region", "global")
 
 
-def segment_distance(occupancy: np.ndarray, resolution: float, min_room_area_m2: float = 1.0,
+def segment_distance(occupancy: np.ndarray, resolution: float, *, min_room_area_m2: float = 1.0,
                      max_room_area_m2: float = 163.0, min_free_area_m2: float = 0.1,
                      threshold_step_m: float = 0.1, threshold_choice: str = "per-region",
                      clutter_area_m2: float = 0.25, free_standing_area_m2: float = 4.0,

@@ -28,7 +28,7 @@ from .common import (
 from .voronoi import split_open_cells
 
 
-def segment_morphological(occupancy: np.ndarray, resolution: float, min_room_area_m2: float = 0.4,
+def segment_morphological(occupancy: np.ndarray, resolution: float, *, min_room_area_m2: float = 0.4,
                           max_room_area_m2: float = 10.0, min_free_area_m2: float = 0.1,
                           erosion_step_m: float = 0.1, clutter_area_m2: float = 0.25,
                           keep_large_cores: bool = True, free_standing_area_m2: float = 4.0,
