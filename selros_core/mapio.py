@@ -409,7 +409,7 @@ def from_ros_occupancy_grid(data, width: int, height: int, resolution: float,
         If the size does not match the data, the resolution is outside the supported range
         or the origin is not three finite numbers.
     """
-    check_resolution(resolution, "OccupancyGrid")
+    resolution = check_resolution(resolution, "OccupancyGrid")
     try:
         origin = tuple(float(v) for v in origin)
         grid = np.asarray(data, dtype=np.int16)
