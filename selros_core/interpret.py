@@ -7,7 +7,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from .interfaces import RoomInterpreter
-from .types import Boundary, RoomInfo
+from .types import Boundary, OccupancyMap, RoomInfo
 
 
 def segment_ids(labels: np.ndarray) -> list[int]:
@@ -88,6 +88,37 @@ def interpret_rooms(labels: np.ndarray, resolution: float, adjacency_m: float = 
             centroid=centroid,
         )
     return rooms
+
+
+def room_outlines(labels: np.ndarray, occupancy: OccupancyMap) -> dict[int, list[list[tuple[float, float]]]]:
+    """The boundary rings of every labelled region, in world metres.
+
+    Parameters
+    ----------
+    labels : (H, W) int array
+        Regions 1..N (0 = none), on the grid of ``occupancy``.
+    occupancy : OccupancyMap
+        The map, whose resolution and origin pose place the pixels in the world.
+
+    Returns
+    -------
+    dict of int -> list of rings
+        Per region, its outer boundaries and the boundaries of its holes, each a list of
+        (x, y) points: the centres of the region's boundary pixels, in order (OpenCV's
+        contours of the region, straight runs of pixels kept by their ends).
+    """
+    outlines: dict[int, list[list[tuple[float, float]]]] = {}
+    for region, (rows, cols) in _bounding_slices(labels, int(labels.max(initial=0))).items():
+        r0, c0 = max(rows.start - 1, 0), max(cols.start - 1, 0)  # one room's window, not the whole map
+        crop = labels[r0:rows.stop + 1, c0:cols.stop + 1] == region
+        contours, _ = cv2.findContours(crop.astype(np.uint8), cv2.RETR_CCOMP, cv2.CHAIN_APPROX_SIMPLE,
+                                       offset=(c0, r0))
+        rings = []
+        for contour in contours:
+            x, y = occupancy.pixel_to_world(contour[:, 0, 1], contour[:, 0, 0])
+            rings.append([(round(float(a), 4), round(float(b), 4)) for a, b in zip(x, y)])
+        outlines[region] = rings
+    return outlines
 
 
 def _bounding_slices(labels: np.ndarray, max_id: int) -> dict[int, tuple[slice, slice]]:

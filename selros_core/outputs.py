@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from .errors import SelrosError
+from .interpret import room_outlines
 from .types import room_type_of
 
 if TYPE_CHECKING:
@@ -21,6 +22,7 @@ def semantic_document(result: RunResult) -> dict[str, Any]:
     members: dict[int, list[int]] = {}
     for seg, room in sorted(result.improved.mapping.items()):
         members.setdefault(room, []).append(seg)
+    outlines = room_outlines(result.improved.labels, result.scene.map)
     rooms = []
     for room, info in sorted(result.improved.rooms.items()):
         label = result.improved.room_labels.get(room, f"Room{room}")
@@ -32,6 +34,7 @@ def semantic_document(result: RunResult) -> dict[str, Any]:
             "objects": sorted({o for s in segs for o in result.observations[s].objects}),
             "merged_from": segs,
             "viewpoint": result.room_viewpoints[room].model_dump() if room in result.room_viewpoints else None,
+            "outline_m": [[list(point) for point in ring] for ring in outlines.get(room, [])],
         })
     segments = [{
         "id": seg, "label": result.semantic.labels.get(seg), "first_guess": result.semantic.first_guess.get(seg),

@@ -139,3 +139,24 @@ def test_an_empty_map_path_is_named_in_the_recipe(registry):
         parse_recipe({"input": {"map": ""}})
     with pytest.raises(SelrosError, match=r"input.map.path: the map path is empty"):
         parse_recipe({"input": {"map": {"path": "  ", "resolution": 0.05}}})
+
+
+def test_semantic_json_gives_each_room_its_outline_in_world_metres(registry):
+    from selros_core.outputs import semantic_document
+
+    scene = FixedEnvironment().load()
+    scene = scene.model_copy(update={  # the map and its objects moved to another origin
+        "map": scene.map.model_copy(update={"origin": (10.0, -5.0, 0.0)}),
+        "world_objects": [o.model_copy(update={"x": o.x + 10.0, "y": o.y - 5.0}) for o in scene.world_objects]})
+    result = Pipeline.from_recipe(yaml.safe_load(TEST_RECIPE)).run(scene)
+    rooms = semantic_document(result)["rooms"]
+    assert len(rooms) == 2
+    for room in rooms:
+        (ring,) = room["outline_m"]  # rectangles: one outer ring, no holes
+        xs, ys = zip(*ring)
+        shoelace = abs(sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(ring, ring[1:] + ring[:1]))) / 2
+        # pixel centres of the boundary: the ring encloses the room less half a pixel all round
+        assert room["area_m2"] * 0.9 < shoelace <= room["area_m2"]
+        assert min(xs) >= 10.0 and max(ys) <= -5.0 + scene.map.shape[0] * scene.map.resolution
+        rows, cols = scene.map.world_to_pixel(sum(xs) / len(xs), sum(ys) / len(ys))
+        assert result.improved.labels[rows, cols] == room["id"]

@@ -13,12 +13,11 @@ import math
 from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
 
-import cv2
 import numpy as np
-from scipy import ndimage
 from pydantic import BaseModel, ConfigDict, Field
 
 from selros_core import OCCUPIED, UNKNOWN, OccupancyMap, SelrosError
+from selros_core.interpret import room_outlines
 from selros_core.mapio import check_resolution, from_ros_occupancy_grid, label_colors
 from selros_core.outputs import json_default, semantic_document
 
@@ -211,20 +210,12 @@ def outlines_message(result: RunResult, frame: dict[str, Any]) -> dict[str, Any]
     labels = result.improved.labels
     colors = label_colors(int(labels.max(initial=0)))
     markers = [_delete_all(frame, "selros_room_outlines")]
-    windows = ndimage.find_objects(labels)
+    outlines = room_outlines(labels, result.scene.map)
     for room in sorted(result.improved.rooms):
-        window = windows[room - 1] if 0 < room <= len(windows) else None
-        contours = ()
-        if window is not None:  # compare one room's window, not the whole map
-            r0, c0 = max(window[0].start - 1, 0), max(window[1].start - 1, 0)
-            crop = labels[r0:window[0].stop + 1, c0:window[1].stop + 1] == room
-            contours, _ = cv2.findContours(crop.astype(np.uint8), cv2.RETR_CCOMP, cv2.CHAIN_APPROX_SIMPLE,
-                                           offset=(c0, r0))
         points: list[dict[str, float]] = []
-        for contour in contours:
-            corners = contour[:, 0, :]
-            ring = _to_world(result.scene.map, corners[:, 1], corners[:, 0], z=0.05)
-            for start, end in zip(ring, ring[1:] + ring[:1]):
+        for ring in outlines.get(room, []):
+            corners = [{"x": x, "y": y, "z": 0.05} for x, y in ring]
+            for start, end in zip(corners, corners[1:] + corners[:1]):
                 points += [start, end]
         markers.append(_marker(frame, "selros_room_outlines", room, MARKER_LINE_LIST,
                                scale={"x": OUTLINE_WIDTH_M, "y": 0.0, "z": 0.0}, color=_color(colors[room]),
