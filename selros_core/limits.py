@@ -152,6 +152,8 @@ def parse_json(text: str, source: str) -> Any:
     def refuse_constant(name: str) -> Any:
         raise ValueError(f"{name} is not a JSON number")
 
+    if not text.strip():
+        raise SelrosError(f"{source} is empty; expected a JSON document")
     try:
         value = json.loads(text, parse_constant=refuse_constant)
     except RecursionError:

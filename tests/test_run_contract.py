@@ -6,7 +6,7 @@ import json
 import pytest
 import yaml
 
-from selros_core import SelrosError, use_registry
+from selros_core import SelrosError, default_registry, use_registry
 from selros_core.cli import main
 from selros_core.limits import parse_yaml
 from selros_core.pipeline import Pipeline
@@ -160,3 +160,13 @@ def test_semantic_json_gives_each_room_its_outline_in_world_metres(registry):
         assert min(xs) >= 10.0 and max(ys) <= -5.0 + scene.map.shape[0] * scene.map.resolution
         rows, cols = scene.map.world_to_pixel(sum(xs) / len(xs), sum(ys) / len(ys))
         assert result.improved.labels[rows, cols] == room["id"]
+
+
+def test_an_empty_json_document_and_a_nan_bag_stamp_are_refused_clearly():
+    from selros_core.limits import parse_json
+
+    with pytest.raises(SelrosError, match="object list o.json is empty; expected a JSON document"):
+        parse_json(" \n", "object list o.json")
+    pytest.importorskip("selros_ros")
+    with pytest.raises(SelrosError, match="environment.params.stamp: Input should be a finite number"):
+        default_registry().create("environment", "rosbag", {"bag": "run.mcap", "stamp": float("nan")})

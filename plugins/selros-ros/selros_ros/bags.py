@@ -234,8 +234,8 @@ class BagExporter(Exporter):
 class BagParams(BaseModel):
     model_config = ConfigDict(extra="forbid")
     topic: str = Field("/map", description="the nav_msgs/OccupancyGrid topic")
-    stamp: float | None = Field(None, description="seconds since the epoch: the map message recorded nearest this; "
-                                                  "none: the last one")
+    stamp: float | None = Field(None, allow_inf_nan=False, description="seconds since the epoch: the map message "
+                                "recorded nearest this; none: the last one")
 
 
 class BagMapReader(MapReader):
