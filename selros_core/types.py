@@ -5,7 +5,10 @@ from __future__ import annotations
 from typing import Any, Callable, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+from .errors import SelrosError
+from .registry import describe_validation_error
 
 FREE = 0
 OCCUPIED = 1
@@ -61,11 +64,6 @@ class OccupancyMap(_ArrayModel):
         The cells must be a non-empty 2D array of FREE, OCCUPIED and UNKNOWN, the resolution a
         positive finite number and the origin three finite numbers.
         """
-        from pydantic import ValidationError
-
-        from .errors import SelrosError
-        from .registry import describe_validation_error
-
         try:
             return cls(**fields)
         except ValidationError as error:

@@ -17,7 +17,6 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from selros_core import OCCUPIED, UNKNOWN, OccupancyMap, SelrosError
-from selros_core.interpret import room_outlines
 from selros_core.mapio import check_resolution, from_ros_occupancy_grid, label_colors
 from selros_core.outputs import json_default, semantic_document
 
@@ -205,12 +204,10 @@ def names_message(result: RunResult, frame: dict[str, Any]) -> dict[str, Any]:
     return {"markers": markers}
 
 
-def outlines_message(result: RunResult, frame: dict[str, Any]) -> dict[str, Any]:
-    """Each room's outline as a line list, in the room's colour of overview.png."""
-    labels = result.improved.labels
-    colors = label_colors(int(labels.max(initial=0)))
+def outlines_message(result: RunResult, frame: dict[str, Any], outlines: dict[int, list]) -> dict[str, Any]:
+    """Each room's outline (its rings of (x, y) world points) as a line list, in the room's colour of overview.png."""
+    colors = label_colors(int(result.improved.labels.max(initial=0)))
     markers = [_delete_all(frame, "selros_room_outlines")]
-    outlines = room_outlines(labels, result.scene.map)
     for room in sorted(result.improved.rooms):
         points: list[dict[str, float]] = []
         for ring in outlines.get(room, []):
@@ -223,9 +220,8 @@ def outlines_message(result: RunResult, frame: dict[str, Any]) -> dict[str, Any]
     return {"markers": markers}
 
 
-def semantic_message(result: RunResult) -> dict[str, Any]:
-    """semantic.json as a std_msgs/String."""
-    document = semantic_document(result)
+def semantic_message(document: dict[str, Any]) -> dict[str, Any]:
+    """semantic.json (:func:`selros_core.outputs.semantic_document`) as a std_msgs/String."""
     return {"data": json.dumps(document, default=json_default)}
 
 
@@ -235,9 +231,11 @@ def result_messages(result: RunResult, frame: dict[str, Any] | None = None) -> d
     ``frame`` defaults to the one the scene's map came with (``scene.meta["ros"]``), else ``map``.
     """
     frame = frame or result.scene.meta.get("ros") or default_frame(result.scene.map)
+    document = semantic_document(result)
+    outlines = {room["id"]: room["outline_m"] for room in document["rooms"]}  # computed once, for both
     return {"rooms": rooms_message(result.improved.labels, result.scene.map, frame),
-            "names": names_message(result, frame), "outlines": outlines_message(result, frame),
-            "semantic": semantic_message(result)}
+            "names": names_message(result, frame), "outlines": outlines_message(result, frame, outlines),
+            "semantic": semantic_message(document)}
 
 
 def to_json(value: Any) -> Any:

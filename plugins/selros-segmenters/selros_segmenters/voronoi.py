@@ -313,6 +313,7 @@ def open_cells(pieces: np.ndarray, free: np.ndarray, clearance: np.ndarray, tips
     candidates = np.flatnonzero(np.bincount(parts[beside_line], minlength=count) > 0)
     candidates = candidates[(candidates > 0) & (area[candidates] >= min_area_px) & (area[candidates] <= max_area_px)]
     piece_area = np.bincount(pieces.ravel())
+    first_new = int(pieces.max()) + 1
     new_label = np.zeros(count, dtype=np.int64)
     for label in candidates:
         left, top, width, height = stats[label, :4]
@@ -320,7 +321,7 @@ def open_cells(pieces: np.ndarray, free: np.ndarray, clearance: np.ndarray, tips
         part = parts[window] == label
         rest = piece_area[pieces[window][part].max()] - area[label]
         if rest >= min_area_px and _open_cell(part, barrier[window], clearance[window], max_opening_share):
-            new_label[label] = int(pieces.max()) + 1 + label
+            new_label[label] = first_new + label
     if not new_label.any():
         return pieces
     split = np.where(new_label[parts] > 0, new_label[parts], pieces)
@@ -442,7 +443,7 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
         the skeleton too; a wall piece between two doors is long and thin and stays.
     max_cell_opening_m : float
         A room of up to ``max_merge_area_m2`` whose opening runs between two wall tips at
-        most this far apart, and makes at most a third of its perimeter, is split off (cells
+        most this far apart, and makes at most ``CELL_OPENING_SHARE`` (0.35) of its perimeter, is split off (cells
         open to an aisle across most of their width, where the clearance never narrows);
         0 turns this off (see :func:`open_cells`).
 
@@ -490,8 +491,8 @@ def _segment_voronoi_crop(free: np.ndarray, resolution: float, *, min_room_area_
     pieces = merge_pieces(pieces, min_area_px, max_merge_px, merge_border_fraction)
     if max_cell_opening_m > 0:
         tips, directions = wall_tips(coarse, CELL_TIP_RADIUS_M / step)
-        pieces = open_cells(pieces, coarse, skeleton.clearance, tips, directions, max_cell_opening_m / step, min_area_px, max_merge_px,
-                            CELL_OPENING_SHARE)
+        pieces = open_cells(pieces, coarse, skeleton.clearance, tips, directions, max_cell_opening_m / step,
+                            min_area_px, max_merge_px, CELL_OPENING_SHARE)
     seeds = fine_labels(pieces, factor, free.shape)
     return complete_segmentation(np.where(free, seeds, 0), free)
 
