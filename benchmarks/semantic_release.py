@@ -54,7 +54,8 @@ START, END = "<!-- results:start -->", "<!-- results:end -->"
 # combination is one candidate. The recipe's own values need not be in the grid.
 KNOBS: dict[str, dict[str, list[Any]]] = {
     "backend": {"area_scale_power": [0.0, 0.5, 1.0], "own_labels_per_room": [0.0, 10.0, 14.0, 20.0]},
-    "merger": {"fragment_m2": [0.5, 1.0, 2.5], "wide_border_share": [0.75, 1.0, 1.5], "first_guesses": [True, False]},
+    "merger": {"fragment_m2": [0.5, 1.0, 2.5], "wide_border_share": [0.75, 1.0], "first_guesses": [True, False],
+               "shared_objects": [0.0, 0.2, 0.3, 0.4]},
 }
 ALLOWED_DROP = 0.05
 

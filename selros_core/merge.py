@@ -11,7 +11,9 @@ segments with the same label needs evidence that they are pieces of one room:
   ``wide_border_share`` of the narrower segment's width: one room cut by furniture)
   or, with ``first_guesses``, each segment's own objects point to the shared type (its
   first, room-level guess names it; a labeler that makes no first guesses, a single
-  query, gives only its labels, and they are taken as that evidence).
+  query, gives only its labels, and they are taken as that evidence);
+  or, with ``shared_objects``, the two segments' object lists are alike (their
+  :func:`label_jaccard` at least that share): pieces of one room see the same things.
 
 With ``evidence: model`` the evidence is instead a learned logistic model of the
 pair's geometry (:data:`GEOMETRY_FEATURES`, weights ``join_weights`` fitted on
@@ -120,8 +122,14 @@ def merge_segments(labels: np.ndarray, segment_labels: dict[int, str], adjacency
     return lookup[labels], mapping
 
 
+def label_jaccard(first: list[str], second: list[str]) -> float:
+    """Labels two lists share over the labels of either (0 for two empty lists)."""
+    a, b = set(first), set(second)
+    return len(a & b) / len(a | b) if a | b else 0.0
+
+
 def one_room_evidence(a: RoomInfo, b: RoomInfo, semantic: SemanticInfo, fragment_m2: float,
-                      wide_border_share: float, first_guesses: bool = True) -> bool:
+                      wide_border_share: float, first_guesses: bool = True, shared_objects: float = 0.0) -> bool:
     """Whether two neighbouring segments with the same label show they are pieces of one room.
 
     See the module docstring. A pair with no recorded border is not joined.
@@ -134,6 +142,9 @@ def one_room_evidence(a: RoomInfo, b: RoomInfo, semantic: SemanticInfo, fragment
     if border.kind == "corner":
         return False
     if border.length_m >= wide_border_share * min(a.width_m, b.width_m):
+        return True
+    if shared_objects and label_jaccard(semantic.objects.get(a.id, []), semantic.objects.get(b.id, [])) \
+            >= shared_objects:
         return True
     if not first_guesses:
         return False
@@ -159,6 +170,8 @@ class AdjacencyMerger(Merger):
                                          "first guess names their type")
         first_guesses: bool = Field(True, description="count each segment's first guess naming the shared type "
                                                       "as evidence that two room-sized segments are one room")
+        shared_objects: float = Field(0.0, ge=0, le=1, description="two room-sized segments also join when the "
+                                      "Jaccard similarity of their object lists is at least this (0: never)")
         join_weights: dict[str, float] = Field(
             default_factory=dict, description="evidence model: weight of each geometry feature ("
             + ", ".join(GEOMETRY_FEATURES) + ") and bias, as python -m selros_semantic.fit_joins prints them")
@@ -190,5 +203,6 @@ class AdjacencyMerger(Merger):
         elif p.evidence:
             def joinable(a: int, b: int) -> bool:
                 return a in rooms and b in rooms and one_room_evidence(rooms[a], rooms[b], semantic, p.fragment_m2,
-                                                                       p.wide_border_share, p.first_guesses)
+                                                                       p.wide_border_share, p.first_guesses,
+                                                                       p.shared_objects)
         return merge_segments(labels, semantic.labels, {i: r.adjacent for i, r in rooms.items()}, joinable)

@@ -294,6 +294,8 @@ class Pipeline:
         transcript = Transcript()
         semantic = self.label(facts, transcript)
         semantic.warnings.extend(segment_notes + notes)
+        if not semantic.objects:
+            semantic.objects = {f.info.id: list(f.objects) for f in facts}
         mark("label")
         if self.labeler is None:
             merged, mapping = labels, {seg: seg for seg in rooms}

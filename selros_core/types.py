@@ -192,6 +192,8 @@ class SemanticInfo(BaseModel):
     warnings: list[str] = Field(default_factory=list)
     fallback: list[int] = Field(default_factory=list, description="segments whose label is the labeler's own "
                                 "fallback because the backend gave no usable answer for them")
+    objects: dict[int, list[str]] = Field(default_factory=dict, description="the object labels each segment was "
+                                          "labelled from (the merger compares the lists of two pieces)")
 
 
 class Segmentation(_ArrayModel):

@@ -1,8 +1,10 @@
 import numpy as np
 
-from selros_core import SemanticInfo
+from core_fixtures import registry_with_test_plugins
+from selros_core import OccupancyMap, Scene, SemanticInfo, SemanticLabeler, use_registry
+from selros_core.pipeline import Pipeline
 from selros_core.interpret import interpret_rooms
-from selros_core.merge import AdjacencyMerger, merge_segments
+from selros_core.merge import AdjacencyMerger, label_jaccard, merge_segments
 
 
 def _strip():
@@ -89,6 +91,46 @@ def test_a_wide_border_joins_room_sized_pieces_and_a_corner_never_does():
     corner[60:, 60:] = 0
     corner[60:66, 60:66] = 2                 # a sliver at the corner is a fragment of the room
     assert _merged_pairs(corner, both) == 1
+
+
+def test_shared_objects_join_room_sized_pieces_whose_lists_are_alike():
+    labels = _two_rooms_and_a_door()
+    same = {1: "Bedroom1", 2: "Bedroom1"}
+    alike = SemanticInfo(labels=same, objects={1: ["bed", "lamp", "pillow", "rug"], 2: ["bed", "lamp", "pillow"]})
+    unlike = SemanticInfo(labels=same, objects={1: ["bed", "lamp", "pillow", "rug"], 2: ["bed", "towel", "mirror"]})
+    assert label_jaccard(alike.objects[1], alike.objects[2]) == 0.75
+    assert label_jaccard(unlike.objects[1], unlike.objects[2]) == 1 / 6
+    assert _merged_pairs(labels, alike, first_guesses=False) == 2                       # off by default
+    assert _merged_pairs(labels, alike, first_guesses=False, shared_objects=0.5) == 1
+    assert _merged_pairs(labels, unlike, first_guesses=False, shared_objects=0.5) == 2
+    assert _merged_pairs(labels, SemanticInfo(labels={1: "Bedroom1", 2: "Kitchen1"}, objects=alike.objects),
+                         shared_objects=0.5) == 2                                      # labels still decide
+    corner = np.zeros((120, 120), np.int32)
+    corner[:60, :60], corner[60:, 60:] = 1, 2
+    assert _merged_pairs(corner, alike, shared_objects=0.5) == 2                        # a corner is two rooms
+
+
+class OneBedroom(SemanticLabeler):
+    """Labels every segment Bedroom1 and says nothing of its objects."""
+
+    def label(self, segments, backend, transcript):
+        return SemanticInfo(labels={s.info.id: "Bedroom1" for s in segments})
+
+
+def test_the_pipeline_gives_the_merger_each_segments_object_list_when_the_labeler_does_not():
+    labels = _two_rooms_and_a_door()
+    recipe = {"name": "t", "segmenter": None, "detector": None, "labeler": {"name": "test-one-bedroom"},
+              "backend": {"name": "test-echo"},
+              "merger": {"name": "adjacency", "params": {"first_guesses": False, "shared_objects": 0.5}}}
+    rooms = {}
+    with use_registry(registry_with_test_plugins(("labeler", "test-one-bedroom", OneBedroom))):
+        for second in (["bed", "lamp", "pillow"], ["sink", "towel", "mirror"]):
+            scene = Scene(id="two", map=OccupancyMap.from_free(labels > 0, 0.05), segmentation=labels,
+                          objects={1: ["bed", "lamp", "pillow"], 2: second})
+            result = Pipeline.from_recipe(recipe).run(scene)
+            assert {k: sorted(v) for k, v in result.semantic.objects.items()} == {k: sorted(v) for k, v in scene.objects.items()}
+            rooms[second[0]] = len(set(result.improved.mapping.values()))
+    assert rooms == {"bed": 1, "sink": 2}
 
 
 def test_without_first_guesses_the_label_is_the_object_evidence():

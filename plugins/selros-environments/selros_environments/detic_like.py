@@ -34,6 +34,7 @@ MODELS_FILE = "detic_like.yaml"
 KINDS = ("02m", "025m")
 # where the labels that most viewpoints of a home report come from (fixed knowledge, not fitted)
 HOME_WIDE_SOURCES = (("object", 0.5), ("fixture", 0.35), ("hallucination", 0.15))
+SHARED_WORDS = 32  # fixtures and false detections a room's viewpoints can share (more than any viewpoint draws)
 
 
 class DeticLikeModel(BaseModel):
@@ -56,6 +57,9 @@ class DeticLikeModel(BaseModel):
     fixtures: float = Field(2.0, ge=0, description="mean number of fixture labels (door knobs, lamps, ...) per "
                             "viewpoint")
     hallucinations: float = Field(4.0, ge=0, description="mean number of labels from nowhere per viewpoint")
+    room_agreement: float = Field(0.0, ge=0, le=1, description="the chance that a draw of a viewpoint (an object "
+                                  "reported or not, a fixture, a false detection) is the one every viewpoint in its "
+                                  "room shares: pieces of one room see the same things; 0: each draws alone")
 
 
 class ModelsFile(BaseModel):
@@ -152,7 +156,8 @@ def draw_home_wide(types_by_room: dict[int, list[str]], model: DeticLikeModel, r
 
 
 def room_labels(room: int, types_by_room: dict[int, list[str]], neighbours: dict[int, set[int]],
-                home_wide: list[str], model: DeticLikeModel, rng: np.random.Generator) -> list[str]:
+                home_wide: list[str], model: DeticLikeModel, rng: np.random.Generator,
+                shared: np.random.Generator | None = None) -> list[str]:
     """One viewpoint's list: sorted LVIS names reported by a viewer standing in ground-truth room ``room``.
 
     Parameters
@@ -162,8 +167,27 @@ def room_labels(room: int, types_by_room: dict[int, list[str]], neighbours: dict
     neighbours : ground-truth room id -> ids of the rooms next to it
     home_wide : :func:`draw_home_wide` of the home
     model : the rates
-    rng : random numbers (the list is reproducible from its state)
+    rng : random numbers of this viewpoint (the list is reproducible from its state)
+    shared : random numbers of the viewer's room, in the same state for every viewpoint of it
+        (:func:`room_rng`); each draw is the room's with chance ``model.room_agreement``.
+        None: every draw is the viewpoint's own.
     """
+    def pick(own, room_draw):
+        # with shared draws the coin is thrown whatever the rates, so that one generator state gives the same
+        # lists under any rates (fitting compares rates); without them the viewpoint's draws are as they were
+        if shared is None:
+            return own()
+        mine, theirs = own(), room_draw()
+        return theirs if rng.random() < model.room_agreement else mine
+
+    def words(pool: tuple[str, ...], mean: float) -> list[str]:
+        count = int(rng.poisson(mean))
+        if shared is None:
+            return [str(word) for word in rng.choice(pool, size=count)]
+        mine, theirs = rng.choice(pool, size=count), shared.choice(pool, size=SHARED_WORDS)
+        return [str(theirs[i] if i < SHARED_WORDS and rng.random() < model.room_agreement else mine[i])
+                for i in range(count)]
+
     near = neighbours.get(room, set())
     labels: set[str] = set()
     for other, types in sorted(types_by_room.items()):
@@ -172,14 +196,26 @@ def room_labels(room: int, types_by_room: dict[int, list[str]], neighbours: dict
         for object_type in types:
             # the names are drawn whether or not the object is reported, so that the same
             # generator state gives the same draws under any rates (fitting compares rates)
-            reported = rng.random() < report_rate(rate, object_type, salience)
-            names = _names(object_type, rng)
-            if reported:
+            reported, names = pick(lambda: (rng.random(), _names(object_type, rng)),
+                                   lambda: (shared.random(), _names(object_type, shared)))
+            if reported < report_rate(rate, object_type, salience):
                 labels.update(names)
-    labels.update(label for label in home_wide if rng.random() < model.home_wide_rate)
-    labels.update(str(word) for word in rng.choice(FIXTURES, size=int(rng.poisson(model.fixtures))))
-    labels.update(str(word) for word in rng.choice(HALLUCINATIONS, size=int(rng.poisson(model.hallucinations))))
+    labels.update(label for label in home_wide if pick(rng.random, lambda: shared.random()) < model.home_wide_rate)
+    labels.update(words(FIXTURES, model.fixtures))
+    labels.update(words(HALLUCINATIONS, model.hallucinations))
     return sorted(labels)
+
+
+def room_rng(seed: int, scene_id: str, room: int, model: DeticLikeModel | None = None) -> np.random.Generator | None:
+    """The shared draws of the viewpoints in one ground-truth room.
+
+    None for no room, and for a ``model`` whose viewpoints share nothing (its lists are then
+    drawn as before room agreement existed); fitting passes no model, so that every rate is
+    compared on the same draws.
+    """
+    if not room or (model is not None and model.room_agreement == 0):
+        return None
+    return scene_rng(seed, scene_id, "room", room)
 
 
 def scene_rng(seed: int, scene_id: str, *keys: object) -> np.random.Generator:
@@ -197,7 +233,7 @@ def segment_lists(scene: Scene, segmentation: np.ndarray, model: DeticLikeModel,
     """
     types_by_room, neighbours, home_wide = home_state(scene, model, seed)
     return {segment: room_labels(room, types_by_room, neighbours, home_wide, model,
-                                 scene_rng(seed, scene.id, "segment", segment))
+                                 scene_rng(seed, scene.id, "segment", segment), room_rng(seed, scene.id, room, model))
             for segment, room in segment_rooms(segmentation, scene.ground_truth.labels).items()}
 
 
@@ -245,7 +281,9 @@ class DeticLikeDetector(ObjectDetector):
         types_by_room, neighbours, home_wide = self._home_state(scene)
         view = views[0]
         rng = scene_rng(self.params.seed, scene.id, f"{view.x:.3f}", f"{view.y:.3f}")
-        labels = room_labels(_room_at(scene, view.x, view.y), types_by_room, neighbours, home_wide, self.model, rng)
+        room = _room_at(scene, view.x, view.y)
+        labels = room_labels(room, types_by_room, neighbours, home_wide, self.model, rng,
+                             room_rng(self.params.seed, scene.id, room, self.model))
         per_view: list[list[DetectedObject]] = [[] for _ in views]
         for label in labels:
             per_view[int(rng.integers(len(views)))].append(DetectedObject(label=label))

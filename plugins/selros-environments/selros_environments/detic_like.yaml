@@ -30,6 +30,8 @@ dev:
     nowhere_share: 0.1542
     home_wide_share: 0.2442
     home_wide_per_home: 8.4
+    same_room_jaccard: 0.3112
+    other_room_jaccard: 0.1476
     Bathroom_segments: 7.0
     Bathroom_own_signature: 1.0
     Bathroom_other_signature: 0.5714
@@ -61,6 +63,8 @@ dev:
     nowhere_share: 0.2512
     home_wide_share: 0.3264
     home_wide_per_home: 8.6667
+    same_room_jaccard: 0.2941
+    other_room_jaccard: 0.187
     Bathroom_segments: 9.0
     Bathroom_own_signature: 0.8889
     Bathroom_other_signature: 0.6667
@@ -85,83 +89,89 @@ generated:
   025m:
     homes: 120.0
     segments_per_home: 7.6667
-    labels_per_segment: 21.0826
-    own_share: 0.3045
-    neighbour_share: 0.116
-    elsewhere_share: 0.0452
-    anywhere_share: 0.3805
-    nowhere_share: 0.1538
-    home_wide_share: 0.2438
-    home_wide_per_home: 7.2019
+    labels_per_segment: 20.7522
+    own_share: 0.3127
+    neighbour_share: 0.1056
+    elsewhere_share: 0.0378
+    anywhere_share: 0.3834
+    nowhere_share: 0.1605
+    home_wide_share: 0.2375
+    home_wide_per_home: 6.9519
+    same_room_jaccard: 0.3025
+    other_room_jaccard: 0.1801
     Bathroom_segments: 189.0
-    Bathroom_own_signature: 0.9471
-    Bathroom_other_signature: 0.6772
-    Bathroom_labels: 3702.0
-    Bathroom_away_share: 0.2499
+    Bathroom_own_signature: 0.9577
+    Bathroom_other_signature: 0.6455
+    Bathroom_labels: 3545.0
+    Bathroom_away_share: 0.226
     Bedroom_segments: 237.0
-    Bedroom_own_signature: 0.8228
-    Bedroom_other_signature: 0.4219
-    Bedroom_labels: 5525.0
-    Bedroom_away_share: 0.1499
+    Bedroom_own_signature: 0.7932
+    Bedroom_other_signature: 0.4937
+    Bedroom_labels: 5437.0
+    Bedroom_away_share: 0.1462
     Kitchen_segments: 173.0
-    Kitchen_own_signature: 0.8208
-    Kitchen_other_signature: 0.7457
-    Kitchen_labels: 3594.0
-    Kitchen_away_share: 0.1747
+    Kitchen_own_signature: 0.815
+    Kitchen_other_signature: 0.7514
+    Kitchen_labels: 3672.0
+    Kitchen_away_share: 0.1503
     LivingRoom_segments: 321.0
-    LivingRoom_own_signature: 0.9346
-    LivingRoom_other_signature: 0.4735
-    LivingRoom_labels: 6575.0
-    LivingRoom_away_share: 0.1133
+    LivingRoom_own_signature: 0.947
+    LivingRoom_other_signature: 0.4424
+    LivingRoom_labels: 6438.0
+    LivingRoom_away_share: 0.0916
   02m:
     homes: 120.0
     segments_per_home: 6.975
-    labels_per_segment: 17.9128
-    own_share: 0.257
-    neighbour_share: 0.1086
-    elsewhere_share: 0.0323
-    anywhere_share: 0.3515
-    nowhere_share: 0.2506
-    home_wide_share: 0.3258
-    home_wide_per_home: 7.3204
+    labels_per_segment: 17.6977
+    own_share: 0.2551
+    neighbour_share: 0.1136
+    elsewhere_share: 0.0288
+    anywhere_share: 0.3492
+    nowhere_share: 0.2532
+    home_wide_share: 0.3126
+    home_wide_per_home: 6.8447
+    same_room_jaccard: 0.2817
+    other_room_jaccard: 0.216
     Bathroom_segments: 167.0
-    Bathroom_own_signature: 0.8683
-    Bathroom_other_signature: 0.5749
-    Bathroom_labels: 2664.0
-    Bathroom_away_share: 0.2215
+    Bathroom_own_signature: 0.7066
+    Bathroom_other_signature: 0.6287
+    Bathroom_labels: 2618.0
+    Bathroom_away_share: 0.2238
     Bedroom_segments: 298.0
-    Bedroom_own_signature: 0.7987
-    Bedroom_other_signature: 0.3758
-    Bedroom_labels: 5622.0
-    Bedroom_away_share: 0.1277
+    Bedroom_own_signature: 0.7517
+    Bedroom_other_signature: 0.3826
+    Bedroom_labels: 5579.0
+    Bedroom_away_share: 0.1282
     Kitchen_segments: 154.0
-    Kitchen_own_signature: 0.7857
-    Kitchen_other_signature: 0.5974
-    Kitchen_labels: 2729.0
-    Kitchen_away_share: 0.151
+    Kitchen_own_signature: 0.7208
+    Kitchen_other_signature: 0.6494
+    Kitchen_labels: 2698.0
+    Kitchen_away_share: 0.1579
     LivingRoom_segments: 218.0
-    LivingRoom_own_signature: 0.9037
-    LivingRoom_other_signature: 0.3303
-    LivingRoom_labels: 3978.0
-    LivingRoom_away_share: 0.0988
+    LivingRoom_own_signature: 0.8716
+    LivingRoom_other_signature: 0.3991
+    LivingRoom_labels: 3918.0
+    LivingRoom_away_share: 0.0978
 models:
   025m:
-    own_rate: 0.7531
-    neighbour_rate: 0.1784
-    far_rate: 0.0519
+    own_rate: 0.8062
+    neighbour_rate: 0.1986
+    far_rate: 0.0319
     salience: 0.6094
-    leak_salience: 0.1718
-    home_wide_labels: 2.5625
-    home_wide_rate: 0.6032
-    fixtures: 3.25
-    hallucinations: 3.0625
+    leak_salience: 0.2968
+    home_wide_labels: 0.9375
+    home_wide_rate: 0.6532
+    fixtures: 3.625
+    hallucinations: 3.3125
+    room_agreement: 0.2563
   02m:
-    own_rate: 0.4188
+    own_rate: 0.4095
     neighbour_rate: 0.1188
-    far_rate: 0.01
-    salience: 0.75
-    leak_salience: 0.4375
-    home_wide_labels: 5.9375
-    home_wide_rate: 0.8531
-    fixtures: 1.0
-    hallucinations: 3.8438
+    far_rate: 0.0007
+    salience: 0.5
+    leak_salience: 0.5625
+    home_wide_labels: 5.1875
+    home_wide_rate: 0.8625
+    fixtures: 1.125
+    hallucinations: 4.0313
+    room_agreement: 0.2

@@ -10,9 +10,12 @@ statistics of :mod:`.list_statistics` are measured on the release homes' lists
 ``--count`` generated release-like homes of that kind match them. Writes the models
 file (default: the ``detic_like.yaml`` shipped with this package) with the dev and
 generated statistics beside the rates. ``--homes`` fits on some homes only (a fold).
+The search starts from the rates the models file already has (a refit moves them only
+where the statistics ask), from the defaults for a kind it lacks.
 
 The statistics matched: labels per segment, the shares of the label classes, the
-home-wide share, and per room type the share of its segments that name one of its
+home-wide share, how alike the lists of two segments of one room and of two rooms are (their mean
+Jaccard similarity), and per room type the share of its segments that name one of its
 signature objects and the share that name another type's
 (:data:`.list_statistics.SIGNATURES`); a per-type share counts as far off as its
 binomial standard error on the release homes' segments of that type allows. The share
@@ -32,21 +35,24 @@ import yaml
 
 from selros_core import SelrosError
 
-from .detic_like import MODELS_FILE, DeticLikeModel, draw_home_wide, object_types_by_room, room_labels, scene_rng
+from .detic_like import (MODELS_FILE, DeticLikeModel, draw_home_wide, object_types_by_room, room_labels, room_rng,
+                         scene_rng)
 from .list_statistics import (SIGNATURES, SegmentContext, home_statistics, room_neighbours, segment_contexts,
                               segment_rooms, summarise)
 
 TARGETS = ("labels_per_segment", "own_share", "neighbour_share", "elsewhere_share", "nowhere_share",
-           "home_wide_share")
+           "home_wide_share", "same_room_jaccard", "other_room_jaccard")
 # per-type shares matched, and what they are shares of
 ROOM_TARGETS = {f"{room}_{which}_signature": f"{room}_segments" for room in SIGNATURES for which in ("own", "other")}
 SHARE_TOLERANCE = 0.02  # a share this far off costs as much as labels per segment 5 % off
 COUNT_TOLERANCE = 0.05
 ROOM_TOLERANCE = 0.03  # the least tolerance of a per-type share (above it: its standard error on dev)
 STEPS = {"own_rate": 0.1, "neighbour_rate": 0.05, "far_rate": 0.02, "salience": 0.5, "leak_salience": 0.5,
-         "home_wide_labels": 2.0, "home_wide_rate": 0.1, "fixtures": 1.0, "hallucinations": 1.0}
+         "home_wide_labels": 2.0, "home_wide_rate": 0.1, "fixtures": 1.0, "hallucinations": 1.0,
+         "room_agreement": 0.2}
 LOWER = {"leak_salience": -4.0}
-UPPER = {"own_rate": 1.0, "neighbour_rate": 1.0, "far_rate": 1.0, "home_wide_rate": 1.0, "salience": 4.0,
+UPPER = {"own_rate": 1.0, "neighbour_rate": 1.0, "far_rate": 1.0, "home_wide_rate": 1.0, "room_agreement": 1.0,
+         "salience": 4.0,
          "leak_salience": 4.0}
 
 
@@ -110,7 +116,8 @@ def generated_summary(homes: list[GeneratedHome], model: DeticLikeModel, seed: i
     for home in homes:
         wide = draw_home_wide(home.types_by_room, model, scene_rng(seed, home.scene_id, "home"))
         lists = {segment: room_labels(room, home.types_by_room, home.neighbours, wide, model,
-                                      scene_rng(seed, home.scene_id, "segment", segment))
+                                      scene_rng(seed, home.scene_id, "segment", segment),
+                                      room_rng(seed, home.scene_id, room))
                  for segment, room in home.segment_rooms.items()}
         statistics.append(home_statistics(lists, home.contexts))
     return summarise(statistics)
@@ -135,10 +142,11 @@ def mismatch(generated: dict[str, float], target: dict[str, float]) -> float:
     return float(cost)
 
 
-def fit_model(homes: list[GeneratedHome], target: dict[str, float], rounds: int = 6) -> DeticLikeModel:
-    """Coordinate search of the rates from the defaults: each rate moves by its step while that lowers the
-    mismatch; the steps halve after every round."""
-    model = DeticLikeModel()
+def fit_model(homes: list[GeneratedHome], target: dict[str, float], rounds: int = 6,
+              start: DeticLikeModel | None = None) -> DeticLikeModel:
+    """Coordinate search of the rates from ``start`` (default: the defaults): each rate moves by its step while
+    that lowers the mismatch; the steps halve after every round."""
+    model = start or DeticLikeModel()
     best = mismatch(generated_summary(homes, model), target)
     steps = dict(STEPS)
     for _ in range(rounds):
@@ -173,10 +181,12 @@ def main(argv: list[str] | None = None) -> int:
         dev = release_statistics(args.release, homes)
         document: dict = {"command": "python -m selros_environments.fit_detector " + " ".join(argv or sys.argv[1:]),
                           "fitted_on": {}, "dev": {}, "generated": {}, "models": {}}
+        previous = yaml.safe_load(Path(args.out).read_text()) if Path(args.out).is_file() else {}
         for kind, statistics in sorted(dev.items()):
             target = summarise(list(statistics.values()))
             generated = generated_homes(kind, args.count, source=args.source, houses=args.houses)
-            model = fit_model(generated, target)
+            start = (previous.get("models") or {}).get(kind)
+            model = fit_model(generated, target, start=DeticLikeModel(**start) if start else None)
             fitted = generated_summary(generated, model)
             document["fitted_on"][kind] = sorted(statistics)
             document["dev"][kind] = {k: round(float(v), 4) for k, v in target.items()}
@@ -191,7 +201,6 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     for kind in ("02m", "025m"):  # a kind the fitted homes do not cover keeps the previous rates
         if kind not in document["models"]:
-            previous = yaml.safe_load(Path(args.out).read_text()) if Path(args.out).is_file() else {}
             document["models"][kind] = (previous.get("models") or {}).get(kind, DeticLikeModel().model_dump())
     Path(args.out).write_text(yaml.safe_dump(document, sort_keys=False))
     print(f"wrote {args.out}")

@@ -23,6 +23,8 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from selros_core.merge import label_jaccard
+
 from .lvis import ANY_ROOM, BATH, BED, KITCHEN, LIVING, label_rooms
 
 CLASSES = ("own", "neighbour", "elsewhere", "anywhere", "nowhere")
@@ -41,10 +43,11 @@ SIGNATURES: dict[str, frozenset[str]] = {
 
 @dataclass(frozen=True)
 class SegmentContext:
-    """Where a segment lies: the type of the ground-truth room it overlaps most, its neighbours' types."""
+    """Where a segment lies: the type of the ground-truth room it overlaps most, its neighbours' types, that room."""
 
     own: str | None
     neighbours: frozenset[str]
+    room: int = 0
 
 
 def room_neighbours(gt_labels: np.ndarray, resolution: float) -> dict[int, set[int]]:
@@ -105,7 +108,8 @@ def segment_contexts(segmentation: np.ndarray, gt_labels: np.ndarray, gt_types: 
     contexts = {}
     for segment, room in segment_rooms(segmentation, gt_labels).items():
         own = gt_types.get(room)
-        contexts[segment] = SegmentContext(own, frozenset(neighbours.get(room, set()) - ({own} if own else set())))
+        contexts[segment] = SegmentContext(own, frozenset(neighbours.get(room, set()) - ({own} if own else set())),
+                                           room)
     return contexts
 
 
@@ -124,7 +128,8 @@ def label_class(label: str, context: SegmentContext) -> str:
 
 
 def home_statistics(lists: dict[int, list[str]], contexts: dict[int, SegmentContext]) -> dict[str, float]:
-    """Counts of one home: segments, labels, labels per class, and home-wide labels and their reports.
+    """Counts of one home: segments, labels, labels per class, home-wide labels and their reports, and the
+    similarity of pairs of lists of one room and of two rooms.
 
     Only segments with a context that has a room type count.
     """
@@ -132,6 +137,7 @@ def home_statistics(lists: dict[int, list[str]], contexts: dict[int, SegmentCont
     result = {"homes": 1.0, "segments": float(len(segments)), "labels": 0.0,
               **{name: 0.0 for name in CLASSES}, "home_wide_reports": 0.0, "home_wide_labels": 0.0,
               "segments_home_wide": 0.0, "labels_home_wide_homes": 0.0,
+              "same_room_pairs": 0.0, "same_room_jaccard": 0.0, "other_room_pairs": 0.0, "other_room_jaccard": 0.0,
               **{f"{kind}_{room}": 0.0 for room in SIGNATURES for kind in ("segments", "signature_own",
                                                                              "signature_other", "labels", "away")}}
     reports: dict[str, int] = {}
@@ -151,6 +157,11 @@ def home_statistics(lists: dict[int, list[str]], contexts: dict[int, SegmentCont
                                                     for label in SIGNATURES[room].intersection(labels))
             result[f"labels_{own}"] += len(labels)
             result[f"away_{own}"] += sum(kind in ("neighbour", "elsewhere") for kind in kinds)
+    for i, first in enumerate(segments):
+        for second in segments[i + 1:]:
+            one_room = contexts[first].room != 0 and contexts[first].room == contexts[second].room
+            result["same_room_pairs" if one_room else "other_room_pairs"] += 1
+            result["same_room_jaccard" if one_room else "other_room_jaccard"] += label_jaccard(lists[first], lists[second])
     if len(segments) >= MIN_SEGMENTS_HOME_WIDE:
         wide = [label for label, count in reports.items() if count >= HOME_WIDE_SHARE * len(segments)]
         result["home_wide_labels"] = float(len(wide))
@@ -165,7 +176,9 @@ def summarise(homes: list[dict[str, float]]) -> dict[str, float]:
 
     ``labels_per_segment``; the share of each class among all labels; ``home_wide_share``:
     the share of labels (in homes of at least three segments) that are home-wide;
-    ``home_wide_per_home``: home-wide labels per such home; per room type ``ROOM_segments``,
+    ``home_wide_per_home``: home-wide labels per such home; ``same_room_jaccard`` and
+    ``other_room_jaccard``: the mean :func:`selros_core.merge.label_jaccard` of two lists of a home whose segments
+    lie in one ground-truth room, and in two; per room type ``ROOM_segments``,
     ``ROOM_own_signature`` and ``ROOM_other_signature``: the share of that type's segments
     naming one of its signatures, one of another type's that the type's own objects do not explain;
     ``ROOM_labels`` and ``ROOM_away_share``: its segments' labels, the share of them naming only
@@ -180,6 +193,8 @@ def summarise(homes: list[dict[str, float]]) -> dict[str, float]:
     summary.update({f"{name}_share": total.get(name, 0.0) / labels for name in CLASSES})
     summary["home_wide_share"] = total.get("home_wide_reports", 0.0) / max(total.get("labels_home_wide_homes", 0.0), 1)
     summary["home_wide_per_home"] = total.get("home_wide_labels", 0.0) / max(wide_homes, 1)
+    for which in ("same_room", "other_room"):
+        summary[f"{which}_jaccard"] = total.get(f"{which}_jaccard", 0.0) / max(total.get(f"{which}_pairs", 0.0), 1.0)
     for room in SIGNATURES:
         segments = total.get(f"segments_{room}", 0.0)
         summary[f"{room}_segments"] = segments

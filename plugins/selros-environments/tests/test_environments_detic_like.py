@@ -1,11 +1,13 @@
 import numpy as np
 import pytest
 from selros_core import SelrosError, View, default_registry
+from selros_core.merge import label_jaccard
 from selros_environments.corpus import corpus_home
 from selros_environments.detic_like import (DeticLikeModel, draw_home_wide, fitted_model, load_models,
-                                            object_types_by_room, report_rate, room_labels, scene_rng, segment_lists)
+                                            home_state, object_types_by_room, report_rate, room_labels, room_rng,
+                                            scene_rng, segment_lists)
 from selros_environments.list_statistics import (SIGNATURES, SegmentContext, home_statistics, label_class,
-                                                 segment_contexts, summarise)
+                                                 segment_contexts, segment_rooms, summarise)
 from selros_environments.lvis import HALLUCINATIONS, OBJECT_NAMES, salience_class
 from selros_environments.procthor import Asset, AssetDatabase, house_to_scene
 
@@ -125,6 +127,44 @@ def test_signature_statistics_per_room_type():
     assert summary["Bedroom_own_signature"] == 0.5 and summary["Bedroom_other_signature"] == 0.5
     assert summary["Bathroom_away_share"] == pytest.approx(2 / 3) and summary["Bedroom_away_share"] == 0.5
     assert summary["Kitchen_segments"] == 0 and summary["Kitchen_own_signature"] == 0.0
+
+
+def test_viewpoints_of_one_room_share_draws_by_room_agreement():
+    types = {1: ["Fridge", "Mug", "Microwave", "Toaster"], 2: ["Toilet", "SoapBar"]}
+    noisy = DeticLikeModel(own_rate=0.5, neighbour_rate=0.2, fixtures=3.0, hallucinations=4.0)
+
+    def list_pairs(model, draws=300):
+        return [tuple(room_labels(1, types, {1: {2}, 2: {1}}, [], model, scene_rng(0, "test", draw, viewer),
+                                  room_rng(0, f"test{draw}", 1)) for viewer in (1, 2)) for draw in range(draws)]
+
+    def mean_similarity(model):
+        return float(np.mean([label_jaccard(first, second) for first, second in list_pairs(model)]))
+
+    alone = mean_similarity(noisy)
+    assert mean_similarity(noisy.model_copy(update={"room_agreement": 0.5})) > alone + 0.1
+    # with full agreement only the number of fixtures and false detections is the viewpoint's own
+    silent_extras = {"room_agreement": 1.0, "fixtures": 0.0, "hallucinations": 0.0}
+    assert all(first == second for first, second in list_pairs(noisy.model_copy(update=silent_extras)))
+    # the shares reported stay those of the rates: agreement changes how alike two lists are, not what one holds
+    assert report_shares(noisy.model_copy(update={"room_agreement": 0.7}), types, 1, ["refrigerator"]) == \
+        pytest.approx(report_shares(noisy, types, 1, ["refrigerator"]), abs=0.05)
+    # without agreement a model draws its lists as before room agreement existed
+    assert room_rng(0, "test", 1, noisy) is None and room_rng(0, "test", 0) is None
+    scene = house_to_scene(house(), resolution=0.05, assets=ASSETS)
+    segmentation = scene.ground_truth.labels.copy()
+    assert segment_lists(scene, segmentation, noisy) == {
+        segment: room_labels(room, *home_state(scene, noisy, 0)[:2], home_state(scene, noisy, 0)[2], noisy,
+                             scene_rng(0, scene.id, "segment", segment))
+        for segment, room in segment_rooms(segmentation, scene.ground_truth.labels).items()}
+
+
+def test_list_similarity_of_segments_of_one_room_and_of_two():
+    contexts = {1: SegmentContext("Bedroom", frozenset(), room=1), 2: SegmentContext("Bedroom", frozenset(), room=1),
+                3: SegmentContext("Kitchen", frozenset(), room=2)}
+    lists = {1: ["bed", "lamp"], 2: ["bed", "lamp", "rug", "pillow"], 3: ["lamp", "stove"]}
+    summary = summarise([home_statistics(lists, contexts)])
+    assert summary["same_room_jaccard"] == pytest.approx(0.5)
+    assert summary["other_room_jaccard"] == pytest.approx((1 / 3 + 1 / 5) / 2)
 
 
 def test_label_classes():
