@@ -92,6 +92,48 @@ def critical_points(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, max_passa
     return kept
 
 
+def runs_along_passage(free: np.ndarray, point: tuple[int, int], end: tuple[int, int], half_length_px: float,
+                       min_share: float = 0.8) -> bool:
+    """Whether the obstacle at ``end`` (a basis point of ``point``) has a straight face along the passage.
+
+    The face runs through ``end`` perpendicular to the critical line: on both sides, at ``min_share``
+    of the steps up to ``half_length_px`` at least (scanned walls are ragged), the pixel one step
+    behind the face line is an obstacle and the pixel two steps in front of it is free. A wall along
+    a room or corridor runs on; a door's jamb ends within the wall's thickness.
+    """
+    normal = np.array(point, dtype=np.float64) - np.array(end, dtype=np.float64)
+    length = float(np.hypot(*normal))
+    steps = int(round(half_length_px))
+    if length < 1e-9 or steps < 1:
+        return False
+    normal /= length
+    tangent = np.array([-normal[1], normal[0]])
+    offsets = np.concatenate([-np.arange(1, steps + 1), np.arange(1, steps + 1)])[:, None] * tangent
+    behind = np.rint(np.array(end) + offsets - normal).astype(int)
+    front = np.rint(np.array(end) + offsets + 2 * normal).astype(int)
+    shape = np.array(free.shape)
+    wall = ~((behind >= 0) & (behind < shape)).all(axis=1)  # beyond the image's edge is an obstacle
+    wall[~wall] = ~free[behind[~wall, 0], behind[~wall, 1]]
+    face = wall & ((front >= 0) & (front < shape)).all(axis=1)
+    face[face] = free[front[face, 0], front[face, 1]]
+    return bool(face[:steps].mean() >= min_share and face[steps:].mean() >= min_share)
+
+
+def free_furniture(free: np.ndarray, resolution: float) -> np.ndarray:
+    """Obstacle pixels of blobs that touch no wall, fit in a ``FURNITURE_EXTENT_M`` square and are at least
+    ``FURNITURE_THICKNESS_M`` thick somewhere: tables with chairs, desks; not the thin wall piece between
+    two doors, nor a block of rooms standing in a hall."""
+    obstacles = np.pad(~free, 1, constant_values=True).astype(np.uint8)
+    count, blobs, stats, _ = cv2.connectedComponentsWithStats(obstacles, connectivity=8, ltype=cv2.CV_32S)
+    depth = cv2.distanceTransform(obstacles, cv2.DIST_L2, 3)
+    thickest = np.zeros(count, dtype=np.float32)
+    np.maximum.at(thickest, blobs.ravel(), depth.ravel())
+    extent = np.maximum(stats[:, cv2.CC_STAT_WIDTH], stats[:, cv2.CC_STAT_HEIGHT]) * resolution
+    furniture = (extent <= FURNITURE_EXTENT_M) & (2 * thickest * resolution >= FURNITURE_THICKNESS_M)
+    furniture[0] = furniture[blobs[0, 0]] = False
+    return furniture[blobs[1:-1, 1:-1]]
+
+
 def region_borders(labels: np.ndarray) -> dict[tuple[int, int], int]:
     """Length in pixel edges of the border between every pair of 4-adjacent labels (both > 0)."""
     base = int(labels.max(initial=0)) + 1
@@ -216,6 +258,9 @@ CELL_DEPTH_RATIO = 3.0  # a cell's area is at most this times the square of its 
 CELL_TIP_RADIUS_M = 0.5  # wall tips are found in discs of this radius: walls up to about 0.25 m thick
 CELL_OPENING_SHARE = 0.35  # an open cell's opening makes at most this share of its perimeter
 CELL_REST_BORDER_FRACTION = 0.2  # as voronoi's merge_border_fraction
+# Free-standing furniture (:func:`free_furniture`); set on generated cell plans and vrf_train offices:
+FURNITURE_EXTENT_M = 4.0  # longest side of its bounding box at most this (a block of rooms is larger)
+FURNITURE_THICKNESS_M = 0.4  # and at least this thick somewhere (walls are thinner)
 
 
 def wall_tips(free: np.ndarray, radius_px: float, max_obstacle_share: float = 0.22,
@@ -401,7 +446,8 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
                     rise_window_m: float = 3.5, rise_ratio: float = 1.5, min_critical_spacing_m: float = 0.3,
                     merge_border_fraction: float = 0.2, clearance_tolerance_m: float = 0.05, spur_length_m: float = 0.3,
                     working_resolution_m: float = 0.05, clutter_area_m2: float = 0.25,
-                    free_standing_area_m2: float = 4.0, max_cell_opening_m: float = 2.6) -> np.ndarray:
+                    free_standing_area_m2: float = 4.0, max_cell_opening_m: float = 2.6,
+                    straight_face_m: float = 0.5) -> np.ndarray:
     """Voronoi room segmentation of a free-space mask.
 
     Parameters
@@ -446,6 +492,11 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
         most this far apart, and makes at most ``CELL_OPENING_SHARE`` (0.35) of its perimeter, is split off (cells
         open to an aisle across most of their width, where the clearance never narrows);
         0 turns this off (see :func:`open_cells`).
+    straight_face_m : float
+        No cut where a critical line runs from a wall whose face runs straight along the passage
+        this far on both sides of the line's end (:func:`runs_along_passage`) to free-standing
+        furniture (:func:`free_furniture`: a table or desk beside a wall narrows a room, a doorway
+        lies between jambs); 0 turns this off.
 
     Returns
     -------
@@ -467,7 +518,8 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
         min_critical_spacing_m=min_critical_spacing_m, merge_border_fraction=merge_border_fraction,
         clearance_tolerance_m=clearance_tolerance_m, spur_length_m=spur_length_m,
         working_resolution_m=working_resolution_m, clutter_area_m2=clutter_area_m2,
-        free_standing_area_m2=free_standing_area_m2, max_cell_opening_m=max_cell_opening_m)
+        free_standing_area_m2=free_standing_area_m2, max_cell_opening_m=max_cell_opening_m,
+        straight_face_m=straight_face_m)
     return labels
 
 
@@ -476,7 +528,7 @@ def _segment_voronoi_crop(free: np.ndarray, resolution: float, *, min_room_area_
                           rise_ratio: float, min_critical_spacing_m: float, merge_border_fraction: float,
                           clearance_tolerance_m: float, spur_length_m: float, working_resolution_m: float,
                           clutter_area_m2: float, free_standing_area_m2: float,
-                          max_cell_opening_m: float) -> np.ndarray:
+                          max_cell_opening_m: float, straight_face_m: float) -> np.ndarray:
     factor = working_factor(resolution, working_resolution_m, free.shape)
     coarse = coarse_free(without_clutter(free, clutter_area_m2 / resolution**2,
                                          free_standing_area_m2 / resolution**2), factor)
@@ -487,6 +539,10 @@ def _segment_voronoi_crop(free: np.ndarray, resolution: float, *, min_room_area_
     graph = skeleton_graph(skeleton.skeleton)
     points = critical_points(skeleton, graph, max_passage_width_m / step, rise_window_m / step, rise_ratio,
                              min_critical_spacing_m / step, clearance_tolerance_m / step)
+    if straight_face_m > 0:
+        furniture = free_furniture(coarse, step)
+        points = [point for point in points
+                  if not _wall_to_furniture(skeleton, point, straight_face_m / step, furniture)]
     pieces = cut_at_critical_points(skeleton, points)
     pieces = merge_pieces(pieces, min_area_px, max_merge_px, merge_border_fraction)
     if max_cell_opening_m > 0:
@@ -495,6 +551,15 @@ def _segment_voronoi_crop(free: np.ndarray, resolution: float, *, min_room_area_
                             min_area_px, max_merge_px, CELL_OPENING_SHARE)
     seeds = fine_labels(pieces, factor, free.shape)
     return complete_segmentation(np.where(free, seeds, 0), free)
+
+
+def _wall_to_furniture(skeleton: FreeSpaceSkeleton, point: tuple[int, int], half_length_px: float,
+                       furniture: np.ndarray) -> bool:
+    """Whether the critical line of ``point`` runs from a straight wall (:func:`runs_along_passage`) to
+    free-standing furniture (``furniture``, see :func:`free_furniture`)."""
+    ends = basis_points(point, skeleton.free, skeleton.clearance, skeleton.nearest)
+    return ends is not None and any(furniture[other] and runs_along_passage(skeleton.free, point, wall, half_length_px)
+                                    for wall, other in (ends, ends[::-1]))
 
 
 def cut_at_critical_points(skeleton: FreeSpaceSkeleton, points: list[tuple[int, int]]) -> np.ndarray:
@@ -527,6 +592,7 @@ class VoronoiSegmenter(Segmenter):
         clutter_area_m2: float = Field(0.25, ge=0, description="obstacle blobs smaller than this count as free while the skeleton is computed, m²")
         free_standing_area_m2: float = Field(4.0, ge=0, description="compact obstacle blobs touching nothing (pillars, plants, solid tables) smaller than this count as free for the skeleton too, m²")
         max_cell_opening_m: float = Field(2.6, ge=0, description="a small room whose opening runs between two wall tips at most this far apart is split off (cells open to an aisle); 0 turns this off, m")
+        straight_face_m: float = Field(0.5, ge=0, description="no cut where a critical line runs from a wall face running straight this far on both sides of its end to free-standing furniture (a table beside a wall); 0 turns this off, m")
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
         p = self.params
@@ -537,4 +603,5 @@ class VoronoiSegmenter(Segmenter):
             min_critical_spacing_m=p.min_critical_spacing_m, merge_border_fraction=p.merge_border_fraction,
             clearance_tolerance_m=p.clearance_tolerance_m, spur_length_m=p.spur_length_m,
             working_resolution_m=p.working_resolution_m, clutter_area_m2=p.clutter_area_m2,
-            free_standing_area_m2=p.free_standing_area_m2, max_cell_opening_m=p.max_cell_opening_m)
+            free_standing_area_m2=p.free_standing_area_m2, max_cell_opening_m=p.max_cell_opening_m,
+            straight_face_m=p.straight_face_m)

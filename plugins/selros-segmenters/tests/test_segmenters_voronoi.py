@@ -15,7 +15,13 @@ from selros_segmenters.skeleton import (
     skeleton_graph,
     thin,
 )
-from selros_segmenters.voronoi import VoronoiSegmenter, critical_points, merge_pieces, segment_voronoi
+from selros_segmenters.voronoi import (
+    VoronoiSegmenter,
+    critical_points,
+    free_furniture,
+    merge_pieces,
+    segment_voronoi,
+)
 from selros_segmenters.vrf_train import generate_office
 
 
@@ -183,3 +189,39 @@ def test_cells_open_across_their_width_are_split_off_and_corridors_are_not():
     # The corridor and the hall each stay whole, and the rooms beyond it are found.
     for room in (1, 7, 8, 9):
         assert np.bincount(labels[rooms == room]).max() >= 0.9 * (rooms == room).sum()
+
+
+def office_with_table_across(second_room: bool = False) -> np.ndarray:
+    """Free space of a 3 m x 8.6 m office with a 1.9 m x 0.7 m table and three chairs standing across it,
+    0.55 m from both long walls (0.05 m/px); optionally a second room beyond a 0.1 m wall with a 0.9 m
+    door in its middle."""
+    import cv2
+
+    def px(metres: float) -> int:
+        return int(round(metres / 0.05))
+
+    free = np.zeros((px(3.4), px(13.0)), dtype=bool)
+    free[px(0.2):px(3.2), px(0.2):px(8.8)] = True
+    table = np.zeros(free.shape, dtype=np.uint8)
+    table[px(0.75):px(2.65), px(4.0):px(4.7)] = 1
+    for row in (1.0, 1.7, 2.4):
+        cv2.circle(table, (px(3.85), px(row)), px(0.2), 1, -1)
+    free &= table == 0
+    if second_room:
+        free[px(0.2):px(3.2), px(8.9):px(12.8)] = True
+        free[px(1.25):px(2.15), px(8.8):px(8.9)] = True
+    return free
+
+
+def test_table_beside_walls_does_not_cut_a_room_and_doors_still_do():
+    free = office_with_table_across()
+    # The table's 0.55 m gaps to the walls are clearance minima; their lines run from a straight wall
+    # to free-standing furniture, so they do not cut (they did with the rule off).
+    assert segment_voronoi(free, 0.05).max() == 1
+    assert segment_voronoi(free, 0.05, straight_face_m=0.0).max() == 2
+    labels = segment_voronoi(office_with_table_across(second_room=True), 0.05)
+    assert labels.max() == 2 and labels[20, 40] == labels[20, 150] != labels[20, 220]
+    # A thin wall piece standing free (between two doors) is not furniture; the table is.
+    free[20:50, 30:32] = False
+    furniture = free_furniture(free, 0.05)
+    assert furniture[30, 86] and not furniture[30, 30]
