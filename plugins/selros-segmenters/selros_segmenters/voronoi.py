@@ -103,7 +103,7 @@ def runs_along_passage(free: np.ndarray, point: tuple[int, int], end: tuple[int,
     """
     normal = np.array(point, dtype=np.float64) - np.array(end, dtype=np.float64)
     length = float(np.hypot(*normal))
-    steps = int(round(half_length_px))
+    steps = round(half_length_px)
     if length < 1e-9 or steps < 1:
         return False
     normal /= length

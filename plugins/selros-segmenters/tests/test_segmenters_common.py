@@ -188,7 +188,9 @@ def test_free_standing_pillars_do_not_split_a_narrow_room(name):
                **SEGMENT_FUNCTIONS}[name]
     assert_rooms_found(segment(cells, 0.05), cells, rooms)
     if name != "distance":  # the pillars' narrowings cut the room when they count as walls
-        assert segment(cells, 0.05, free_standing_area_m2=0).max() > len(rooms)
+        # (for voronoi also as walls, not furniture, beside the straight room walls: straight_face_m=0)
+        walls = {"straight_face_m": 0.0} if name == "voronoi" else {}
+        assert segment(cells, 0.05, free_standing_area_m2=0, **walls).max() > len(rooms)
 
 
 def test_area_limits_px():

@@ -15,13 +15,7 @@ from selros_segmenters.skeleton import (
     skeleton_graph,
     thin,
 )
-from selros_segmenters.voronoi import (
-    VoronoiSegmenter,
-    critical_points,
-    free_furniture,
-    merge_pieces,
-    segment_voronoi,
-)
+from selros_segmenters.voronoi import VoronoiSegmenter, critical_points, free_furniture, merge_pieces, segment_voronoi
 from selros_segmenters.vrf_train import generate_office
 
 
@@ -198,7 +192,7 @@ def office_with_table_across(second_room: bool = False) -> np.ndarray:
     import cv2
 
     def px(metres: float) -> int:
-        return int(round(metres / 0.05))
+        return round(metres / 0.05)
 
     free = np.zeros((px(3.4), px(13.0)), dtype=bool)
     free[px(0.2):px(3.2), px(0.2):px(8.8)] = True
