@@ -88,8 +88,8 @@ CV_GRIDS = {
                       "free_standing_area_m2": [0.0, 2.0, 4.0]},
     "distance": {"clutter_area_m2": [0.1, 0.25, 0.5], "max_cell_opening_m": [0.0, 2.6],
                  "free_standing_area_m2": [0.0, 2.0, 4.0]},
-    "voronoi": {"max_cell_opening_m": [0.0, 2.6], "rise_window_m": [2.5, 3.5, 5.0],
-                "free_standing_area_m2": [0.0, 4.0], "straight_face_m": [0.0, 0.5]},
+    "voronoi": {"max_cell_opening_m": [0.0, 2.6], "rise_window_m": [3.5, 5.0],
+                "free_standing_area_m2": [0.0, 4.0], "straight_face_m": [0.0, 0.3, 0.5]},
 }
 CV_FOLDS = 5
 CORPUS_PLANS = 120

@@ -447,7 +447,7 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
                     merge_border_fraction: float = 0.2, clearance_tolerance_m: float = 0.05, spur_length_m: float = 0.3,
                     working_resolution_m: float = 0.05, clutter_area_m2: float = 0.25,
                     free_standing_area_m2: float = 4.0, max_cell_opening_m: float = 2.6,
-                    straight_face_m: float = 0.5) -> np.ndarray:
+                    straight_face_m: float = 0.3) -> np.ndarray:
     """Voronoi room segmentation of a free-space mask.
 
     Parameters
@@ -592,7 +592,7 @@ class VoronoiSegmenter(Segmenter):
         clutter_area_m2: float = Field(0.25, ge=0, description="obstacle blobs smaller than this count as free while the skeleton is computed, m²")
         free_standing_area_m2: float = Field(4.0, ge=0, description="compact obstacle blobs touching nothing (pillars, plants, solid tables) smaller than this count as free for the skeleton too, m²")
         max_cell_opening_m: float = Field(2.6, ge=0, description="a small room whose opening runs between two wall tips at most this far apart is split off (cells open to an aisle); 0 turns this off, m")
-        straight_face_m: float = Field(0.5, ge=0, description="no cut where a critical line runs from a wall face running straight this far on both sides of its end to free-standing furniture (a table beside a wall); 0 turns this off, m")
+        straight_face_m: float = Field(0.3, ge=0, description="no cut where a critical line runs from a wall face running straight this far on both sides of its end to free-standing furniture (a table beside a wall); 0 turns this off, m")
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
         p = self.params
