@@ -541,8 +541,12 @@ def _segment_voronoi_crop(free: np.ndarray, resolution: float, *, min_room_area_
                              min_critical_spacing_m / step, clearance_tolerance_m / step)
     if straight_face_m > 0:
         furniture = free_furniture(coarse, step)
-        points = [point for point in points
-                  if not _wall_to_furniture(skeleton, point, straight_face_m / step, furniture)]
+        if furniture.any():
+            # A basis point lies within twice the clearance (plus 2) of its point: far from furniture, none is on it.
+            to_furniture = cv2.distanceTransform((~furniture).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
+            points = [point for point in points
+                      if to_furniture[point] > 2 * skeleton.clearance[point] + 3
+                      or not _wall_to_furniture(skeleton, point, straight_face_m / step, furniture)]
     pieces = cut_at_critical_points(skeleton, points)
     pieces = merge_pieces(pieces, min_area_px, max_merge_px, merge_border_fraction)
     if max_cell_opening_m > 0:
