@@ -5,13 +5,14 @@
 # `selros eval` takes the homes from --dataset; each home already has S and O_s,
 # so segmentation and detection are skipped.
 # The backend's area_scale_power and own_labels_per_room and the merger's params
-# were chosen by leave-one-home-out cross-validation over the 15 homes of
-# selros30-dev (benchmarks/semantic_release.py; docs/semantic.md): these are the
-# values that score best over all 15, the figure to expect on other homes is the
-# cross-validated one. One exception: first_guesses is false (the cross-validation
-# picks true): on the dev homes false keeps every home within 0.8 points of S (true:
-# home 22 9.3 below); on 300 release-like corpus homes both give S 69.8 -> S' 72.7 IoU,
-# but true leaves 50 homes more than 5 points below their S, false 13.
+# were fitted on 300 homes of the release-like synthetic corpus (release-like:300,
+# its detector model fitted to the statistics of the dev homes' Detic lists;
+# benchmarks/semantic_release.py --corpus 300; docs/semantic.md), so the 15 dev
+# homes of selros30-dev are held out of the choice: there these knobs give 64.0 /
+# 56.4 IoU / MSIoU (S 58.4 / 47.2) and 80.2 % accuracy, no home more than 0.8
+# points below its S. shared_objects joins room-sized pieces with the same label
+# whose object lists are alike (Jaccard >= 0.3); first_guesses stays off: on the
+# corpus it leaves four times as many homes more than 5 points below their S.
 name: selros-release-offline
 description: release VRF segmentation + object lists -> room info -> hierarchical query (offline reasoner) -> evidence merge
 segmenter: null   # the release gives S
@@ -19,4 +20,4 @@ detector: null    # and O_s
 interpreter: {name: room-info}
 labeler: {name: hierarchical, params: {mode: selros}}
 backend: {name: offline, params: {area_scale_power: 0.5, own_labels_per_room: 14}}
-merger: {name: adjacency, params: {fragment_m2: 1.0, wide_border_share: 1.0, first_guesses: false}}
+merger: {name: adjacency, params: {fragment_m2: 1.0, wide_border_share: 1.0, first_guesses: false, shared_objects: 0.3}}
