@@ -6,9 +6,10 @@ each true room joined) and the authors' own SeLRoS output; IoU / MSIoU and
 semantic accuracy (SPEC.md section 3). The knobs chosen while looking at these
 homes (the grid ``KNOBS``: reasoner settings and the merger's evidence rule) are
 chosen by leave-one-home-out cross-validation (``selros_semantic.crossval``): each
-home is scored with the knobs that score best on the other homes. That is the
-result; beside it the in-sample figure (the knobs that score best on all homes,
-which ``examples/selros_release.yaml`` ships) and the recipe as it is. With
+home is scored with the knobs that score best on the other homes. Beside it the
+in-sample figure (the knobs that score best on all homes), the knobs that score best
+on ``--corpus N`` homes of the release-like synthetic corpus (which hold every dev
+home out; ``examples/selros_release.yaml`` ships them) and the recipe as it is. With
 ``--cassette`` a recorded LLM's answers (prompts v1) are run through the merger
 too. Writes the tables into docs/semantic.md between its results markers.
 
@@ -116,7 +117,7 @@ def label_home(home: Home, labeler: HierarchicalLabeler, backend) -> Labelled:
     """The labels of one home's segments (the merger does not change them, so candidates that differ only in the
     merger share them)."""
     start = time.perf_counter()
-    semantic = labeler.label(home.facts, backend, Transcript())
+    semantic = labeler.label(home.facts, backend, Transcript()).with_object_lists(home.facts)
     seconds = time.perf_counter() - start
     return Labelled(semantic, seconds, semantic_accuracy(home.gt.labels, home.gt.types, home.labels, semantic.labels))
 
@@ -238,9 +239,9 @@ def signed(value: float) -> str:
 
 
 NAMES = {"input": "VRF input S (authors' segmentation)", "authors": "authors' SeLRoS output (their LLM)",
-         "cv": "**offline reasoner, knobs fitted leave-one-home-out (the result)**",
+         "cv": "offline reasoner, knobs fitted leave-one-home-out",
          "in_sample": "offline reasoner, knobs fitted on all these homes (in-sample)",
-         "corpus": "offline reasoner, knobs fitted on the synthetic corpus (every dev home held out)",
+         "corpus": "**offline reasoner, knobs fitted on the synthetic corpus (every dev home held out; shipped)**",
          "recipe": "offline reasoner, `examples/selros_release.yaml` as it is",
          "llm_paper_merge": "recorded LLM, prompts v1, paper's merge (equal labels)",
          "llm": "recorded LLM, prompts v1, evidence merge (merger knobs fitted leave-one-home-out)",

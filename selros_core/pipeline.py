@@ -292,10 +292,8 @@ class Pipeline:
                               seen_elsewhere=observations[seg].seen_elsewhere,
                               viewpoint=viewpoints[seg]) for seg in rooms]
         transcript = Transcript()
-        semantic = self.label(facts, transcript)
+        semantic = self.label(facts, transcript).with_object_lists(facts)
         semantic.warnings.extend(segment_notes + notes)
-        if not semantic.objects:
-            semantic.objects = {f.info.id: list(f.objects) for f in facts}
         mark("label")
         if self.labeler is None:
             merged, mapping = labels, {seg: seg for seg in rooms}

@@ -1,5 +1,5 @@
 command: python -m selros_environments.fit_detector ../shared/data/selros30-dev --source
-  mixed --houses ../shared/data/procthor
+  mixed --houses ../shared/data/procthor --start plugins/selros-environments/selros_environments/detic_like_nine_rates.yaml
 fitted_on:
   025m:
   - '21'
@@ -30,28 +30,40 @@ dev:
     nowhere_share: 0.1542
     home_wide_share: 0.2442
     home_wide_per_home: 8.4
+    same_room_pairs: 13.0
     same_room_jaccard: 0.3112
+    same_room_jaccard_error: 0.0397
+    other_room_pairs: 112.0
     other_room_jaccard: 0.1476
+    other_room_jaccard_error: 0.0093
     Bathroom_segments: 7.0
     Bathroom_own_signature: 1.0
     Bathroom_other_signature: 0.5714
     Bathroom_labels: 130.0
     Bathroom_away_share: 0.1231
+    Bathroom_elsewhere_segments: 30.0
+    Bathroom_elsewhere_signature: 0.3333
     Bedroom_segments: 4.0
     Bedroom_own_signature: 0.75
     Bedroom_other_signature: 0.5
     Bedroom_labels: 60.0
     Bedroom_away_share: 0.1667
+    Bedroom_elsewhere_segments: 33.0
+    Bedroom_elsewhere_signature: 0.303
     Kitchen_segments: 8.0
     Kitchen_own_signature: 0.875
     Kitchen_other_signature: 0.75
     Kitchen_labels: 232.0
     Kitchen_away_share: 0.1422
+    Kitchen_elsewhere_segments: 29.0
+    Kitchen_elsewhere_signature: 0.2414
     LivingRoom_segments: 18.0
     LivingRoom_own_signature: 0.8333
     LivingRoom_other_signature: 0.6111
     LivingRoom_labels: 356.0
     LivingRoom_away_share: 0.1713
+    LivingRoom_elsewhere_segments: 19.0
+    LivingRoom_elsewhere_signature: 0.6316
   02m:
     homes: 10.0
     segments_per_home: 5.9
@@ -63,115 +75,151 @@ dev:
     nowhere_share: 0.2512
     home_wide_share: 0.3264
     home_wide_per_home: 8.6667
+    same_room_pairs: 37.0
     same_room_jaccard: 0.2941
+    same_room_jaccard_error: 0.018
+    other_room_pairs: 163.0
     other_room_jaccard: 0.187
+    other_room_jaccard_error: 0.0076
     Bathroom_segments: 9.0
     Bathroom_own_signature: 0.8889
     Bathroom_other_signature: 0.6667
     Bathroom_labels: 148.0
     Bathroom_away_share: 0.1892
+    Bathroom_elsewhere_segments: 50.0
+    Bathroom_elsewhere_signature: 0.04
     Bedroom_segments: 17.0
     Bedroom_own_signature: 0.8824
     Bedroom_other_signature: 0.3529
     Bedroom_labels: 328.0
     Bedroom_away_share: 0.1341
+    Bedroom_elsewhere_segments: 42.0
+    Bedroom_elsewhere_signature: 0.2381
     Kitchen_segments: 15.0
     Kitchen_own_signature: 0.2667
     Kitchen_other_signature: 0.7333
     Kitchen_labels: 280.0
     Kitchen_away_share: 0.2286
+    Kitchen_elsewhere_segments: 44.0
+    Kitchen_elsewhere_signature: 0.0909
     LivingRoom_segments: 18.0
     LivingRoom_own_signature: 0.9444
     LivingRoom_other_signature: 0.2222
     LivingRoom_labels: 303.0
     LivingRoom_away_share: 0.0792
+    LivingRoom_elsewhere_segments: 41.0
+    LivingRoom_elsewhere_signature: 0.6341
 generated:
   025m:
     homes: 120.0
     segments_per_home: 7.6667
-    labels_per_segment: 20.7522
-    own_share: 0.3127
-    neighbour_share: 0.1056
-    elsewhere_share: 0.0378
-    anywhere_share: 0.3834
-    nowhere_share: 0.1605
-    home_wide_share: 0.2375
-    home_wide_per_home: 6.9519
-    same_room_jaccard: 0.3025
-    other_room_jaccard: 0.1801
+    labels_per_segment: 20.9489
+    own_share: 0.2942
+    neighbour_share: 0.1099
+    elsewhere_share: 0.0437
+    anywhere_share: 0.399
+    nowhere_share: 0.1532
+    home_wide_share: 0.2335
+    home_wide_per_home: 6.9615
+    same_room_pairs: 597.0
+    same_room_jaccard: 0.3175
+    same_room_jaccard_error: 0.0037
+    other_room_pairs: 3970.0
+    other_room_jaccard: 0.1825
+    other_room_jaccard_error: 0.0012
     Bathroom_segments: 189.0
     Bathroom_own_signature: 0.9577
-    Bathroom_other_signature: 0.6455
-    Bathroom_labels: 3545.0
-    Bathroom_away_share: 0.226
+    Bathroom_other_signature: 0.7037
+    Bathroom_labels: 3591.0
+    Bathroom_away_share: 0.2414
+    Bathroom_elsewhere_segments: 731.0
+    Bathroom_elsewhere_signature: 0.2886
     Bedroom_segments: 237.0
-    Bedroom_own_signature: 0.7932
-    Bedroom_other_signature: 0.4937
-    Bedroom_labels: 5437.0
-    Bedroom_away_share: 0.1462
+    Bedroom_own_signature: 0.8059
+    Bedroom_other_signature: 0.5232
+    Bedroom_labels: 5481.0
+    Bedroom_away_share: 0.1525
+    Bedroom_elsewhere_segments: 683.0
+    Bedroom_elsewhere_signature: 0.4202
     Kitchen_segments: 173.0
-    Kitchen_own_signature: 0.815
-    Kitchen_other_signature: 0.7514
-    Kitchen_labels: 3672.0
-    Kitchen_away_share: 0.1503
+    Kitchen_own_signature: 0.8266
+    Kitchen_other_signature: 0.7803
+    Kitchen_labels: 3650.0
+    Kitchen_away_share: 0.1619
+    Kitchen_elsewhere_segments: 747.0
+    Kitchen_elsewhere_signature: 0.1459
     LivingRoom_segments: 321.0
-    LivingRoom_own_signature: 0.947
-    LivingRoom_other_signature: 0.4424
-    LivingRoom_labels: 6438.0
-    LivingRoom_away_share: 0.0916
+    LivingRoom_own_signature: 0.9502
+    LivingRoom_other_signature: 0.4735
+    LivingRoom_labels: 6551.0
+    LivingRoom_away_share: 0.102
+    LivingRoom_elsewhere_segments: 599.0
+    LivingRoom_elsewhere_signature: 0.5876
   02m:
     homes: 120.0
     segments_per_home: 6.975
-    labels_per_segment: 17.6977
-    own_share: 0.2551
-    neighbour_share: 0.1136
-    elsewhere_share: 0.0288
-    anywhere_share: 0.3492
-    nowhere_share: 0.2532
-    home_wide_share: 0.3126
-    home_wide_per_home: 6.8447
-    same_room_jaccard: 0.2817
-    other_room_jaccard: 0.216
+    labels_per_segment: 17.4958
+    own_share: 0.2499
+    neighbour_share: 0.0955
+    elsewhere_share: 0.0277
+    anywhere_share: 0.3718
+    nowhere_share: 0.2552
+    home_wide_share: 0.3088
+    home_wide_per_home: 6.9515
+    same_room_pairs: 548.0
+    same_room_jaccard: 0.303
+    same_room_jaccard_error: 0.0041
+    other_room_pairs: 3272.0
+    other_room_jaccard: 0.2085
+    other_room_jaccard_error: 0.0015
     Bathroom_segments: 167.0
-    Bathroom_own_signature: 0.7066
-    Bathroom_other_signature: 0.6287
-    Bathroom_labels: 2618.0
-    Bathroom_away_share: 0.2238
+    Bathroom_own_signature: 0.8383
+    Bathroom_other_signature: 0.509
+    Bathroom_labels: 2464.0
+    Bathroom_away_share: 0.1948
+    Bathroom_elsewhere_segments: 670.0
+    Bathroom_elsewhere_signature: 0.1179
     Bedroom_segments: 298.0
-    Bedroom_own_signature: 0.7517
-    Bedroom_other_signature: 0.3826
-    Bedroom_labels: 5579.0
-    Bedroom_away_share: 0.1282
+    Bedroom_own_signature: 0.8456
+    Bedroom_other_signature: 0.3188
+    Bedroom_labels: 5660.0
+    Bedroom_away_share: 0.1095
+    Bedroom_elsewhere_segments: 539.0
+    Bedroom_elsewhere_signature: 0.3618
     Kitchen_segments: 154.0
-    Kitchen_own_signature: 0.7208
-    Kitchen_other_signature: 0.6494
-    Kitchen_labels: 2698.0
-    Kitchen_away_share: 0.1579
+    Kitchen_own_signature: 0.8312
+    Kitchen_other_signature: 0.6039
+    Kitchen_labels: 2662.0
+    Kitchen_away_share: 0.136
+    Kitchen_elsewhere_segments: 683.0
+    Kitchen_elsewhere_signature: 0.1025
     LivingRoom_segments: 218.0
-    LivingRoom_own_signature: 0.8716
-    LivingRoom_other_signature: 0.3991
-    LivingRoom_labels: 3918.0
-    LivingRoom_away_share: 0.0978
+    LivingRoom_own_signature: 0.945
+    LivingRoom_other_signature: 0.3211
+    LivingRoom_labels: 3858.0
+    LivingRoom_away_share: 0.0884
+    LivingRoom_elsewhere_segments: 619.0
+    LivingRoom_elsewhere_signature: 0.4297
 models:
   025m:
-    own_rate: 0.8062
-    neighbour_rate: 0.1986
-    far_rate: 0.0319
-    salience: 0.6094
+    own_rate: 0.7938
+    neighbour_rate: 0.1909
+    far_rate: 0.0619
+    salience: 0.7969
     leak_salience: 0.2968
-    home_wide_labels: 0.9375
-    home_wide_rate: 0.6532
-    fixtures: 3.625
-    hallucinations: 3.3125
-    room_agreement: 0.2563
+    home_wide_labels: 0.0
+    home_wide_rate: 1.0
+    fixtures: 4.125
+    hallucinations: 3.2188
+    room_agreement: 0.3687
   02m:
-    own_rate: 0.4095
-    neighbour_rate: 0.1188
-    far_rate: 0.0007
-    salience: 0.5
+    own_rate: 0.4126
+    neighbour_rate: 0.089
+    far_rate: 0.0006
+    salience: 1.0
     leak_salience: 0.5625
-    home_wide_labels: 5.1875
-    home_wide_rate: 0.8625
-    fixtures: 1.125
-    hallucinations: 4.0313
-    room_agreement: 0.2
+    home_wide_labels: 4.9375
+    home_wide_rate: 0.8218
+    fixtures: 1.9375
+    hallucinations: 4.0
+    room_agreement: 0.2625

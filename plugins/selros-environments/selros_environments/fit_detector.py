@@ -1,7 +1,7 @@
 """Fit the detic-like detector model to the object lists of SeLRoS release homes.
 
     python -m selros_environments.fit_detector ../shared/data/selros30-dev [--homes 01,02,...] [--count 120]
-        [--source simulator|procthor|mixed] [--houses ../shared/data/procthor] [--out PATH]
+        [--source simulator|procthor|mixed] [--houses ../shared/data/procthor] [--out PATH] [--start PATH]
 
 For each kind of home (``02m``: release ids up to 20, ``025m``: ids above 20) the
 statistics of :mod:`.list_statistics` are measured on the release homes' lists
@@ -10,14 +10,16 @@ statistics of :mod:`.list_statistics` are measured on the release homes' lists
 ``--count`` generated release-like homes of that kind match them. Writes the models
 file (default: the ``detic_like.yaml`` shipped with this package) with the dev and
 generated statistics beside the rates. ``--homes`` fits on some homes only (a fold).
-The search starts from the rates the models file already has (a refit moves them only
-where the statistics ask), from the defaults for a kind it lacks.
+The search starts from the model's defaults, or from the rates of ``--start FILE``
+(the shipped fit started from the nine-rate fit before room agreement,
+``detic_like_nine_rates.yaml``: a refit that moves them only where the statistics ask).
 
 The statistics matched: labels per segment, the shares of the label classes, the
 home-wide share, how alike the lists of two segments of one room and of two rooms are (their mean
 Jaccard similarity), and per room type the share of its segments that name one of its
-signature objects and the share that name another type's
-(:data:`.list_statistics.SIGNATURES`); a per-type share counts as far off as its
+signature objects, the share that name another type's
+(:data:`.list_statistics.SIGNATURES`) and the share of the other types' segments that name
+one of its signatures; a per-type share counts as far off as its
 binomial standard error on the release homes' segments of that type allows. The share
 of a type's labels that name other rooms' objects is printed beside them, not matched:
 no rate of the model sets it per type.
@@ -35,15 +37,17 @@ import yaml
 
 from selros_core import SelrosError
 
-from .detic_like import (MODELS_FILE, DeticLikeModel, draw_home_wide, object_types_by_room, room_labels, room_rng,
-                         scene_rng)
+from .detic_like import (KINDS, MODELS_FILE, DeticLikeModel, draw_home_wide, load_models, object_types_by_room, room_labels,
+                         room_rng, scene_rng)
 from .list_statistics import (SIGNATURES, SegmentContext, home_statistics, room_neighbours, segment_contexts,
                               segment_rooms, summarise)
 
 TARGETS = ("labels_per_segment", "own_share", "neighbour_share", "elsewhere_share", "nowhere_share",
-           "home_wide_share", "same_room_jaccard", "other_room_jaccard")
+           "home_wide_share")
+SIMILARITY_TARGETS = ("same_room_jaccard", "other_room_jaccard")  # held as loosely as their standard error asks
 # per-type shares matched, and what they are shares of
-ROOM_TARGETS = {f"{room}_{which}_signature": f"{room}_segments" for room in SIGNATURES for which in ("own", "other")}
+ROOM_TARGETS = {**{f"{room}_{which}_signature": f"{room}_segments" for room in SIGNATURES for which in ("own", "other")},
+                **{f"{room}_elsewhere_signature": f"{room}_elsewhere_segments" for room in SIGNATURES}}
 SHARE_TOLERANCE = 0.02  # a share this far off costs as much as labels per segment 5 % off
 COUNT_TOLERANCE = 0.05
 ROOM_TOLERANCE = 0.03  # the least tolerance of a per-type share (above it: its standard error on dev)
@@ -52,8 +56,7 @@ STEPS = {"own_rate": 0.1, "neighbour_rate": 0.05, "far_rate": 0.02, "salience": 
          "room_agreement": 0.2}
 LOWER = {"leak_salience": -4.0}
 UPPER = {"own_rate": 1.0, "neighbour_rate": 1.0, "far_rate": 1.0, "home_wide_rate": 1.0, "room_agreement": 1.0,
-         "salience": 4.0,
-         "leak_salience": 4.0}
+         "salience": 4.0, "leak_salience": 4.0}
 
 
 def release_kind(home_id: str) -> str:
@@ -136,6 +139,8 @@ def mismatch(generated: dict[str, float], target: dict[str, float]) -> float:
     cost = ((generated["labels_per_segment"] / max(target["labels_per_segment"], 1e-9) - 1) / COUNT_TOLERANCE) ** 2
     for key in TARGETS[1:]:
         cost += ((generated[key] - target[key]) / SHARE_TOLERANCE) ** 2
+    for key in SIMILARITY_TARGETS:
+        cost += ((generated[key] - target[key]) / max(SHARE_TOLERANCE, target[f"{key}_error"])) ** 2
     for key, count in ROOM_TARGETS.items():
         if target[count]:
             cost += ((generated[key] - target[key]) / room_tolerance(target, key)) ** 2
@@ -175,33 +180,35 @@ def main(argv: list[str] | None = None) -> int:
                         help="where the generated homes come from (see selros_environments.corpus)")
     parser.add_argument("--houses", default="", help="ProcTHOR houses for --source procthor / mixed")
     parser.add_argument("--out", default=str(Path(__file__).with_name(MODELS_FILE)), help="models file to write")
+    parser.add_argument("--start", default="", help="models file whose rates the search starts from (default: the "
+                        "model's defaults)")
     args = parser.parse_args(argv)
     homes = [h.strip() for h in args.homes.split(",") if h.strip()] or None
     try:
         dev = release_statistics(args.release, homes)
         document: dict = {"command": "python -m selros_environments.fit_detector " + " ".join(argv or sys.argv[1:]),
                           "fitted_on": {}, "dev": {}, "generated": {}, "models": {}}
-        previous = yaml.safe_load(Path(args.out).read_text()) if Path(args.out).is_file() else {}
+        starts = load_models(args.start).models if args.start else {}
         for kind, statistics in sorted(dev.items()):
             target = summarise(list(statistics.values()))
             generated = generated_homes(kind, args.count, source=args.source, houses=args.houses)
-            start = (previous.get("models") or {}).get(kind)
-            model = fit_model(generated, target, start=DeticLikeModel(**start) if start else None)
+            model = fit_model(generated, target, start=starts.get(kind))
             fitted = generated_summary(generated, model)
             document["fitted_on"][kind] = sorted(statistics)
             document["dev"][kind] = {k: round(float(v), 4) for k, v in target.items()}
             document["generated"][kind] = {k: round(float(v), 4) for k, v in fitted.items()}
             document["models"][kind] = model.model_dump()
             print(f"{kind}: {model.model_dump()}")
-            for key in ("segments_per_home", *TARGETS, "anywhere_share", "home_wide_per_home", *ROOM_TARGETS,
-                        *(f"{room}_away_share" for room in SIGNATURES)):
+            for key in ("segments_per_home", *TARGETS, *SIMILARITY_TARGETS, "anywhere_share", "home_wide_per_home",
+                        *ROOM_TARGETS, *(f"{room}_away_share" for room in SIGNATURES)):
                 print(f"  {key:20s} dev {target[key]:7.3f}  generated {fitted[key]:7.3f}")
+        previous = load_models(args.out).models if Path(args.out).is_file() else {}
+        for kind in KINDS:  # a kind the fitted homes do not cover keeps the previous rates
+            if kind not in document["models"]:
+                document["models"][kind] = previous.get(kind, DeticLikeModel()).model_dump()
     except SelrosError as error:
         print(f"error: {error}", file=sys.stderr)
         return 2
-    for kind in ("02m", "025m"):  # a kind the fitted homes do not cover keeps the previous rates
-        if kind not in document["models"]:
-            document["models"][kind] = (previous.get("models") or {}).get(kind, DeticLikeModel().model_dump())
     Path(args.out).write_text(yaml.safe_dump(document, sort_keys=False))
     print(f"wrote {args.out}")
     return 0

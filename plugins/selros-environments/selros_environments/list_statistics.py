@@ -137,9 +137,11 @@ def home_statistics(lists: dict[int, list[str]], contexts: dict[int, SegmentCont
     result = {"homes": 1.0, "segments": float(len(segments)), "labels": 0.0,
               **{name: 0.0 for name in CLASSES}, "home_wide_reports": 0.0, "home_wide_labels": 0.0,
               "segments_home_wide": 0.0, "labels_home_wide_homes": 0.0,
-              "same_room_pairs": 0.0, "same_room_jaccard": 0.0, "other_room_pairs": 0.0, "other_room_jaccard": 0.0,
+              **{f"{which}_{key}": 0.0 for which in ("same_room", "other_room")
+                 for key in ("pairs", "jaccard", "jaccard_squares")},
               **{f"{kind}_{room}": 0.0 for room in SIGNATURES for kind in ("segments", "signature_own",
-                                                                             "signature_other", "labels", "away")}}
+                                                                             "signature_other", "labels", "away",
+                                                                             "segments_not", "signature_elsewhere")}}
     reports: dict[str, int] = {}
     for segment in segments:
         labels = sorted(set(lists[segment]))
@@ -157,11 +159,18 @@ def home_statistics(lists: dict[int, list[str]], contexts: dict[int, SegmentCont
                                                     for label in SIGNATURES[room].intersection(labels))
             result[f"labels_{own}"] += len(labels)
             result[f"away_{own}"] += sum(kind in ("neighbour", "elsewhere") for kind in kinds)
+        for room in SIGNATURES:
+            if room != own:
+                result[f"segments_not_{room}"] += 1
+                result[f"signature_elsewhere_{room}"] += bool(SIGNATURES[room].intersection(labels))
     for i, first in enumerate(segments):
         for second in segments[i + 1:]:
             one_room = contexts[first].room != 0 and contexts[first].room == contexts[second].room
-            result["same_room_pairs" if one_room else "other_room_pairs"] += 1
-            result["same_room_jaccard" if one_room else "other_room_jaccard"] += label_jaccard(lists[first], lists[second])
+            which = "same_room" if one_room else "other_room"
+            similarity = label_jaccard(lists[first], lists[second])
+            result[f"{which}_pairs"] += 1
+            result[f"{which}_jaccard"] += similarity
+            result[f"{which}_jaccard_squares"] += similarity ** 2
     if len(segments) >= MIN_SEGMENTS_HOME_WIDE:
         wide = [label for label, count in reports.items() if count >= HOME_WIDE_SHARE * len(segments)]
         result["home_wide_labels"] = float(len(wide))
@@ -178,11 +187,13 @@ def summarise(homes: list[dict[str, float]]) -> dict[str, float]:
     the share of labels (in homes of at least three segments) that are home-wide;
     ``home_wide_per_home``: home-wide labels per such home; ``same_room_jaccard`` and
     ``other_room_jaccard``: the mean :func:`selros_core.merge.label_jaccard` of two lists of a home whose segments
-    lie in one ground-truth room, and in two; per room type ``ROOM_segments``,
+    lie in one ground-truth room, and in two (``..._pairs``: how many pairs; ``..._jaccard_error``: the
+    standard error of that mean); per room type ``ROOM_segments``,
     ``ROOM_own_signature`` and ``ROOM_other_signature``: the share of that type's segments
     naming one of its signatures, one of another type's that the type's own objects do not explain;
     ``ROOM_labels`` and ``ROOM_away_share``: its segments' labels, the share of them naming only
-    objects of other room types.
+    objects of other room types; ``ROOM_elsewhere_segments`` and ``ROOM_elsewhere_signature``: the
+    segments of the other types, the share of them naming one of this type's signatures.
     """
     total = {key: sum(home[key] for home in homes) for key in homes[0]} if homes else {}
     labels = max(total.get("labels", 0.0), 1.0)
@@ -194,7 +205,12 @@ def summarise(homes: list[dict[str, float]]) -> dict[str, float]:
     summary["home_wide_share"] = total.get("home_wide_reports", 0.0) / max(total.get("labels_home_wide_homes", 0.0), 1)
     summary["home_wide_per_home"] = total.get("home_wide_labels", 0.0) / max(wide_homes, 1)
     for which in ("same_room", "other_room"):
-        summary[f"{which}_jaccard"] = total.get(f"{which}_jaccard", 0.0) / max(total.get(f"{which}_pairs", 0.0), 1.0)
+        pairs = max(total.get(f"{which}_pairs", 0.0), 1.0)
+        mean = total.get(f"{which}_jaccard", 0.0) / pairs
+        spread = max(total.get(f"{which}_jaccard_squares", 0.0) / pairs - mean ** 2, 0.0)
+        summary[f"{which}_pairs"] = total.get(f"{which}_pairs", 0.0)
+        summary[f"{which}_jaccard"] = mean
+        summary[f"{which}_jaccard_error"] = float(np.sqrt(spread / pairs))
     for room in SIGNATURES:
         segments = total.get(f"segments_{room}", 0.0)
         summary[f"{room}_segments"] = segments
@@ -202,4 +218,7 @@ def summarise(homes: list[dict[str, float]]) -> dict[str, float]:
         summary[f"{room}_other_signature"] = total.get(f"signature_other_{room}", 0.0) / max(segments, 1.0)
         summary[f"{room}_labels"] = total.get(f"labels_{room}", 0.0)
         summary[f"{room}_away_share"] = total.get(f"away_{room}", 0.0) / max(summary[f"{room}_labels"], 1.0)
+        summary[f"{room}_elsewhere_segments"] = total.get(f"segments_not_{room}", 0.0)
+        summary[f"{room}_elsewhere_signature"] = (total.get(f"signature_elsewhere_{room}", 0.0)
+                                                  / max(summary[f"{room}_elsewhere_segments"], 1.0))
     return summary

@@ -96,8 +96,7 @@ class HierarchicalLabeler(SemanticLabeler):
         warnings += [f"{stage} answer kept the first label given: {c}" for c in check.conflicts]
         labels = self._final_labels(segments, check, guesses, warnings, stage)
         fallback = [s.info.id for s in segments if s.info.id not in check.labels and s.info.id not in guesses]
-        return SemanticInfo(labels=labels, first_guess=guesses, warnings=warnings, fallback=fallback,
-                            objects={s.info.id: list(s.objects) for s in segments})
+        return SemanticInfo(labels=labels, first_guess=guesses, warnings=warnings, fallback=fallback)
 
     # --- room level -----------------------------------------------------------------
     def _room_request(self, segment: SegmentFacts, prompts: PromptSet, structured: bool,
