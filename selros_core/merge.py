@@ -170,8 +170,9 @@ class AdjacencyMerger(Merger):
                                          "first guess names their type")
         first_guesses: bool = Field(True, description="count each segment's first guess naming the shared type "
                                                       "as evidence that two room-sized segments are one room")
-        shared_objects: float = Field(0.0, ge=0, le=1, description="two room-sized segments also join when the "
-                                      "Jaccard similarity of their object lists is at least this (0: never)")
+        shared_objects: float = Field(0.0, ge=0, le=1, description="with evidence true: two room-sized segments "
+                                      "also join when the Jaccard similarity of their object lists is at least this "
+                                      "(0: never)")
         join_weights: dict[str, float] = Field(
             default_factory=dict, description="evidence model: weight of each geometry feature ("
             + ", ".join(GEOMETRY_FEATURES) + ") and bias, as python -m selros_semantic.fit_joins prints them")

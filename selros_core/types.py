@@ -195,7 +195,7 @@ class SemanticInfo(BaseModel):
     objects: dict[int, list[str]] = Field(default_factory=dict, description="the object labels each segment was "
                                           "labelled from (the merger compares the lists of two pieces)")
 
-    def with_object_lists(self, segments: list["SegmentFacts"]) -> "SemanticInfo":
+    def with_object_lists(self, segments: list[SegmentFacts]) -> SemanticInfo:
         """A copy in which every segment of ``segments`` that has no object list here gets its facts' list."""
         missing = {s.info.id: list(s.objects) for s in segments if s.info.id not in self.objects}
         return self.model_copy(update={"objects": {**self.objects, **missing}}) if missing else self

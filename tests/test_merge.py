@@ -1,10 +1,18 @@
 import numpy as np
-
 from core_fixtures import registry_with_test_plugins
-from selros_core import OccupancyMap, Scene, SemanticInfo, SemanticLabeler, use_registry
-from selros_core.pipeline import Pipeline
+
+from selros_core import (
+    OccupancyMap,
+    RoomInfo,
+    Scene,
+    SegmentFacts,
+    SemanticInfo,
+    SemanticLabeler,
+    use_registry,
+)
 from selros_core.interpret import interpret_rooms
 from selros_core.merge import AdjacencyMerger, label_jaccard, merge_segments
+from selros_core.pipeline import Pipeline
 
 
 def _strip():
@@ -128,9 +136,18 @@ def test_the_pipeline_gives_the_merger_each_segments_object_list_when_the_labele
             scene = Scene(id="two", map=OccupancyMap.from_free(labels > 0, 0.05), segmentation=labels,
                           objects={1: ["bed", "lamp", "pillow"], 2: second})
             result = Pipeline.from_recipe(recipe).run(scene)
-            assert {k: sorted(v) for k, v in result.semantic.objects.items()} == {k: sorted(v) for k, v in scene.objects.items()}
+            assert {k: sorted(v) for k, v in result.semantic.objects.items()} == \
+                {k: sorted(v) for k, v in scene.objects.items()}
             rooms[second[0]] = len(set(result.improved.mapping.values()))
     assert rooms == {"bed": 1, "sink": 2}
+
+
+def test_with_object_lists_fills_only_the_segments_without_a_list():
+    facts = [SegmentFacts(info=RoomInfo(id=i, area_m2=9, area_pct=50, length_m=3, width_m=3), objects=objects)
+             for i, objects in ((1, ["bed"]), (2, ["sink", "towel"]))]
+    given = SemanticInfo(labels={1: "Bedroom1", 2: "Bathroom1"}, objects={1: ["bed", "lamp"]})
+    assert given.with_object_lists(facts).objects == {1: ["bed", "lamp"], 2: ["sink", "towel"]}
+    assert given.objects == {1: ["bed", "lamp"]}                                          # a copy
 
 
 def test_without_first_guesses_the_label_is_the_object_evidence():

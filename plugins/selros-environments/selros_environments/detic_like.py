@@ -34,7 +34,7 @@ MODELS_FILE = "detic_like.yaml"
 KINDS = ("02m", "025m")
 # where the labels that most viewpoints of a home report come from (fixed knowledge, not fitted)
 HOME_WIDE_SOURCES = (("object", 0.5), ("fixture", 0.35), ("hallucination", 0.15))
-SHARED_WORDS = 32  # fixtures and false detections a room's viewpoints can share (more than any viewpoint draws)
+SHARED_WORDS = 32  # fixtures and false detections a room's viewpoints can share; a viewpoint's later ones are its own
 
 
 class DeticLikeModel(BaseModel):
@@ -127,6 +127,11 @@ def _names(object_type: str, rng: np.random.Generator) -> list[str]:
     return [name for name, chance in names if rng.random() < chance]
 
 
+def _report_and_names(rng: np.random.Generator, object_type: str) -> tuple[float, list[str]]:
+    """One viewpoint's draw for an object: the number its report is decided by, and the names a report includes."""
+    return rng.random(), _names(object_type, rng)
+
+
 def report_rate(rate: float, object_type: str, salience: float) -> float:
     """The chance that one viewpoint reports an object: ``rate`` for a medium object, more for a conspicuous one."""
     return 1.0 - (1.0 - rate) ** (visibility(object_type) ** salience)
@@ -172,12 +177,12 @@ def room_labels(room: int, types_by_room: dict[int, list[str]], neighbours: dict
         (:func:`room_rng`); each draw is the room's with chance ``model.room_agreement``.
         None: every draw is the viewpoint's own.
     """
-    def pick(own, room_draw):
+    def pick(draw, *args):
         # with shared draws the coin is thrown whatever the rates, so that one generator state gives the same
         # lists under any rates (fitting compares rates); without them the viewpoint's draws are as they were
         if shared is None:
-            return own()
-        mine, theirs = own(), room_draw()
+            return draw(rng, *args)
+        mine, theirs = draw(rng, *args), draw(shared, *args)
         return theirs if rng.random() < model.room_agreement else mine
 
     def words(pool: tuple[str, ...], mean: float) -> list[str]:
@@ -196,11 +201,10 @@ def room_labels(room: int, types_by_room: dict[int, list[str]], neighbours: dict
         for object_type in types:
             # the names are drawn whether or not the object is reported, so that the same
             # generator state gives the same draws under any rates (fitting compares rates)
-            reported, names = pick(lambda: (rng.random(), _names(object_type, rng)),
-                                   lambda: (shared.random(), _names(object_type, shared)))
+            reported, names = pick(_report_and_names, object_type)
             if reported < report_rate(rate, object_type, salience):
                 labels.update(names)
-    labels.update(label for label in home_wide if pick(rng.random, lambda: shared.random()) < model.home_wide_rate)
+    labels.update(label for label in home_wide if pick(np.random.Generator.random) < model.home_wide_rate)
     labels.update(words(FIXTURES, model.fixtures))
     labels.update(words(HALLUCINATIONS, model.hallucinations))
     return sorted(labels)

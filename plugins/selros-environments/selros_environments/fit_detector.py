@@ -37,8 +37,8 @@ import yaml
 
 from selros_core import SelrosError
 
-from .detic_like import (KINDS, MODELS_FILE, DeticLikeModel, draw_home_wide, load_models, object_types_by_room, room_labels,
-                         room_rng, scene_rng)
+from .detic_like import (KINDS, MODELS_FILE, DeticLikeModel, draw_home_wide, load_models, object_types_by_room,
+                         room_labels, room_rng, scene_rng)
 from .list_statistics import (SIGNATURES, SegmentContext, home_statistics, room_neighbours, segment_contexts,
                               segment_rooms, summarise)
 
@@ -46,7 +46,8 @@ TARGETS = ("labels_per_segment", "own_share", "neighbour_share", "elsewhere_shar
            "home_wide_share")
 SIMILARITY_TARGETS = ("same_room_jaccard", "other_room_jaccard")  # held as loosely as their standard error asks
 # per-type shares matched, and what they are shares of
-ROOM_TARGETS = {**{f"{room}_{which}_signature": f"{room}_segments" for room in SIGNATURES for which in ("own", "other")},
+ROOM_TARGETS = {**{f"{room}_{which}_signature": f"{room}_segments"
+                   for room in SIGNATURES for which in ("own", "other")},
                 **{f"{room}_elsewhere_signature": f"{room}_elsewhere_segments" for room in SIGNATURES}}
 SHARE_TOLERANCE = 0.02  # a share this far off costs as much as labels per segment 5 % off
 COUNT_TOLERANCE = 0.05

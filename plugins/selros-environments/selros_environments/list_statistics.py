@@ -159,10 +159,10 @@ def home_statistics(lists: dict[int, list[str]], contexts: dict[int, SegmentCont
                                                     for label in SIGNATURES[room].intersection(labels))
             result[f"labels_{own}"] += len(labels)
             result[f"away_{own}"] += sum(kind in ("neighbour", "elsewhere") for kind in kinds)
-        for room in SIGNATURES:
+        for room, signature in SIGNATURES.items():
             if room != own:
                 result[f"segments_not_{room}"] += 1
-                result[f"signature_elsewhere_{room}"] += bool(SIGNATURES[room].intersection(labels))
+                result[f"signature_elsewhere_{room}"] += bool(signature.intersection(labels))
     for i, first in enumerate(segments):
         for second in segments[i + 1:]:
             one_room = contexts[first].room != 0 and contexts[first].room == contexts[second].room

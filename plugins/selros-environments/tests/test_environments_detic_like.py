@@ -77,7 +77,8 @@ def report_shares(model, types_by_room, room, labels, draws=1500):
     """How often each label appears in ``draws`` lists of a viewer in ``room`` (two rooms, neighbours)."""
     counts = dict.fromkeys(labels, 0)
     for draw in range(draws):
-        listed = room_labels(room, types_by_room, {1: {2}, 2: {1}}, [], model, scene_rng(0, "test", draw))
+        listed = room_labels(room, types_by_room, {1: {2}, 2: {1}}, [], model, scene_rng(0, "test", draw),
+                             room_rng(0, f"test{draw}", room, model))
         for label in labels:
             counts[label] += label in listed
     return {label: count / draws for label, count in counts.items()}
@@ -152,9 +153,9 @@ def test_viewpoints_of_one_room_share_draws_by_room_agreement():
     assert room_rng(0, "test", 1, noisy) is None and room_rng(0, "test", 0) is None
     scene = house_to_scene(house(), resolution=0.05, assets=ASSETS)
     segmentation = scene.ground_truth.labels.copy()
+    state = home_state(scene, noisy, 0)
     assert segment_lists(scene, segmentation, noisy) == {
-        segment: room_labels(room, *home_state(scene, noisy, 0)[:2], home_state(scene, noisy, 0)[2], noisy,
-                             scene_rng(0, scene.id, "segment", segment))
+        segment: room_labels(room, *state, noisy, scene_rng(0, scene.id, "segment", segment))
         for segment, room in segment_rooms(segmentation, scene.ground_truth.labels).items()}
 
 

@@ -100,6 +100,23 @@ def runs_along_passage(free: np.ndarray, point: tuple[int, int], end: tuple[int,
     of the steps up to ``half_length_px`` at least (scanned walls are ragged), the pixel one step
     behind the face line is an obstacle and the pixel two steps in front of it is free. A wall along
     a room or corridor runs on; a door's jamb ends within the wall's thickness.
+
+    Parameters
+    ----------
+    free : (H, W) bool array
+        Free space; beyond the image's edge counts as obstacle.
+    point : (row, col)
+        The critical point.
+    end : (row, col)
+        One end of its critical line, an obstacle pixel.
+    half_length_px : float
+        How far the face is followed on each side of ``end``, in pixels.
+    min_share : float
+        The share of those steps that must show the face, on each side.
+
+    Returns
+    -------
+    bool
     """
     normal = np.array(point, dtype=np.float64) - np.array(end, dtype=np.float64)
     length = float(np.hypot(*normal))
@@ -122,7 +139,19 @@ def runs_along_passage(free: np.ndarray, point: tuple[int, int], end: tuple[int,
 def free_furniture(free: np.ndarray, resolution: float) -> np.ndarray:
     """Obstacle pixels of blobs that touch no wall, fit in a ``FURNITURE_EXTENT_M`` square and are at least
     ``FURNITURE_THICKNESS_M`` thick somewhere: tables with chairs, desks; not the thin wall piece between
-    two doors, nor a block of rooms standing in a hall."""
+    two doors, nor a block of rooms standing in a hall.
+
+    Parameters
+    ----------
+    free : (H, W) bool array
+        Free space; a blob touching the image's edge touches a wall.
+    resolution : float
+        Metres per pixel.
+
+    Returns
+    -------
+    (H, W) bool array
+    """
     obstacles = np.pad(~free, 1, constant_values=True).astype(np.uint8)
     count, blobs, stats, _ = cv2.connectedComponentsWithStats(obstacles, connectivity=8, ltype=cv2.CV_32S)
     depth = cv2.distanceTransform(obstacles, cv2.DIST_L2, 3)
@@ -542,7 +571,8 @@ def _segment_voronoi_crop(free: np.ndarray, resolution: float, *, min_room_area_
     if straight_face_m > 0:
         furniture = free_furniture(coarse, step)
         if furniture.any():
-            # A basis point lies within twice the clearance (plus 2) of its point: far from furniture, none is on it.
+            # A basis point lies within twice the clearance plus 2 of its point (one more for rounding): far from
+            # furniture, none is on it.
             to_furniture = cv2.distanceTransform((~furniture).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
             points = [point for point in points
                       if to_furniture[point] > 2 * skeleton.clearance[point] + 3
