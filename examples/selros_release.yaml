@@ -11,8 +11,7 @@
 # homes of selros30-dev are held out of the choice: there these knobs give 64.0 /
 # 56.4 IoU / MSIoU (S 58.4 / 47.2) and 80.2 % accuracy, no home more than 0.8
 # points below its S. shared_objects joins room-sized pieces with the same label
-# whose object lists are alike (Jaccard >= 0.3); first_guesses stays off: on the
-# corpus it leaves four times as many homes more than 5 points below their S.
+# whose object lists are alike (Jaccard >= 0.3); the corpus fit keeps first_guesses off.
 name: selros-release-offline
 description: release VRF segmentation + object lists -> room info -> hierarchical query (offline reasoner) -> evidence merge
 segmenter: null   # the release gives S

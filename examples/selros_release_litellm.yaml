@@ -21,6 +21,7 @@ backend:
     timeout_s: 60
     retries: 3
     concurrency: 4
-# The merger of selros_release.yaml, but with first guesses as evidence (an LLM's own
-# room-level answers; docs/llm.md compares the merges on the recorded answers).
+# The merger of selros_release.yaml before shared_objects, with first guesses as
+# evidence (an LLM's own room-level answers; docs/llm.md compares the merges on the
+# recorded answers, shared_objects among them).
 merger: {name: adjacency, params: {fragment_m2: 1.0, wide_border_share: 1.0, first_guesses: true}}
