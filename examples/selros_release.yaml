@@ -8,8 +8,8 @@
 # were fitted on 300 homes of the release-like synthetic corpus (release-like:300,
 # its detector model fitted to the statistics of the dev homes' Detic lists;
 # benchmarks/semantic_release.py --corpus 300; docs/semantic.md), so the 15 dev
-# homes of selros30-dev are held out of the choice: there these knobs give 64.0 /
-# 56.4 IoU / MSIoU (S 58.4 / 47.2) and 80.2 % accuracy, no home more than 0.8
+# homes of selros30-dev are held out of the choice: there these knobs give 63.6 /
+# 56.3 IoU / MSIoU (S 58.4 / 47.2) and 80.2 % accuracy, no home more than 0.8
 # points below its S. shared_objects joins room-sized pieces with the same label
 # whose object lists are alike (Jaccard >= 0.3); the corpus fit keeps first_guesses off.
 name: selros-release-offline
@@ -19,4 +19,4 @@ detector: null    # and O_s
 interpreter: {name: room-info}
 labeler: {name: hierarchical, params: {mode: selros}}
 backend: {name: offline, params: {area_scale_power: 0.5, own_labels_per_room: 14}}
-merger: {name: adjacency, params: {fragment_m2: 1.0, wide_border_share: 1.0, first_guesses: false, shared_objects: 0.3}}
+merger: {name: adjacency, params: {fragment_m2: 1.0, wide_border_share: 0.75, first_guesses: false, shared_objects: 0.3}}
