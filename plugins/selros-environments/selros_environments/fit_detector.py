@@ -39,8 +39,7 @@ from selros_core import SelrosError
 
 from .detic_like import (KINDS, MODELS_FILE, DeticLikeModel, draw_home_wide, load_models, object_types_by_room,
                          room_labels, room_rng, scene_rng)
-from .list_statistics import (SIGNATURES, SegmentContext, home_statistics, room_neighbours, segment_contexts,
-                              segment_rooms, summarise)
+from .list_statistics import SIGNATURES, SegmentContext, home_statistics, room_neighbours, segment_contexts, summarise
 
 TARGETS = ("labels_per_segment", "own_share", "neighbour_share", "elsewhere_share", "nowhere_share",
            "home_wide_share")
@@ -93,8 +92,7 @@ class GeneratedHome:
     scene_id: str
     types_by_room: dict[int, list[str]]
     neighbours: dict[int, set[int]]
-    segment_rooms: dict[int, int]
-    contexts: dict[int, SegmentContext]
+    contexts: dict[int, SegmentContext]  # every segment's, with the ground-truth room it lies in
 
 
 def generated_homes(kind: str, count: int, seed: int = 0, source: str = "simulator", houses: str = "",
@@ -108,9 +106,8 @@ def generated_homes(kind: str, count: int, seed: int = 0, source: str = "simulat
                             houses=houses)
         gt, types = scene.ground_truth.labels, scene.ground_truth.types
         contexts = segment_contexts(scene.segmentation, gt, types, scene.map.resolution)
-        rooms = segment_rooms(scene.segmentation, gt)
         homes.append(GeneratedHome(scene.id, object_types_by_room(scene), room_neighbours(gt, scene.map.resolution),
-                                   rooms, contexts))
+                                   contexts))
     return homes
 
 
@@ -119,10 +116,10 @@ def generated_summary(homes: list[GeneratedHome], model: DeticLikeModel, seed: i
     statistics = []
     for home in homes:
         wide = draw_home_wide(home.types_by_room, model, scene_rng(seed, home.scene_id, "home"))
-        lists = {segment: room_labels(room, home.types_by_room, home.neighbours, wide, model,
+        lists = {segment: room_labels(context.room, home.types_by_room, home.neighbours, wide, model,
                                       scene_rng(seed, home.scene_id, "segment", segment),
-                                      room_rng(seed, home.scene_id, room))
-                 for segment, room in home.segment_rooms.items()}
+                                      room_rng(seed, home.scene_id, context.room))
+                 for segment, context in home.contexts.items()}
         statistics.append(home_statistics(lists, home.contexts))
     return summarise(statistics)
 
