@@ -73,6 +73,29 @@ objects:
   pill_bottle: {Bathroom: 1}
   perfume: {Bathroom: 0.5, Bedroom: 1}
   atomizer: {Bathroom: 0.5, Bedroom: 0.5}
+  # further LVIS v1 names (written from everyday knowledge, not fitted)
+  aerosol_can: {Bathroom: 0.5}
+  band_aid: {Bathroom: 1}
+  bandage: {Bathroom: 1}
+  barrette: {Bathroom: 0.5, Bedroom: 0.5}
+  bobby_pin: {Bathroom: 0.5, Bedroom: 0.5}
+  cleansing_agent: {Bathroom: 0.5, Kitchen: 0.5}
+  clothespin: {Bathroom: 0.5}
+  curling_iron: {Bathroom: 1, Bedroom: 0.5}
+  dental_floss: {Bathroom: 3}
+  detergent: {Bathroom: 1, Kitchen: 0.5}
+  dispenser: {Bathroom: 0.5, Kitchen: 0.5}
+  dixie_cup: {Bathroom: 0.5, Kitchen: 0.5}
+  dropper: {Bathroom: 0.5}
+  first_aid_kit: {Bathroom: 1}
+  freshener: {Bathroom: 1}
+  gargle: {Bathroom: 2}
+  hairpin: {Bathroom: 0.5, Bedroom: 0.5}
+  lip_balm: {Bathroom: 0.5, Bedroom: 0.5}
+  medicine: {Bathroom: 1}
+  nailfile: {Bathroom: 0.5, Bedroom: 0.5}
+  scale_(measuring_instrument): {Bathroom: 1, Kitchen: 0.5}
+  shaver_(electric): {Bathroom: 2}
 
   # --- kitchen ------------------------------------------------------------
   refrigerator: {Kitchen: 3}
@@ -165,6 +188,224 @@ objects:
   milk: {Kitchen: 2}
   pumpkin: {Kitchen: 1}
   gourd: {Kitchen: 1}
+  # further LVIS v1 names (written from everyday knowledge, not fitted)
+  alcohol: {Kitchen: 1, LivingRoom: 0.5}
+  almond: {Kitchen: 1}
+  applesauce: {Kitchen: 2}
+  apricot: {Kitchen: 2}
+  apron: {Kitchen: 2}
+  artichoke: {Kitchen: 2}
+  asparagus: {Kitchen: 2}
+  avocado: {Kitchen: 2}
+  bagel: {Kitchen: 2}
+  baguet: {Kitchen: 2}
+  batter_(food): {Kitchen: 2}
+  bean_curd: {Kitchen: 2}
+  beef_(food): {Kitchen: 2}
+  beer_bottle: {Kitchen: 1, LivingRoom: 0.5}
+  beer_can: {Kitchen: 1, LivingRoom: 0.5}
+  bell_pepper: {Kitchen: 2}
+  bib: {Kitchen: 1}
+  blackberry: {Kitchen: 2}
+  blueberry: {Kitchen: 2}
+  bottle: {Kitchen: 0.5}
+  bottle_cap: {Kitchen: 0.5}
+  bottle_opener: {Kitchen: 2}
+  bread_bin: {Kitchen: 3}
+  broccoli: {Kitchen: 2}
+  broom: {Kitchen: 0.5}
+  brownie: {Kitchen: 1}
+  brussels_sprouts: {Kitchen: 2}
+  bun: {Kitchen: 2}
+  burrito: {Kitchen: 1.5}
+  butter: {Kitchen: 2}
+  cabinet: {Kitchen: 0.5}
+  can: {Kitchen: 1}
+  candy_bar: {Kitchen: 1}
+  cantaloup: {Kitchen: 2}
+  cappuccino: {Kitchen: 1}
+  carton: {Kitchen: 1}
+  casserole: {Kitchen: 2}
+  cauliflower: {Kitchen: 2}
+  cayenne_(spice): {Kitchen: 2}
+  celery: {Kitchen: 2}
+  cherry: {Kitchen: 2}
+  chickpea: {Kitchen: 2}
+  chili_(vegetable): {Kitchen: 2}
+  chinaware: {Kitchen: 1}
+  chocolate_bar: {Kitchen: 1}
+  chocolate_milk: {Kitchen: 1}
+  chocolate_mousse: {Kitchen: 1}
+  chopstick: {Kitchen: 2}
+  cider: {Kitchen: 1}
+  clementine: {Kitchen: 2}
+  cocoa_(beverage): {Kitchen: 1}
+  coconut: {Kitchen: 2}
+  colander: {Kitchen: 3}
+  coleslaw: {Kitchen: 1.5}
+  condiment: {Kitchen: 2}
+  cooking_utensil: {Kitchen: 3}
+  cork_(bottle_plug): {Kitchen: 1}
+  cornbread: {Kitchen: 2}
+  cornmeal: {Kitchen: 2}
+  crabmeat: {Kitchen: 2}
+  cracker: {Kitchen: 1}
+  crape: {Kitchen: 1.5}
+  cream_pitcher: {Kitchen: 1}
+  crescent_roll: {Kitchen: 1.5}
+  crisp_(potato_chip): {Kitchen: 1}
+  crouton: {Kitchen: 2}
+  cucumber: {Kitchen: 2}
+  cupboard: {Kitchen: 1}
+  cupcake: {Kitchen: 1}
+  date_(fruit): {Kitchen: 2}
+  dishwasher_detergent: {Kitchen: 3}
+  dustpan: {Kitchen: 0.5}
+  eclair: {Kitchen: 1}
+  edible_corn: {Kitchen: 2}
+  egg_roll: {Kitchen: 1.5}
+  egg_yolk: {Kitchen: 2}
+  eggbeater: {Kitchen: 3}
+  eggplant: {Kitchen: 2}
+  escargot: {Kitchen: 1.5}
+  fig_(fruit): {Kitchen: 2}
+  fire_extinguisher: {Kitchen: 0.5}
+  fish_(food): {Kitchen: 2}
+  flute_glass: {Kitchen: 0.5, LivingRoom: 0.5}
+  french_toast: {Kitchen: 1.5}
+  fruit_juice: {Kitchen: 1.5}
+  fudge: {Kitchen: 1}
+  funnel: {Kitchen: 2}
+  garbage: {Kitchen: 0.5}
+  garlic: {Kitchen: 2}
+  gelatin: {Kitchen: 1.5}
+  ginger: {Kitchen: 2}
+  glass_(drink_container): {Kitchen: 1}
+  grape: {Kitchen: 2}
+  grater: {Kitchen: 3}
+  gravy_boat: {Kitchen: 2}
+  green_bean: {Kitchen: 2}
+  green_onion: {Kitchen: 2}
+  griddle: {Kitchen: 3}
+  grits: {Kitchen: 2}
+  grocery_bag: {Kitchen: 1}
+  ham: {Kitchen: 2}
+  hamburger: {Kitchen: 1.5}
+  honey: {Kitchen: 2}
+  hot_sauce: {Kitchen: 2}
+  hotplate: {Kitchen: 3}
+  hummus: {Kitchen: 2}
+  ice_pack: {Kitchen: 0.5}
+  icecream: {Kitchen: 1}
+  igniter: {Kitchen: 0.5, LivingRoom: 0.5}
+  jam: {Kitchen: 2}
+  jelly_bean: {Kitchen: 1}
+  kitchen_table: {Kitchen: 2}
+  kiwi_fruit: {Kitchen: 2}
+  lamb_chop: {Kitchen: 2}
+  lasagna: {Kitchen: 1.5}
+  legume: {Kitchen: 2}
+  lemonade: {Kitchen: 1}
+  lime: {Kitchen: 2}
+  liquor: {Kitchen: 1, LivingRoom: 0.5}
+  lollipop: {Kitchen: 1}
+  magnet: {Kitchen: 1}
+  mandarin_orange: {Kitchen: 2}
+  martini: {Kitchen: 0.5, LivingRoom: 0.5}
+  mashed_potato: {Kitchen: 1.5}
+  masher: {Kitchen: 3}
+  matchbox: {Kitchen: 0.5, LivingRoom: 0.5}
+  measuring_cup: {Kitchen: 3}
+  meatball: {Kitchen: 1.5}
+  milkshake: {Kitchen: 1}
+  mint_candy: {Kitchen: 1}
+  mop: {Kitchen: 0.5, Bathroom: 0.5}
+  muffin: {Kitchen: 1}
+  mushroom: {Kitchen: 2}
+  nutcracker: {Kitchen: 1}
+  octopus_(food): {Kitchen: 2}
+  olive_oil: {Kitchen: 2}
+  omelet: {Kitchen: 1.5}
+  pancake: {Kitchen: 1.5}
+  papaya: {Kitchen: 2}
+  paper_plate: {Kitchen: 1}
+  pastry: {Kitchen: 1}
+  patty_(food): {Kitchen: 2}
+  pea_(food): {Kitchen: 2}
+  peach: {Kitchen: 2}
+  peanut_butter: {Kitchen: 2}
+  pear: {Kitchen: 2}
+  peeler_(tool_for_fruit_and_vegetables): {Kitchen: 3}
+  pepper: {Kitchen: 2}
+  persimmon: {Kitchen: 2}
+  pickle: {Kitchen: 2}
+  pie: {Kitchen: 2}
+  pineapple: {Kitchen: 2}
+  pita_(bread): {Kitchen: 2}
+  plastic_bag: {Kitchen: 0.5}
+  platter: {Kitchen: 1}
+  pop_(soda): {Kitchen: 1}
+  popsicle: {Kitchen: 1}
+  potholder: {Kitchen: 3}
+  prawn: {Kitchen: 2}
+  pretzel: {Kitchen: 1}
+  prune: {Kitchen: 2}
+  pudding: {Kitchen: 1}
+  quesadilla: {Kitchen: 1.5}
+  quiche: {Kitchen: 1.5}
+  radish: {Kitchen: 2}
+  raspberry: {Kitchen: 2}
+  reamer_(juicer): {Kitchen: 3}
+  rib_(food): {Kitchen: 2}
+  rolling_pin: {Kitchen: 3}
+  root_beer: {Kitchen: 1}
+  salad: {Kitchen: 1.5}
+  salami: {Kitchen: 2}
+  salmon_(food): {Kitchen: 2}
+  salsa: {Kitchen: 2}
+  saucer: {Kitchen: 1}
+  sausage: {Kitchen: 2}
+  shaker: {Kitchen: 1}
+  sherbert: {Kitchen: 1}
+  shopping_bag: {Kitchen: 0.5}
+  shot_glass: {Kitchen: 0.5, LivingRoom: 0.5}
+  skewer: {Kitchen: 2}
+  smoothie: {Kitchen: 1}
+  soup: {Kitchen: 1.5}
+  sour_cream: {Kitchen: 2}
+  squid_(food): {Kitchen: 2}
+  steak_(food): {Kitchen: 2}
+  steak_knife: {Kitchen: 2}
+  step_stool: {Kitchen: 0.5}
+  stew: {Kitchen: 1.5}
+  stirrer: {Kitchen: 1}
+  stool: {Kitchen: 0.5}
+  strainer: {Kitchen: 3}
+  straw_(for_drinking): {Kitchen: 1}
+  strawberry: {Kitchen: 2}
+  string_cheese: {Kitchen: 2}
+  sugar_bowl: {Kitchen: 2}
+  sushi: {Kitchen: 1.5}
+  sweet_potato: {Kitchen: 2}
+  taco: {Kitchen: 1.5}
+  tea_bag: {Kitchen: 2}
+  thermos_bottle: {Kitchen: 1}
+  timer: {Kitchen: 1}
+  toast_(food): {Kitchen: 2}
+  toothpick: {Kitchen: 1}
+  tortilla: {Kitchen: 2}
+  trash_can: {Kitchen: 0.5}
+  truffle_(chocolate): {Kitchen: 1}
+  turkey_(food): {Kitchen: 2}
+  turnip: {Kitchen: 2}
+  vinegar: {Kitchen: 2}
+  waffle: {Kitchen: 1.5}
+  waffle_iron: {Kitchen: 3}
+  water_cooler: {Kitchen: 0.5}
+  whipped_cream: {Kitchen: 2}
+  wok: {Kitchen: 3}
+  yogurt: {Kitchen: 2}
+  zucchini: {Kitchen: 2}
 
   # --- living room --------------------------------------------------------
   sofa: {LivingRoom: 2}
@@ -203,6 +444,49 @@ objects:
   clock: {LivingRoom: 0.5, Kitchen: 0.5}
   dog_bed: {LivingRoom: 1}
   bench: {LivingRoom: 0.5}
+  # further LVIS v1 names (written from everyday knowledge, not fitted)
+  amplifier: {LivingRoom: 1}
+  ashtray: {LivingRoom: 1}
+  award: {LivingRoom: 0.5, Bedroom: 0.5}
+  banjo: {LivingRoom: 0.5}
+  birdcage: {LivingRoom: 0.5}
+  book: {LivingRoom: 0.5, Bedroom: 0.5}
+  candle: {LivingRoom: 0.5}
+  carnation: {LivingRoom: 0.5}
+  cassette: {LivingRoom: 0.5}
+  cd_player: {LivingRoom: 1}
+  chaise_longue: {LivingRoom: 1, Bedroom: 0.5}
+  chandelier: {LivingRoom: 0.5}
+  checkerboard: {LivingRoom: 0.5}
+  chessboard: {LivingRoom: 0.5}
+  christmas_tree: {LivingRoom: 2}
+  cigar_box: {LivingRoom: 0.5}
+  coaster: {LivingRoom: 1}
+  drum_(musical_instrument): {LivingRoom: 0.5}
+  figurine: {LivingRoom: 0.5}
+  gameboard: {LivingRoom: 0.5}
+  guitar: {LivingRoom: 0.5, Bedroom: 0.5}
+  harmonium: {LivingRoom: 1}
+  hookah: {LivingRoom: 0.5}
+  knitting_needle: {LivingRoom: 0.5}
+  log: {LivingRoom: 0.5}
+  music_stool: {LivingRoom: 1}
+  musical_instrument: {LivingRoom: 0.5}
+  oil_lamp: {LivingRoom: 0.5}
+  phonograph_record: {LivingRoom: 0.5}
+  playpen: {LivingRoom: 1, Bedroom: 0.5}
+  poker_(fire_stirring_tool): {LivingRoom: 2}
+  pool_table: {LivingRoom: 1}
+  pottery: {LivingRoom: 0.5}
+  projector: {LivingRoom: 1}
+  radio_receiver: {LivingRoom: 0.5, Kitchen: 0.5}
+  recliner: {LivingRoom: 1.5}
+  record_player: {LivingRoom: 1}
+  rocking_chair: {LivingRoom: 1, Bedroom: 0.5}
+  subwoofer: {LivingRoom: 1}
+  tinsel: {LivingRoom: 0.5}
+  tobacco_pipe: {LivingRoom: 0.5}
+  violin: {LivingRoom: 0.5}
 
   # --- bedroom ------------------------------------------------------------
   bed: {Bedroom: 3}
@@ -251,6 +535,66 @@ objects:
   cellular_telephone: {Bedroom: 0.5}
   file_cabinet: {Bedroom: 0.5}
   drawer: {Bedroom: 0.5}
+  # further LVIS v1 names (written from everyday knowledge, not fitted)
+  anklet: {Bedroom: 0.5}
+  ballet_skirt: {Bedroom: 0.5}
+  barbell: {Bedroom: 0.5, LivingRoom: 0.5}
+  baseball: {Bedroom: 0.5}
+  baseball_glove: {Bedroom: 0.5}
+  bedpan: {Bedroom: 1}
+  binder: {Bedroom: 0.5}
+  bracelet: {Bedroom: 0.5}
+  brassiere: {Bedroom: 1}
+  broach: {Bedroom: 0.5}
+  choker: {Bedroom: 0.5}
+  comic_book: {Bedroom: 0.5}
+  corset: {Bedroom: 0.5}
+  cufflink: {Bedroom: 0.5}
+  diaper: {Bedroom: 1, Bathroom: 0.5}
+  diary: {Bedroom: 1}
+  dollhouse: {Bedroom: 1}
+  duffel_bag: {Bedroom: 0.5}
+  earphone: {Bedroom: 0.5}
+  earplug: {Bedroom: 1}
+  earring: {Bedroom: 0.5}
+  flip_flop_(sandal): {Bedroom: 0.5}
+  football_(american): {Bedroom: 0.5}
+  futon: {Bedroom: 1, LivingRoom: 1}
+  globe: {Bedroom: 0.5}
+  hatbox: {Bedroom: 1}
+  headset: {Bedroom: 0.5}
+  hockey_stick: {Bedroom: 0.5}
+  iron_(for_clothing): {Bedroom: 1}
+  jewel: {Bedroom: 0.5}
+  jewelry: {Bedroom: 1}
+  lego: {Bedroom: 1, LivingRoom: 0.5}
+  mat_(gym_equipment): {Bedroom: 0.5, LivingRoom: 0.5}
+  mousepad: {Bedroom: 0.5, LivingRoom: 0.5}
+  nightshirt: {Bedroom: 1}
+  notebook: {Bedroom: 0.5}
+  pacifier: {Bedroom: 1}
+  pajamas: {Bedroom: 1}
+  pantyhose: {Bedroom: 0.5}
+  pencil_box: {Bedroom: 0.5}
+  pencil_sharpener: {Bedroom: 0.5}
+  piggy_bank: {Bedroom: 1}
+  printer: {Bedroom: 0.5}
+  puppet: {Bedroom: 0.5}
+  racket: {Bedroom: 0.5}
+  ring: {Bedroom: 0.5}
+  robe: {Bedroom: 0.5, Bathroom: 0.5}
+  sewing_machine: {Bedroom: 0.5}
+  sleeping_bag: {Bedroom: 0.5}
+  soccer_ball: {Bedroom: 0.5}
+  sock: {Bedroom: 0.5}
+  softball: {Bedroom: 0.5}
+  tennis_ball: {Bedroom: 0.5}
+  tights_(clothing): {Bedroom: 0.5}
+  trunk: {Bedroom: 0.5}
+  underdrawers: {Bedroom: 1}
+  underwear: {Bedroom: 1}
+  volleyball: {Bedroom: 0.5}
+  webcam: {Bedroom: 0.5}
 
 aliases:
   # AI2-THOR / ProcTHOR types whose snake_case spelling differs from the entries
@@ -291,3 +635,41 @@ aliases:
   kitchen_sink: sink
   speaker: speaker_(stero_equipment)
   tv_set: television_set
+  # further LVIS v1 names (second names of the entries above)
+  arctic_(type_of_shoe): shoe
+  bible: book
+  birthday_cake: cake
+  boiled_egg: egg
+  chocolate_cake: cake
+  clutch_bag: handbag
+  coat_hanger: clothes_hanger
+  trophy_cup: award
+  hamper: laundry_hamper
+  hand_glass: mirror
+  hardback_book: book
+  highchair: high_chair
+  fume_hood: range_hood
+  monitor_(computer_equipment)_computer_monitor: monitor_(computer_equipment)
+  orange_juice: fruit_juice
+  paperback_book: book
+  rag_doll: doll
+  salad_plate: plate
+  saltshaker: salt_shaker
+  sandal_(type_of_shoe): shoe
+  sculpture: statue_(sculpture)
+  shoulder_bag: handbag
+  soup_bowl: bowl
+  soupspoon: spoon
+  soya_milk: milk
+  tabasco_sauce: hot_sauce
+  table_lamp: lamp
+  teacup: cup
+  tequila: liquor
+  tinfoil: aluminum_foil
+  vodka: liquor
+  wall_clock: clock
+  washbasin: sink
+  water_faucet: faucet
+  wedding_cake: cake
+  wedding_ring: ring
+  bouquet: flower_arrangement
