@@ -392,7 +392,8 @@ def cv_lines(validations: list[CrossValidation]) -> list[str]:
     return lines
 
 
-FURNITURE_PAIRS = {"dev": ("empty", "furnished"), "generated": ("generated plain", "generated furnished")}
+FURNITURE_PAIRS = {"dev": ("empty", "furnished"), "generated": ("generated plain", "generated furnished"),
+                   "cell rows": ("cell rows plain", "cell rows furnished")}
 
 
 def furniture_lines(cases: list[Case]) -> list[str]:
@@ -417,10 +418,12 @@ def furniture_lines(cases: list[Case]) -> list[str]:
     lines = ["", "### Furniture of the dev maps and of the generated plans", "",
              "Measured by the same function, `selros_segmenters.furniture.furniture_statistics(free, furnished, "
              "rooms, resolution)`,", "on each map's plain and furnished versions: mean over the maps (range). "
-             f"Dev: the {counts['dev']} Bormann maps; generated: the {counts['generated']} plans of the corpus above.",
-             "", f"| statistic | dev ({counts['dev']}) | generated ({counts['generated']}) |", "|---|---|---|"]
+             f"Dev: the {counts['dev']} Bormann maps; generated: the {counts['generated']} plans of the corpus above; "
+             f"cell rows: its {counts['cell rows']} cell-row plans.",
+             "", "| statistic | " + " | ".join(f"{source} ({count})" for source, count in counts.items()) + " |",
+             "|---" * (len(counts) + 1) + "|"]
     for key, meaning in STATISTICS.items():
-        lines.append(f"| {meaning} | {cell(measured['dev'], key)} | {cell(measured['generated'], key)} |")
+        lines.append(f"| {meaning} | " + " | ".join(cell(rows, key) for rows in measured.values()) + " |")
     return lines
 
 

@@ -46,6 +46,10 @@ CORRIDOR = 1
 CORRIDOR_CABINET_SPACING_M = 40.0
 PARTITION_PROBABILITY = 0.005
 BESIDE_DOOR_PROBABILITY = 0.1
+# An open cell's opening gets a cabinet or pillar beside it at this share of BESIDE_DOOR_PROBABILITY: at 1 the cell
+# plans had solid furniture (blobs of 0.1 m² or more) within 0.3 m of 9.1 % of their openings
+# (furniture_statistics "furnished_openings"), the dev maps of 2.0 % (3 of 151; lab_a_scan 0 of 45).
+CELL_BESIDE_DOOR_SHARE = 0.15
 
 
 @dataclass
@@ -251,7 +255,8 @@ def generate_floorplan(seed: int, kind: str | None = None, resolution: float = 0
 
 
 def _draw_doors(canvas: _Canvas, rng: np.random.Generator, rooms: list[_Room], wall: float) -> list[tuple]:
-    """Open a door in every room's door wall (and some between side-by-side rooms); returns the door rectangles.
+    """Open a door in every room's door wall (and some between side-by-side rooms); returns the door rectangles,
+    each with whether it is an open cell's opening.
 
     An open cell's opening takes ``CELL_OPENING_SHARE`` of its door wall between the side walls.
     """
@@ -273,14 +278,14 @@ def _draw_doors(canvas: _Canvas, rng: np.random.Generator, rooms: list[_Room], w
         else:
             rect = (at - reach, start, at + reach, start + door)
         canvas.rect(canvas.rooms, *rect, room.ident)
-        doors.append(rect)
+        doors.append((rect, room.open_cell))
     for first, second in zip(rooms[:-1], rooms[1:]):
         side_by_side = abs(first.x1 - second.x0) < 1e-6 and abs(first.y0 - second.y0) < 1e-6
         if side_by_side and rng.random() < 0.2 and first.y1 - first.y0 > 2.5:
             start = rng.uniform(first.y0 + wall + 0.2, first.y1 - wall - 1.3)
             rect = (first.x1 - reach, start, first.x1 + reach, start + rng.uniform(0.8, 1.1))
             canvas.rect(canvas.rooms, *rect, second.ident)
-            doors.append(rect)
+            doors.append((rect, False))
     return doors
 
 
@@ -302,7 +307,7 @@ def _furnish(canvas: _Canvas, rng: np.random.Generator, rooms: list[_Room], wall
     """
     leg = rng.uniform(0.01, 0.06)  # one drawing style per plan: some maps draw legs as single pixels
     opening, approach = np.zeros(canvas.rooms.shape, dtype=np.uint8), np.zeros(canvas.rooms.shape, dtype=np.uint8)
-    for x0, y0, x1, y1 in doors:
+    for (x0, y0, x1, y1), _ in doors:
         canvas.rect(opening, x0 - 0.05, y0 - 0.05, x1 + 0.05, y1 + 0.05, 1)
         canvas.rect(approach, x0 - 0.5, y0 - 0.5, x1 + 0.5, y1 + 0.5, 1)
     for room in rooms:
@@ -337,8 +342,8 @@ def _furnish(canvas: _Canvas, rng: np.random.Generator, rooms: list[_Room], wall
             near = wall / 2 + radius if rng.random() < 0.5 else width - wall / 2 - radius
             canvas.disc(*((x0 + t, y0 + near) if along_x else (x0 + near, y0 + t)), radius)
     canvas.furniture &= approach == 0  # room and corridor furniture leaves the way to a door free
-    for x0, y0, x1, y1 in doors:  # cabinets and pillars beside doors, on either side of the wall
-        if rng.random() < BESIDE_DOOR_PROBABILITY:
+    for (x0, y0, x1, y1), open_cell in doors:  # cabinets and pillars beside doors, on either side of the wall
+        if rng.random() < BESIDE_DOOR_PROBABILITY * (CELL_BESIDE_DOOR_SHARE if open_cell else 1.0):
             _beside_door(canvas, rng, x0, y0, x1, y1)
     canvas.furniture &= (canvas.rooms > 0) & (opening == 0)
 

@@ -31,7 +31,9 @@ STATISTICS = {
                          "wide where furniture takes at least a third of the clearance, %",
     "narrowed_doorways": "doorways with furniture within 0.5 m of the opening, %",
     "doorway_narrowing": "mean loss of a doorway's clearance to furniture, %",
+    "furnished_openings": "doorways with solid furniture (blobs of >= 0.1 m²) within 0.3 m of the opening, %",
 }
+SOLID_BLOB_M2 = 0.1
 
 
 def _rooms_on_free(rooms: np.ndarray, free: np.ndarray) -> np.ndarray:
@@ -107,13 +109,17 @@ def furniture_statistics(free: np.ndarray, furnished: np.ndarray, rooms: np.ndar
     clearance_plain = cv2.distanceTransform(free.astype(np.uint8), cv2.DIST_L2, 5)
     clearance_furnished = cv2.distanceTransform(furnished.astype(np.uint8), cv2.DIST_L2, 5)
     close = cv2.dilate(furniture, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * int(0.5 / resolution) + 1,) * 2))
-    narrowed, narrowing = [], []
+    solid_near = 0.3 / resolution
+    near_solid = cv2.dilate((free & ~without_clutter(furnished, SOLID_BLOB_M2 / pixel_m2)).astype(np.uint8),
+                            cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * int(solid_near) + 1,) * 2))
+    narrowed, narrowing, furnished_openings = [], [], []
     for door in range(1, int(doorways.max(initial=0)) + 1):
         pixels = doorways == door
         plain_width = float(clearance_plain[pixels].max())
         if plain_width * resolution < 0.2:
             continue  # a touching pair of rooms, not an opening
         narrowed.append(bool(close[pixels].any()))
+        furnished_openings.append(bool(near_solid[pixels].any()))
         narrowing.append(1 - float(clearance_furnished[pixels].max()) / plain_width)
     # Legs and chair crosses count as free: only furniture a robot cannot pass between narrows a passage.
     solid = without_clutter(furnished, 0.05 / pixel_m2)
@@ -133,4 +139,5 @@ def furniture_statistics(free: np.ndarray, furnished: np.ndarray, rooms: np.ndar
         "narrowed_passages": 100 * float(narrowed_axis.sum()) / max(float(axis.sum()), 1.0),
         "narrowed_doorways": 100 * float(np.mean(narrowed)) if narrowed else 0.0,
         "doorway_narrowing": 100 * float(np.mean(narrowing)) if narrowing else 0.0,
+        "furnished_openings": 100 * float(np.mean(furnished_openings)) if furnished_openings else 0.0,
     }

@@ -115,6 +115,11 @@ def test_furniture_statistics_count_what_was_drawn():
     assert stats["wall_touching_share"] == pytest.approx(100 * touching / (~furnished & free).sum())
     assert stats["furnished_rooms"] == 100.0
     assert stats["narrowed_doorways"] == 100.0  # the box stands within 0.5 m of the one door
+    assert stats["furnished_openings"] == 100.0  # the box stands against the wall beside the door
+    furnished[112:118, 142:148] = free[112:118, 142:148]
+    furnished[113, 144] = False  # a leg instead of the box: near the door, but not solid furniture
+    legs_only = furniture_statistics(free, furnished, rooms, 0.05)
+    assert legs_only["narrowed_doorways"] == 100.0 and legs_only["furnished_openings"] == 0.0
     empty = furniture_statistics(free, free, rooms, 0.05)
     assert empty["blobs_per_m2"] == 0 and empty["narrowed_doorways"] == 0 and empty["furniture_share"] == 0
 
@@ -130,6 +135,14 @@ def test_generated_furniture_narrows_passages_but_never_closes_a_door():
         # Every room stays reachable: one component holds nearly all furnished free space.
         _, parts, sizes, _ = cv2.connectedComponentsWithStats(plan.furnished.astype(np.uint8), connectivity=4)
         assert sizes[1:, cv2.CC_STAT_AREA].max() >= 0.99 * plan.furnished.sum()
+
+
+def test_open_cells_rarely_have_a_cabinet_or_pillar_at_their_opening():
+    # As in the dev maps (3 of 151 doorways; none of lab_a_scan's 45): solid furniture thickens a jamb.
+    plans = [generate_floorplan(seed, CELLS) for seed in range(4, 8)]
+    stats = [furniture_statistics(plan.free, plan.furnished, plan.rooms, plan.resolution) for plan in plans]
+    assert np.mean([s["furnished_openings"] for s in stats]) <= 3.0
+    assert all(s["furniture_share"] > 1 for s in stats)
 
 
 @pytest.mark.parametrize("name", ["voronoi", "morphological", "distance"])
