@@ -47,8 +47,8 @@ CORRIDOR_CABINET_SPACING_M = 40.0
 PARTITION_PROBABILITY = 0.005
 BESIDE_DOOR_PROBABILITY = 0.1
 # An open cell's opening gets a cabinet or pillar beside it at this share of BESIDE_DOOR_PROBABILITY: at 1 the cell
-# plans had solid furniture (blobs of 0.1 m² or more) within 0.3 m of 9.1 % of their openings
-# (furniture_statistics "furnished_openings"), the dev maps of 2.0 % (3 of 151; lab_a_scan 0 of 45).
+# plans had solid furniture (blobs of 0.1 m² or more) within 0.3 m of 9.2 % of their doorways
+# (furniture_statistics "furnished_openings", pooled over the plans), the dev maps 2.0 % (3 of 151; lab_a_scan 0 of 45).
 CELL_BESIDE_DOOR_SHARE = 0.15
 
 
