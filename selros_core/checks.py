@@ -88,9 +88,17 @@ def check_semantic(semantic: Any, segment_ids: list[int], source: str) -> Semant
     return semantic
 
 
-def check_merge(merged: Any, mapping: Any, segment_ids: list[int], shape: tuple[int, int],
+def check_merge(result: Any, segment_ids: list[int], shape: tuple[int, int],
                 source: str) -> tuple[np.ndarray, dict[int, int]]:
-    """A merged label image and a complete old id -> new id mapping that agree, or one clear error."""
+    """A merger's ``(merged label image, old id -> new id mapping)``, complete and in agreement, or one clear
+    error."""
+    if not (isinstance(result, tuple) and len(result) == 2):
+        got = type(result).__name__
+        if isinstance(result, (tuple, list)):
+            got = f"a {got} of {len(result)}"
+        raise SelrosError(f"{source} returned {got}; merge() must return a pair (merged label image, "
+                          "dict of old segment id -> new room id)")
+    merged, mapping = result
     if not isinstance(mapping, dict) or not all(isinstance(k, (int, np.integer)) and isinstance(v, (int, np.integer))
                                                 for k, v in mapping.items()):
         raise SelrosError(f"{source} returned a mapping of type {type(mapping).__name__}; it must be a dict of "

@@ -191,8 +191,10 @@ def _run(args: argparse.Namespace) -> None:
         print(f"{scene.id}: results -> {path}")
     summary = f"{len(result.segmentation.rooms)} segments -> {len(result.improved.rooms)} rooms"
     if result.metrics:
-        summary += (f"; IoU {result.metrics['iou']:.3f}, MSIoU {result.metrics['msiou']:.3f}, "
-                    f"accuracy {result.metrics['accuracy']:.3f}")
+        accuracy = result.metrics["accuracy"]
+        summary += (f"; IoU {100 * result.metrics['iou']:.1f} %, MSIoU {100 * result.metrics['msiou']:.1f} %, "
+                    + (f"accuracy {100 * accuracy:.1f} %" if accuracy is not None
+                       else "accuracy not judged (the ground truth gives no room types)"))
     print(f"{scene.id}: {summary} -> {out_dir}")
     for warning in [*result.scene.skipped, *result.semantic.warnings]:
         print(f"warning: {warning}", file=sys.stderr)

@@ -298,7 +298,7 @@ class Pipeline:
         if self.labeler is None:
             merged, mapping = labels, {seg: seg for seg in rooms}
         else:
-            merged, mapping = check_merge(*self.merger.merge(labels, semantic, rooms), list(rooms), labels.shape,
+            merged, mapping = check_merge(self.merger.merge(labels, semantic, rooms), list(rooms), labels.shape,
                                           self._source("merger"))
         merged_rooms = self._interpret(merged, resolution)
         room_labels = {}
@@ -347,8 +347,10 @@ def score(ground_truth: GroundTruth, labels: np.ndarray, segment_labels: dict[in
     accuracy_after = semantic_accuracy(ground_truth.labels, ground_truth.types, improved.labels,
                                        improved.room_labels)
     return {
-        "iou": after["iou"], "msiou": after["msiou"], "accuracy": accuracy_before["accuracy"],
-        "accuracy_improved": accuracy_after["accuracy"],
+        "iou": after["iou"], "msiou": after["msiou"],
+        # None, not 0, when the ground truth types no room: nothing was judged
+        "accuracy": accuracy_before["accuracy"] if accuracy_before["judged"] else None,
+        "accuracy_improved": accuracy_after["accuracy"] if accuracy_after["judged"] else None,
         "input": before, "improved": after,
         "semantic": {name: {k: v for k, v in acc.items() if k != "per_segment"} | {
             "per_segment": {str(k): v for k, v in acc["per_segment"].items()}}

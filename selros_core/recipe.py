@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import math
 import os
 import re
@@ -178,6 +179,7 @@ def parse_recipe(data: Any, source: str = "recipe", overrides: list[str] | None 
     if not isinstance(data, dict):
         raise SelrosError(f"{source} must be a YAML mapping of stages (segmenter, detector, ...), "
                           f"got {type(data).__name__}")
+    given = copy.deepcopy(data)
     data = apply_overrides(data, overrides or [])
     try:
         return Recipe.model_validate(data)
@@ -189,11 +191,19 @@ def parse_recipe(data: Any, source: str = "recipe", overrides: list[str] | None 
         keys = [o.partition("=")[0].strip() for o in overrides or []]
         located = [(".".join(str(part) for part in item["loc"]), item) for item in error.errors()]
         overridden = [item for path, item in located for key in keys if path == key or path.startswith(key + ".")]
-        if overridden:
+        if overridden or (overrides and _valid(given)):
             source += " with its --set overrides"
             if any(item["type"] == "string_type" for item in overridden):
                 problems += " (--set values are read as YAML: quote a string, e.g. --set \"name='123'\")"
         raise SelrosError(f"{source} is invalid: {problems}") from None
+
+
+def _valid(data: dict) -> bool:
+    try:
+        Recipe.model_validate(data)
+    except ValidationError:
+        return False
+    return True
 
 
 def load_recipe(path: str | os.PathLike, overrides: list[str] | None = None) -> Recipe:

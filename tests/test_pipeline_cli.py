@@ -247,3 +247,22 @@ def test_nearest_segment_reaches_over_furniture_but_not_beyond_the_limit():
     owner = nearest_segment(labels, max_distance_px=2)
     assert owner[2].tolist() == [1, 1, 1, 1, 1, 0, 0, 2, 2, 2, 2, 2]
     assert nearest_segment(np.zeros((3, 3), np.int32), 5).max() == 0
+
+
+def test_ground_truth_without_room_types_leaves_accuracy_unjudged(tmp_path, test_plugins, capsys):
+    free = np.zeros((60, 100), bool)
+    free[5:55, 5:45] = free[5:55, 55:95] = free[28:32, 45:55] = True
+    cv2.imwrite(str(tmp_path / "map.png"), np.where(free, 255, 0).astype(np.uint8))
+    truth = np.zeros(free.shape, np.uint16)
+    truth[:, :50], truth[:, 50:] = 1, 2
+    cv2.imwrite(str(tmp_path / "truth.png"), np.where(free, truth, 0).astype(np.uint16))
+    recipe = tmp_path / "r.yaml"
+    recipe.write_text(yaml.safe_dump({
+        "name": "untyped", "input": {"map": {"path": str(tmp_path / "map.png"), "resolution": 0.05},
+                                     "ground_truth": {"labels": str(tmp_path / "truth.png"), "min_pixels": 10}},
+        "segmenter": {"name": "test-components", "params": {"erosion_px": 3}}, "detector": None,
+        "labeler": {"name": "test-oneshot"}, "backend": {"name": "test-echo"}}))
+    assert main(["run", str(recipe), "--out", str(tmp_path / "out")]) == 0
+    metrics = json.loads((tmp_path / "out" / "metrics.json").read_text())
+    assert metrics["accuracy"] is None and metrics["accuracy_improved"] is None and metrics["iou"] > 0.9
+    assert "accuracy not judged (the ground truth gives no room types)" in capsys.readouterr().out

@@ -61,6 +61,11 @@ def test_a_bad_override_is_blamed_on_the_overrides_and_a_number_for_a_string_exp
         load_recipe(path, ["foo=1"])
     with pytest.raises(SelrosError, match=r"name: Input should be a valid string \(--set values are read as YAML"):
         load_recipe(path, ["name=123"])
+    # blamed on the overrides also where the error's path is not the key that was set
+    with pytest.raises(SelrosError, match=r"r\.yaml with its --set overrides is invalid: bogus: unknown key"):
+        load_recipe(path, ["bogus.key=1"])
+    with pytest.raises(SelrosError, match=r"r\.yaml with its --set overrides is invalid: detector.name: Field"):
+        load_recipe(path, ["detector.params.x=1"])
     with pytest.raises(SelrosError, match=r"r\.yaml is invalid: segmentor"):
         path.write_text("segmentor: {name: vrf}\n")
         load_recipe(path, ["name=x"])

@@ -70,6 +70,18 @@ class ForgetfulMerger(Merger):
         return labels, {}
 
 
+class ImageOnlyMerger(Merger):
+    def merge(self, labels, semantic, rooms):
+        return labels
+
+
+class TextBackend(LLMBackend):
+    """Returns the answer's text instead of a Completion."""
+
+    def complete(self, request):
+        return "Room 001: Kitchen1"
+
+
 class BrokenBackend(LLMBackend):
     """Fails every request the way a backend written against the wrong message type does."""
 
@@ -111,6 +123,8 @@ PLUGINS = {
     ("labeler", "check-poem"): PoemLabeler,
     ("labeler", "check-inventing"): InventingLabeler,
     ("merger", "check-forgetful"): ForgetfulMerger,
+    ("merger", "check-image-only"): ImageOnlyMerger,
+    ("backend", "check-text"): TextBackend,
     ("backend", "check-broken"): BrokenBackend,
     ("backend", "check-half-broken"): HalfBrokenBackend,
     ("backend", "check-conflicting"): ConflictingBackend,
@@ -179,6 +193,10 @@ def test_the_segment_limit_is_settable(tmp_path, map_png, capsys, monkeypatch):
     ({"labeler": {"name": "check-poem"}}, "labeler 'check-poem' labelled segment 1 'Kitchen1\\nRoom 002"),
     ({"labeler": {"name": "check-inventing"}}, "labeler 'check-inventing' labelled segments [99]"),
     ({"merger": {"name": "check-forgetful"}}, "merger 'check-forgetful' returned a mapping with no room for"),
+    ({"merger": {"name": "check-image-only"}}, "merger 'check-image-only' returned ndarray; merge() must return a "
+                                               "pair (merged label image, dict of old segment id -> new room id)"),
+    ({"backend": {"name": "check-text"}}, "backend 'check-text' failed every one of its 12 requests (first: "
+                                          "TypeError: the backend returned str, not a selros_core.Completion)"),
     ({"backend": {"name": "check-broken"}}, "backend 'check-broken' failed every one of its 12 requests (first: "
                                             "TypeError: 'Message' object is not subscriptable)"),
     ({"backend": {"name": "check-off-topic"}, "labeler": {"name": "hierarchical", "params": {"max_retries": 0}}},
@@ -247,7 +265,7 @@ def test_checks_are_plain_functions():
     labels = np.array([[1, 1], [0, 2]], np.uint16)
     assert check_labels(labels, (2, 2), "x").dtype == np.int32
     with pytest.raises(SelrosError, match="rooms \\[1\\] are not the rooms of its mapping \\[1, 2\\]"):
-        check_merge(np.array([[1, 1], [0, 1]]), {1: 1, 2: 2}, [1, 2], (2, 2), "merger 'm'")
+        check_merge((np.array([[1, 1], [0, 1]]), {1: 1, 2: 2}), [1, 2], (2, 2), "merger 'm'")
 
 
 def test_conflicting_labels_for_one_segment_are_warned_about(tmp_path, map_png, capsys):

@@ -171,7 +171,9 @@ class HierarchicalLabeler(SemanticLabeler):
         best = LabelCheck(problems=["the backend gave no answer"])
         for attempt in range(1, self.params.max_retries + 2):
             try:
-                completion = backend.complete(request)
+                completion = _checked_answer(backend.complete(request))
+                if isinstance(completion, Exception):
+                    raise completion
             except Exception as error:  # an HTTP error or timeout must not end the run
                 transcript.add(TranscriptEntry(stage=stage, attempt=attempt, request=request, error=_describe(error)))
                 best.problems = [f"the backend failed: {_describe(error)}"] if not best.labels else best.problems
@@ -236,7 +238,14 @@ def _complete_many(backend: LLMBackend, requests: list[CompletionRequest]) -> li
     if len(results) != len(requests):
         return [RuntimeError(f"the backend returned {len(results)} answers for {len(requests)} requests")] \
             * len(requests)
-    return results
+    return [_checked_answer(result) for result in results]
+
+
+def _checked_answer(result: object) -> Completion | Exception:
+    """A backend's answer, or the error it counts as when it is not a :class:`Completion`."""
+    if isinstance(result, (Completion, Exception)):
+        return result
+    return TypeError(f"the backend returned {type(result).__name__}, not a selros_core.Completion")
 
 
 def _follow_up(request: CompletionRequest, answer: str, message: str) -> CompletionRequest:
