@@ -84,11 +84,11 @@ REPEAT_BELOW_S = 1.0  # slower calls are timed once
 # Each fold holds out a fifth of the maps of every part (dev maps, generated plans, homes); a candidate's
 # score is the mean over the parts of its mean IoU on the training folds.
 CV_GRIDS = {
-    "morphological": {"max_room_area_m2": [6.0, 10.0, 15.0, 20.0, 30.0], "max_cell_opening_m": [0.0, 2.6],
-                      "free_standing_area_m2": [0.0, 2.0, 4.0]},
-    "distance": {"clutter_area_m2": [0.1, 0.25, 0.5], "max_cell_opening_m": [0.0, 2.6],
-                 "free_standing_area_m2": [0.0, 2.0, 4.0]},
-    "voronoi": {"max_cell_opening_m": [0.0, 2.6], "rise_window_m": [3.5, 5.0],
+    "morphological": {"max_room_area_m2": [6.0, 10.0, 15.0], "max_cell_opening_m": [0.0, 2.6],
+                      "free_standing_area_m2": [0.0, 2.0, 4.0], "jamb_tip_radius_m": [0.0, 0.35]},
+    "distance": {"clutter_area_m2": [0.1, 0.25], "max_cell_opening_m": [0.0, 2.6],
+                 "free_standing_area_m2": [0.0, 2.0, 4.0], "jamb_tip_radius_m": [0.0, 0.35]},
+    "voronoi": {"max_cell_opening_m": [0.0, 2.6], "jamb_tip_radius_m": [0.0, 0.35],
                 "free_standing_area_m2": [0.0, 4.0], "straight_face_m": [0.0, 0.3, 0.5]},
 }
 CV_FOLDS = 5
@@ -587,7 +587,8 @@ FURNITURE_NOTES = [
     "chair leg puts a loop into the skeleton, and every loop adds clearance minima that cut rooms apart.",
     "Critical points are kept down to 0.3 m apart (`min_critical_spacing_m`) with a 3.5 m rise window",
     "(`rise_window_m`): a cabinet beside a door does not hide the door's own minimum, and two doors side",
-    "by side both cut. `rise_window_m` is chosen by the cross-validation above; `clutter_area_m2` (0.25",
+    "by side both cut. `rise_window_m` (3.5 in every fold of the run before `jamb_tip_radius_m` took its",
+    "place in the grid), `clutter_area_m2` (0.25",
     "in every fold of three rounds), `min_critical_spacing_m` and `spur_length_m` (side branches of the",
     "skeleton pruned: furniture adds short ones; 0.3 m for both in every fold of two rounds) left the grid.",
     "",
@@ -691,7 +692,7 @@ FURNITURE_NOTES = [
     "least 0.4 m thick somewhere (a table with its chairs, a desk). A doorway lies between jambs, and a thin",
     "wall piece standing free between two doors is not furniture; tables with chairs are not compact, so",
     "`free_standing_area_m2` keeps them. `straight_face_m` is in the CV grid [0, 0.3, 0.5] (with",
-    "`rise_window_m` [3.5, 5.0] and `free_standing_area_m2` [0, 4]: 2.5 and 2.0 were never chosen). One-off",
+    "`rise_window_m` [3.5, 5.0], since left, and `free_standing_area_m2` [0, 4]: 2.5 and 2.0 were never chosen). One-off",
     "runs, off -> on: `vrf_train` offices 90.8 -> 98.3 (10 plans, seed 3) and 91.0 -> 96.0 (the CV's 10);",
     "dev homes 66.3 -> 69.5; dev maps, 120 corpus plans, 24 cell plans and 20 simulated homes within 0.1.",
     "The 4 m and 0.4 m limits were set on generated cell plans and offices; without them the small",

@@ -40,7 +40,7 @@ def segment_distance(occupancy: np.ndarray, resolution: float, *, min_room_area_
                      max_room_area_m2: float = 163.0, min_free_area_m2: float = 0.1,
                      threshold_step_m: float = 0.1, threshold_choice: str = "per-region",
                      clutter_area_m2: float = 0.25, free_standing_area_m2: float = 4.0,
-                     max_cell_opening_m: float = 2.6) -> np.ndarray:
+                     max_cell_opening_m: float = 2.6, jamb_tip_radius_m: float = 0.35) -> np.ndarray:
     """Segment a map into rooms at the distance thresholds that yield the most rooms.
 
     Parameters
@@ -76,6 +76,9 @@ def segment_distance(occupancy: np.ndarray, resolution: float, *, min_room_area_
         Rooms of 1.5-12 m² whose opening runs between two wall tips at most this far apart
         are split off afterwards (cells open to an aisle across most of their width; see
         :func:`selros_segmenters.voronoi.split_open_cells`); 0 turns this off.
+    jamb_tip_radius_m : float
+        Wall ends are also looked for in discs of this radius, where a cabinet or pillar against
+        the end fills the larger disc (:func:`selros_segmenters.voronoi.cell_wall_tips`); 0 turns this off.
 
     Returns
     -------
@@ -98,7 +101,8 @@ def segment_distance(occupancy: np.ndarray, resolution: float, *, min_room_area_
                               lambda coarse, min_cells, max_cells: distance_centres(
                                   coarse, min_cells, max_cells, per_region=threshold_choice == "per-region"),
                               free_standing_area_m2)
-    return split_open_cells(labels, resolution, max_cell_opening_m, clutter_area_m2, free_standing_area_m2)
+    return split_open_cells(labels, resolution, max_cell_opening_m, clutter_area_m2, free_standing_area_m2,
+                            jamb_tip_radius_m)
 
 
 def distance_centres(free: np.ndarray, min_px: float, max_px: float, per_region: bool = True) -> np.ndarray:
@@ -178,6 +182,9 @@ class DistanceSegmenter(Segmenter):
         max_cell_opening_m: float = Field(2.6, ge=0, description="a small room whose opening runs between two "
                                           "wall tips at most this far apart is split off (cells open to an aisle); "
                                           "0 turns this off, m")
+        jamb_tip_radius_m: float = Field(0.35, ge=0, description="wall ends are also looked for in discs of this "
+                                         "radius, where a cabinet or pillar against the end fills the larger disc; "
+                                         "0 turns this off, m")
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
         return segment_distance(occupancy.cells, occupancy.resolution, **self.params.model_dump())

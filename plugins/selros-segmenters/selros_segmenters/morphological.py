@@ -32,7 +32,7 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, *, min_room_
                           max_room_area_m2: float = 10.0, min_free_area_m2: float = 0.1,
                           erosion_step_m: float = 0.1, clutter_area_m2: float = 0.25,
                           keep_large_cores: bool = True, free_standing_area_m2: float = 4.0,
-                          max_cell_opening_m: float = 2.6) -> np.ndarray:
+                          max_cell_opening_m: float = 2.6, jamb_tip_radius_m: float = 0.35) -> np.ndarray:
     """Segment a map into rooms by repeated erosion of its free space.
 
     Parameters
@@ -70,6 +70,9 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, *, min_room_
         Rooms of 1.5-12 m² whose opening runs between two wall tips at most this far apart
         are split off afterwards (cells open to an aisle across most of their width; see
         :func:`selros_segmenters.voronoi.split_open_cells`); 0 turns this off.
+    jamb_tip_radius_m : float
+        Wall ends are also looked for in discs of this radius, where a cabinet or pillar against
+        the end fills the larger disc (:func:`selros_segmenters.voronoi.cell_wall_tips`); 0 turns this off.
 
     Returns
     -------
@@ -88,7 +91,8 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, *, min_room_
                               erosion_step_m, clutter_area_m2,
                               lambda free, min_px, max_px: erosion_seeds(free, min_px, max_px, keep_large_cores),
                               free_standing_area_m2)
-    return split_open_cells(labels, resolution, max_cell_opening_m, clutter_area_m2, free_standing_area_m2)
+    return split_open_cells(labels, resolution, max_cell_opening_m, clutter_area_m2, free_standing_area_m2,
+                            jamb_tip_radius_m)
 
 
 def erosion_seeds(free: np.ndarray, min_px: float, max_px: float, keep_large_cores: bool = True) -> np.ndarray:
@@ -146,6 +150,9 @@ class MorphologicalSegmenter(Segmenter):
         max_cell_opening_m: float = Field(2.6, ge=0, description="a small room whose opening runs between two "
                                           "wall tips at most this far apart is split off (cells open to an aisle); "
                                           "0 turns this off, m")
+        jamb_tip_radius_m: float = Field(0.35, ge=0, description="wall ends are also looked for in discs of this "
+                                         "radius, where a cabinet or pillar against the end fills the larger disc; "
+                                         "0 turns this off, m")
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
         return segment_morphological(occupancy.cells, occupancy.resolution, **self.params.model_dump())

@@ -285,6 +285,9 @@ def merge_pieces(labels: np.ndarray, min_area_px: float, max_merge_area_px: floa
 OPENING_TOLERANCE = 0.45  # cosine: a wall running more than this towards the other tip is not a cell's side
 CELL_DEPTH_RATIO = 3.0  # a cell's area is at most this times the square of its width (not a corridor's dead end)
 CELL_TIP_RADIUS_M = 0.5  # wall tips are found in discs of this radius: walls up to about 0.25 m thick
+CELL_TIP_SHARE = 0.22  # of which obstacles cover at most this share
+# Set on generated cell plans (cabinets and pillars beside every opening at the door rate), as jamb_tip_radius_m:
+JAMB_TIP_SHARE = 0.25  # obstacle share of a wall tip in the smaller disc of jamb_tip_radius_m
 CELL_OPENING_SHARE = 0.35  # an open cell's opening makes at most this share of its perimeter
 CELL_REST_BORDER_FRACTION = 0.2  # as voronoi's merge_border_fraction
 # Free-standing furniture (:func:`free_furniture`); set on generated cell plans and vrf_train offices:
@@ -292,7 +295,7 @@ FURNITURE_EXTENT_M = 4.0  # longest side of its bounding box at most this (a blo
 FURNITURE_THICKNESS_M = 0.4  # and at least this thick somewhere (walls are thinner)
 
 
-def wall_tips(free: np.ndarray, radius_px: float, max_obstacle_share: float = 0.22,
+def wall_tips(free: np.ndarray, radius_px: float, max_obstacle_share: float = CELL_TIP_SHARE,
               min_offset: float = 0.3) -> tuple[np.ndarray, np.ndarray]:
     """Free ends of thin walls (door jambs, the side walls of cells open to an aisle).
 
@@ -336,6 +339,31 @@ def wall_tips(free: np.ndarray, radius_px: float, max_obstacle_share: float = 0.
     first[1:] = label[order][1:] != label[order][:-1]
     chosen = order[first]
     return pixels[chosen], centre[chosen] / np.maximum(offset[chosen], 1e-9)[:, None]
+
+
+def cell_wall_tips(free: np.ndarray, px_per_m: float, jamb_tip_radius_m: float) -> tuple[np.ndarray, np.ndarray]:
+    """Wall tips for :func:`open_cells`: :func:`wall_tips` in discs of ``CELL_TIP_RADIUS_M``, and
+    in discs of ``jamb_tip_radius_m`` (obstacle share up to ``JAMB_TIP_SHARE``) farther than
+    ``CELL_TIP_RADIUS_M`` from every first tip.
+
+    A cabinet or pillar against a wall's end fills the larger disc, so the end has no tip
+    there; the smaller disc sees the wall's end beside it. 0 finds only the first tips.
+
+    Returns
+    -------
+    tips : (N, 2) int array of (row, col)
+    directions : (N, 2) float array, the unit (row, col) direction from each tip into its wall
+    """
+    radius_px = CELL_TIP_RADIUS_M * px_per_m
+    tips, directions = wall_tips(free, radius_px)
+    if jamb_tip_radius_m <= 0:
+        return tips, directions
+    jamb_tips, jamb_directions = wall_tips(free, jamb_tip_radius_m * px_per_m, JAMB_TIP_SHARE)
+    if len(tips) and len(jamb_tips):
+        gaps = jamb_tips[:, None, :] - tips[None, :, :]
+        apart = np.hypot(gaps[..., 0], gaps[..., 1]).min(axis=1) > radius_px
+        jamb_tips, jamb_directions = jamb_tips[apart], jamb_directions[apart]
+    return np.concatenate([tips, jamb_tips]), np.concatenate([directions, jamb_directions])
 
 
 def open_cells(pieces: np.ndarray, free: np.ndarray, clearance: np.ndarray, tips: np.ndarray, directions: np.ndarray,
@@ -420,7 +448,8 @@ def open_cells(pieces: np.ndarray, free: np.ndarray, clearance: np.ndarray, tips
 
 
 def split_open_cells(labels: np.ndarray, resolution: float, max_opening_m: float, clutter_area_m2: float,
-                     free_standing_area_m2: float, min_area_m2: float = 1.5, max_area_m2: float = 12.0) -> np.ndarray:
+                     free_standing_area_m2: float, jamb_tip_radius_m: float, min_area_m2: float = 1.5,
+                     max_area_m2: float = 12.0) -> np.ndarray:
     """:func:`open_cells` on a finished segmentation (``morphological``, ``distance``).
 
     Parameters
@@ -431,21 +460,26 @@ def split_open_cells(labels: np.ndarray, resolution: float, max_opening_m: float
     clutter_area_m2, free_standing_area_m2 : float
         Obstacle blobs counted as free while tips and openings are found (see
         :func:`selros_segmenters.common.without_clutter`), m².
+    jamb_tip_radius_m : float, the smaller disc of :func:`cell_wall_tips`, m (0: one disc only)
     min_area_m2, max_area_m2 : float, area limits of a cell, m²
 
     Returns
     -------
     (H, W) int32 array, segments on the same free pixels.
     """
-    free = labels > 0
-    if max_opening_m <= 0 or not free.any():
+    if max_opening_m <= 0 or not (labels > 0).any():
         return labels
+    # The free space's bounding box, with room for the tips' discs: the same tips, on fewer pixels.
+    window = bounding_slices(labels > 0, margin=int(np.ceil(CELL_TIP_RADIUS_M / resolution)) + 2)
+    free = labels[window] > 0
     filled = without_clutter(free, clutter_area_m2 / resolution**2, free_standing_area_m2 / resolution**2)
     clearance = cv2.distanceTransform(np.pad(filled, 1).astype(np.uint8), cv2.DIST_L2, 5)[1:-1, 1:-1]
-    tips, directions = wall_tips(filled, CELL_TIP_RADIUS_M / resolution)
-    cells = open_cells(labels, filled, clearance, tips, directions, max_opening_m / resolution,
+    tips, directions = cell_wall_tips(filled, 1 / resolution, jamb_tip_radius_m)
+    cells = open_cells(labels[window], filled, clearance, tips, directions, max_opening_m / resolution,
                        min_area_m2 / resolution**2, max_area_m2 / resolution**2, CELL_OPENING_SHARE)
-    return np.where(free, cells, 0).astype(np.int32)
+    result = np.zeros(labels.shape, dtype=np.int32)
+    result[window] = np.where(free, cells, 0)
+    return result
 
 
 def _open_cell(part: np.ndarray, barrier: np.ndarray, clearance: np.ndarray, max_opening_share: float) -> bool:
@@ -476,7 +510,7 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
                     merge_border_fraction: float = 0.2, clearance_tolerance_m: float = 0.05, spur_length_m: float = 0.3,
                     working_resolution_m: float = 0.05, clutter_area_m2: float = 0.25,
                     free_standing_area_m2: float = 4.0, max_cell_opening_m: float = 2.6,
-                    straight_face_m: float = 0.3) -> np.ndarray:
+                    jamb_tip_radius_m: float = 0.35, straight_face_m: float = 0.3) -> np.ndarray:
     """Voronoi room segmentation of a free-space mask.
 
     Parameters
@@ -521,6 +555,9 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
         most this far apart, and makes at most ``CELL_OPENING_SHARE`` (0.35) of its perimeter, is split off (cells
         open to an aisle across most of their width, where the clearance never narrows);
         0 turns this off (see :func:`open_cells`).
+    jamb_tip_radius_m : float
+        Wall ends are also looked for in discs of this radius, where a cabinet or pillar against
+        the end fills the larger disc (:func:`cell_wall_tips`); 0 turns this off.
     straight_face_m : float
         No cut where a critical line runs from a wall whose face runs straight along the passage
         this far on both sides of the line's end (:func:`runs_along_passage`) to free-standing
@@ -548,7 +585,7 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
         clearance_tolerance_m=clearance_tolerance_m, spur_length_m=spur_length_m,
         working_resolution_m=working_resolution_m, clutter_area_m2=clutter_area_m2,
         free_standing_area_m2=free_standing_area_m2, max_cell_opening_m=max_cell_opening_m,
-        straight_face_m=straight_face_m)
+        jamb_tip_radius_m=jamb_tip_radius_m, straight_face_m=straight_face_m)
     return labels
 
 
@@ -557,7 +594,7 @@ def _segment_voronoi_crop(free: np.ndarray, resolution: float, *, min_room_area_
                           rise_ratio: float, min_critical_spacing_m: float, merge_border_fraction: float,
                           clearance_tolerance_m: float, spur_length_m: float, working_resolution_m: float,
                           clutter_area_m2: float, free_standing_area_m2: float,
-                          max_cell_opening_m: float, straight_face_m: float) -> np.ndarray:
+                          max_cell_opening_m: float, jamb_tip_radius_m: float, straight_face_m: float) -> np.ndarray:
     factor = working_factor(resolution, working_resolution_m, free.shape)
     coarse = coarse_free(without_clutter(free, clutter_area_m2 / resolution**2,
                                          free_standing_area_m2 / resolution**2), factor)
@@ -580,7 +617,7 @@ def _segment_voronoi_crop(free: np.ndarray, resolution: float, *, min_room_area_
     pieces = cut_at_critical_points(skeleton, points)
     pieces = merge_pieces(pieces, min_area_px, max_merge_px, merge_border_fraction)
     if max_cell_opening_m > 0:
-        tips, directions = wall_tips(coarse, CELL_TIP_RADIUS_M / step)
+        tips, directions = cell_wall_tips(coarse, 1 / step, jamb_tip_radius_m)
         pieces = open_cells(pieces, coarse, skeleton.clearance, tips, directions, max_cell_opening_m / step,
                             min_area_px, max_merge_px, CELL_OPENING_SHARE)
     seeds = fine_labels(pieces, factor, free.shape)
@@ -626,6 +663,7 @@ class VoronoiSegmenter(Segmenter):
         clutter_area_m2: float = Field(0.25, ge=0, description="obstacle blobs smaller than this count as free while the skeleton is computed, m²")
         free_standing_area_m2: float = Field(4.0, ge=0, description="compact obstacle blobs touching nothing (pillars, plants, solid tables) smaller than this count as free for the skeleton too, m²")
         max_cell_opening_m: float = Field(2.6, ge=0, description="a small room whose opening runs between two wall tips at most this far apart is split off (cells open to an aisle); 0 turns this off, m")
+        jamb_tip_radius_m: float = Field(0.35, ge=0, description="wall ends are also looked for in discs of this radius, where a cabinet or pillar against the end fills the larger disc; 0 turns this off, m")
         straight_face_m: float = Field(0.3, ge=0, description="no cut where a critical line runs from a wall face running straight this far on both sides of its end to free-standing furniture (a table beside a wall); 0 turns this off, m")
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
@@ -638,4 +676,4 @@ class VoronoiSegmenter(Segmenter):
             clearance_tolerance_m=p.clearance_tolerance_m, spur_length_m=p.spur_length_m,
             working_resolution_m=p.working_resolution_m, clutter_area_m2=p.clutter_area_m2,
             free_standing_area_m2=p.free_standing_area_m2, max_cell_opening_m=p.max_cell_opening_m,
-            straight_face_m=p.straight_face_m)
+            jamb_tip_radius_m=p.jamb_tip_radius_m, straight_face_m=p.straight_face_m)

@@ -185,6 +185,26 @@ def test_cells_open_across_their_width_are_split_off_and_corridors_are_not():
         assert np.bincount(labels[rooms == room]).max() >= 0.9 * (rooms == room).sum()
 
 
+@pytest.mark.parametrize("name", ["voronoi", "distance", "morphological"])
+def test_a_pillar_against_a_cells_side_wall_does_not_hide_the_walls_end(name):
+    import cv2
+
+    rooms = hall_with_open_cells()
+    free = rooms > 0
+    # A 0.5 m pillar in cell 5 against its side wall shared with cell 4, its edge 0.05 m behind the opening.
+    cv2.circle(free.view(np.uint8), (round(8.33 / 0.05), round(2.3 / 0.05)), 5, 0, -1)
+    occupancy = OccupancyMap.from_free(free, 0.05)
+    beside = (rooms == 4) & free
+
+    def cell_share(params: dict) -> float:
+        labels = default_registry().create("segmenter", name, params).segment(occupancy)
+        return (labels == np.bincount(labels[beside]).argmax()).sum() / beside.sum()
+
+    # The pillar fills the 0.5 m disc around the wall's end: no tip there, and cell 4 stays with the hall.
+    assert cell_share({"jamb_tip_radius_m": 0.0}) > 5
+    assert cell_share({}) < 1.1  # the 0.35 m disc finds the end: cell 4 is a segment of its own
+
+
 def office_with_table_across(second_room: bool = False) -> np.ndarray:
     """Free space of a 3 m x 8.6 m office with a 1.9 m x 0.7 m table and three chairs standing across it,
     0.55 m from both long walls (0.05 m/px); optionally a second room beyond a 0.1 m wall with a 0.9 m
