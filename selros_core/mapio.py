@@ -67,11 +67,22 @@ def read_image(path: str | os.PathLike, flags: int = cv2.IMREAD_UNCHANGED, what:
     if size is None:
         raise SelrosError(f"{path} is not a readable image; expected a {IMAGE_FORMATS} file")
     check_map_pixels(*size, str(path))
-    image = cv2.imdecode(np.frombuffer(data, dtype=np.uint8), flags)
+    image = _quiet_decode(data, flags)
     if image is None or image.size == 0:
         raise SelrosError(f"{path} is not a readable image; expected a {IMAGE_FORMATS} file")
     check_map_pixels(image.shape[1], image.shape[0], str(path))
     return image
+
+
+def _quiet_decode(data: bytes, flags: int) -> np.ndarray | None:
+    """``cv2.imdecode`` without OpenCV's own log line for a broken file: the caller's error says it once."""
+    logging = cv2.utils.logging
+    level = logging.getLogLevel()
+    logging.setLogLevel(logging.LOG_LEVEL_SILENT)
+    try:
+        return cv2.imdecode(np.frombuffer(data, dtype=np.uint8), flags)
+    finally:
+        logging.setLogLevel(level)
 
 
 def yaml_number(value: object) -> float | None:

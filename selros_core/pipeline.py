@@ -287,6 +287,10 @@ class Pipeline:
         segments = sorted(rooms)
         notes = [f"the object lists of segments {unknown[:10]} were ignored: the segmentation has no such "
                  f"segment (its {len(segments)} segments: {short_repr(segments, 60)})"] if unknown else []
+        if scene.objects is None and self.detector is not None and not any(o.objects for o in observations.values()):
+            notes.append(f"{self._source('detector')} saw no object from any of the {len(segments)} viewpoints; the "
+                         "rooms are named from their geometry alone (a plain map has no objects for the visibility "
+                         "detector: give input.objects, an environment, or an image detector)")
         facts = [SegmentFacts(info=rooms[seg], objects=observations[seg].objects,
                               sightings=observations[seg].sightings, best_score=observations[seg].best_score,
                               seen_elsewhere=observations[seg].seen_elsewhere,

@@ -135,6 +135,23 @@ def test_unreadable_maps(folder, capsys, kind):
     refused(["segment", path, "--resolution", "0.05", "--algorithm", "vrf", "--out", "s.png"], capsys, message, folder)
 
 
+def test_a_truncated_image_is_one_line_on_stderr_without_opencvs_own(folder, capfd):
+    cv2.imwrite("whole.pgm", np.full((300, 300), 255, np.uint8))
+    Path("cut.pgm").write_bytes(Path("whole.pgm").read_bytes()[:300])
+    assert main(["segment", "cut.pgm", "--resolution", "0.05", "--algorithm", "vrf", "--out", "s.png"]) == 2
+    err = capfd.readouterr().err.strip()
+    assert err.startswith("selros: error: cut.pgm is not a readable image") and "\n" not in err, err
+
+
+def test_a_detector_that_sees_nothing_anywhere_is_warned_about(folder, capsys):
+    assert main(["run", write_recipe(detector={"name": "visibility"}), "--out", "out"]) == 0
+    err = capsys.readouterr().err
+    assert "warning: detector 'visibility' saw no object from any of the 3 viewpoints; the rooms are named from " \
+           "their geometry alone" in err, err
+    assert main(["run", write_recipe(detector=None), "--out", "out"]) == 0
+    assert "saw no object" not in capsys.readouterr().err
+
+
 @pytest.mark.parametrize("kind", [*FILE_PROBLEMS, "deep JSON", "NaN JSON", "non-UTF-8"])
 def test_unreadable_object_lists(folder, capsys, kind):
     message = {"deep JSON": "nested too deeply", "NaN JSON": "NaN is not a JSON number",
