@@ -92,7 +92,7 @@ def check_merge(result: Any, segment_ids: list[int], shape: tuple[int, int],
                 source: str) -> tuple[np.ndarray, dict[int, int]]:
     """A merger's ``(merged label image, old id -> new id mapping)``, complete and in agreement, or one clear
     error."""
-    if not (isinstance(result, tuple) and len(result) == 2):
+    if not (isinstance(result, (tuple, list)) and len(result) == 2):
         got = type(result).__name__
         if isinstance(result, (tuple, list)):
             got = f"a {got} of {len(result)}"

@@ -194,7 +194,7 @@ def _run(args: argparse.Namespace) -> None:
         accuracy = result.metrics["accuracy"]
         summary += (f"; IoU {100 * result.metrics['iou']:.1f} %, MSIoU {100 * result.metrics['msiou']:.1f} %, "
                     + (f"accuracy {100 * accuracy:.1f} %" if accuracy is not None
-                       else "accuracy not judged (the ground truth gives no room types)"))
+                       else "accuracy not judged (no segment lies mostly in a typed ground-truth room)"))
     print(f"{scene.id}: {summary} -> {out_dir}")
     for warning in [*result.scene.skipped, *result.semantic.warnings]:
         print(f"warning: {warning}", file=sys.stderr)

@@ -287,10 +287,12 @@ class Pipeline:
         segments = sorted(rooms)
         notes = [f"the object lists of segments {unknown[:10]} were ignored: the segmentation has no such "
                  f"segment (its {len(segments)} segments: {short_repr(segments, 60)})"] if unknown else []
-        if scene.objects is None and self.detector is not None and not any(o.objects for o in observations.values()):
+        if scene.objects is None and self.detector is not None and self.labeler is not None \
+                and not any(o.objects for o in observations.values()):
+            hint = (" (the scene has no world objects and no rendered views: give input.objects, an environment, "
+                    "or a detector that reads the map)" if not scene.world_objects and scene.render is None else "")
             notes.append(f"{self._source('detector')} saw no object from any of the {len(segments)} viewpoints; the "
-                         "rooms are named from their geometry alone (a plain map has no objects for the visibility "
-                         "detector: give input.objects, an environment, or an image detector)")
+                         f"rooms are named from their geometry alone{hint}")
         facts = [SegmentFacts(info=rooms[seg], objects=observations[seg].objects,
                               sightings=observations[seg].sightings, best_score=observations[seg].best_score,
                               seen_elsewhere=observations[seg].seen_elsewhere,
@@ -350,11 +352,12 @@ def score(ground_truth: GroundTruth, labels: np.ndarray, segment_labels: dict[in
     accuracy_before = semantic_accuracy(ground_truth.labels, ground_truth.types, labels, segment_labels)
     accuracy_after = semantic_accuracy(ground_truth.labels, ground_truth.types, improved.labels,
                                        improved.room_labels)
+    for accuracy in (accuracy_before, accuracy_after):
+        if not accuracy["judged"]:  # no segment lies mostly in a typed room: None, not 0
+            accuracy["accuracy"] = None
     return {
         "iou": after["iou"], "msiou": after["msiou"],
-        # None, not 0, when the ground truth types no room: nothing was judged
-        "accuracy": accuracy_before["accuracy"] if accuracy_before["judged"] else None,
-        "accuracy_improved": accuracy_after["accuracy"] if accuracy_after["judged"] else None,
+        "accuracy": accuracy_before["accuracy"], "accuracy_improved": accuracy_after["accuracy"],
         "input": before, "improved": after,
         "semantic": {name: {k: v for k, v in acc.items() if k != "per_segment"} | {
             "per_segment": {str(k): v for k, v in acc["per_segment"].items()}}

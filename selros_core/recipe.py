@@ -179,7 +179,7 @@ def parse_recipe(data: Any, source: str = "recipe", overrides: list[str] | None 
     if not isinstance(data, dict):
         raise SelrosError(f"{source} must be a YAML mapping of stages (segmenter, detector, ...), "
                           f"got {type(data).__name__}")
-    given = copy.deepcopy(data)
+    given = copy.deepcopy(data) if overrides else None
     data = apply_overrides(data, overrides or [])
     try:
         return Recipe.model_validate(data)

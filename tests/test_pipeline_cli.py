@@ -265,4 +265,5 @@ def test_ground_truth_without_room_types_leaves_accuracy_unjudged(tmp_path, test
     assert main(["run", str(recipe), "--out", str(tmp_path / "out")]) == 0
     metrics = json.loads((tmp_path / "out" / "metrics.json").read_text())
     assert metrics["accuracy"] is None and metrics["accuracy_improved"] is None and metrics["iou"] > 0.9
-    assert "accuracy not judged (the ground truth gives no room types)" in capsys.readouterr().out
+    assert metrics["semantic"]["input"]["accuracy"] is None and metrics["semantic"]["input"]["judged"] == 0
+    assert "accuracy not judged (no segment lies mostly in a typed ground-truth room)" in capsys.readouterr().out

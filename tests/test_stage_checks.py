@@ -82,6 +82,16 @@ class TextBackend(LLMBackend):
         return "Room 001: Kitchen1"
 
 
+class NoBatchBackend(LLMBackend):
+    """Answers single requests, but its batch call returns nothing."""
+
+    def complete(self, request):
+        return Completion(text="\n".join(f"Room {s.info.id:03d}: Kitchen{s.info.id}" for s in request.query.segments))
+
+    def complete_many(self, requests):
+        return None
+
+
 class BrokenBackend(LLMBackend):
     """Fails every request the way a backend written against the wrong message type does."""
 
@@ -125,6 +135,7 @@ PLUGINS = {
     ("merger", "check-forgetful"): ForgetfulMerger,
     ("merger", "check-image-only"): ImageOnlyMerger,
     ("backend", "check-text"): TextBackend,
+    ("backend", "check-no-batch"): NoBatchBackend,
     ("backend", "check-broken"): BrokenBackend,
     ("backend", "check-half-broken"): HalfBrokenBackend,
     ("backend", "check-conflicting"): ConflictingBackend,
@@ -206,6 +217,13 @@ def test_the_segment_limit_is_settable(tmp_path, map_png, capsys, monkeypatch):
 def test_bad_stage_output_names_the_plugin(tmp_path, map_png, capsys, stages, message):
     out_dir = tmp_path / "run"
     _fails(["run", str(_recipe(tmp_path, map_png, **stages)), "--out", str(out_dir)], capsys, message, out_dir)
+
+
+def test_a_batch_call_that_returns_no_list_counts_as_failed_requests(tmp_path, map_png, capsys):
+    recipe = _recipe(tmp_path, map_png, backend={"name": "check-no-batch"})
+    assert main(["run", str(recipe), "--out", str(tmp_path / "run")]) == 0
+    assert "TypeError: the backend's complete_many returned NoneType, not a list of one answer per request" \
+        in capsys.readouterr().err
 
 
 def test_fallback_labels_keep_a_broken_backend_run_with_a_loud_warning(tmp_path, map_png, capsys):

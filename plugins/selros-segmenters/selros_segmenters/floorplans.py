@@ -133,19 +133,24 @@ def _corridor_positions(rng: np.random.Generator, extent: float, count: int, wid
     return sorted(positions)
 
 
-def generate_floorplan(seed: int, kind: str | None = None, resolution: float = 0.05) -> FloorPlan:
+def generate_floorplan(seed: int, kind: str | None = None, resolution: float = 0.05,
+                       cell_beside_door_share: float = CELL_BESIDE_DOOR_SHARE) -> FloorPlan:
     """A Bormann-like office or lab floor plan, plain and furnished, with its ground truth.
 
     Parameters
     ----------
     seed : int
         The same seed (and kind and resolution) gives the same plan.
-    kind : {"office", "lab", "scan"}, optional
+    kind : {"office", "lab", "scan", "cells"}, optional
         ``office``: rows of small offices (2.5-5 m wide); ``lab``: larger labs and
         halls (3-8 m), some rows left without rooms (solid); ``scan``: a lab with
-        ragged, laser-scan-like wall edges. By default chosen from the seed.
+        ragged, laser-scan-like wall edges; ``cells``: blocks of small cells open to
+        their aisles. By default chosen from the seed among the first three.
     resolution : float
         Metres per pixel.
+    cell_beside_door_share : float
+        An open cell's opening gets a cabinet or pillar beside it at this share of the
+        doors' rate (1 draws the harsher cell plans of an earlier round).
 
     Returns
     -------
@@ -249,7 +254,7 @@ def generate_floorplan(seed: int, kind: str | None = None, resolution: float = 0
     if kind == "scan":
         free = _ragged(free, rng)
     rooms_image = np.where(free, canvas.rooms, 0)
-    _furnish(canvas, rng, rooms, wall, doors, corridors)
+    _furnish(canvas, rng, rooms, wall, doors, corridors, cell_beside_door_share)
     furnished = free & (canvas.furniture == 0)
     return FloorPlan(name=f"{kind}-{seed}", free=free, furnished=furnished, rooms=rooms_image, resolution=resolution)
 
@@ -298,7 +303,7 @@ def _ragged(free: np.ndarray, rng: np.random.Generator) -> np.ndarray:
 
 
 def _furnish(canvas: _Canvas, rng: np.random.Generator, rooms: list[_Room], wall: float, doors: list[tuple],
-             corridors: list[tuple]) -> None:
+             corridors: list[tuple], cell_beside_door_share: float) -> None:
     """Draw Bormann-style furniture into ``canvas.furniture``; door openings themselves stay clear.
 
     As in the Bormann maps, cabinets also stand right beside doors, along corridor walls and
@@ -343,7 +348,7 @@ def _furnish(canvas: _Canvas, rng: np.random.Generator, rooms: list[_Room], wall
             canvas.disc(*((x0 + t, y0 + near) if along_x else (x0 + near, y0 + t)), radius)
     canvas.furniture &= approach == 0  # room and corridor furniture leaves the way to a door free
     for (x0, y0, x1, y1), open_cell in doors:  # cabinets and pillars beside doors, on either side of the wall
-        if rng.random() < BESIDE_DOOR_PROBABILITY * (CELL_BESIDE_DOOR_SHARE if open_cell else 1.0):
+        if rng.random() < BESIDE_DOOR_PROBABILITY * (cell_beside_door_share if open_cell else 1.0):
             _beside_door(canvas, rng, x0, y0, x1, y1)
     canvas.furniture &= (canvas.rooms > 0) & (opening == 0)
 

@@ -109,9 +109,10 @@ def furniture_statistics(free: np.ndarray, furnished: np.ndarray, rooms: np.ndar
     clearance_plain = cv2.distanceTransform(free.astype(np.uint8), cv2.DIST_L2, 5)
     clearance_furnished = cv2.distanceTransform(furnished.astype(np.uint8), cv2.DIST_L2, 5)
     close = cv2.dilate(furniture, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * int(0.5 / resolution) + 1,) * 2))
-    solid_near = 0.3 / resolution
-    near_solid = cv2.dilate((free & ~without_clutter(furnished, SOLID_BLOB_M2 / pixel_m2)).astype(np.uint8),
-                            cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * int(solid_near) + 1,) * 2))
+    reach_px = 0.3 / resolution
+    near_solid_furniture = cv2.dilate(
+        (free & ~without_clutter(furnished, SOLID_BLOB_M2 / pixel_m2)).astype(np.uint8),
+        cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * int(reach_px) + 1,) * 2))
     narrowed, narrowing, furnished_openings = [], [], []
     for door in range(1, int(doorways.max(initial=0)) + 1):
         pixels = doorways == door
@@ -119,7 +120,7 @@ def furniture_statistics(free: np.ndarray, furnished: np.ndarray, rooms: np.ndar
         if plain_width * resolution < 0.2:
             continue  # a touching pair of rooms, not an opening
         narrowed.append(bool(close[pixels].any()))
-        furnished_openings.append(bool(near_solid[pixels].any()))
+        furnished_openings.append(bool(near_solid_furniture[pixels].any()))
         narrowing.append(1 - float(clearance_furnished[pixels].max()) / plain_width)
     # Legs and chair crosses count as free: only furniture a robot cannot pass between narrows a passage.
     solid = without_clutter(furnished, 0.05 / pixel_m2)

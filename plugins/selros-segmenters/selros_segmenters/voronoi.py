@@ -18,6 +18,7 @@ import heapq
 import cv2
 import numpy as np
 from pydantic import Field
+from scipy.spatial import cKDTree
 
 from selros_core.interfaces import Segmenter
 from selros_core.types import OccupancyMap
@@ -347,7 +348,17 @@ def cell_wall_tips(free: np.ndarray, px_per_m: float, jamb_tip_radius_m: float) 
     ``CELL_TIP_RADIUS_M`` from every first tip.
 
     A cabinet or pillar against a wall's end fills the larger disc, so the end has no tip
-    there; the smaller disc sees the wall's end beside it. 0 finds only the first tips.
+    there; the smaller disc sees the wall's end beside it.
+
+    Parameters
+    ----------
+    free : (H, W) bool array
+        Free space of the map.
+    px_per_m : float
+        Pixels per metre.
+    jamb_tip_radius_m : float
+        Radius of the second, smaller disc, m (at most ``CELL_TIP_RADIUS_M``); 0 or less finds
+        only the first tips.
 
     Returns
     -------
@@ -360,8 +371,7 @@ def cell_wall_tips(free: np.ndarray, px_per_m: float, jamb_tip_radius_m: float) 
         return tips, directions
     jamb_tips, jamb_directions = wall_tips(free, jamb_tip_radius_m * px_per_m, JAMB_TIP_SHARE)
     if len(tips) and len(jamb_tips):
-        gaps = jamb_tips[:, None, :] - tips[None, :, :]
-        apart = np.hypot(gaps[..., 0], gaps[..., 1]).min(axis=1) > radius_px
+        apart = cKDTree(tips).query(jamb_tips)[0] > radius_px
         jamb_tips, jamb_directions = jamb_tips[apart], jamb_directions[apart]
     return np.concatenate([tips, jamb_tips]), np.concatenate([directions, jamb_directions])
 
@@ -663,7 +673,7 @@ class VoronoiSegmenter(Segmenter):
         clutter_area_m2: float = Field(0.25, ge=0, description="obstacle blobs smaller than this count as free while the skeleton is computed, m²")
         free_standing_area_m2: float = Field(4.0, ge=0, description="compact obstacle blobs touching nothing (pillars, plants, solid tables) smaller than this count as free for the skeleton too, m²")
         max_cell_opening_m: float = Field(2.6, ge=0, description="a small room whose opening runs between two wall tips at most this far apart is split off (cells open to an aisle); 0 turns this off, m")
-        jamb_tip_radius_m: float = Field(0.35, ge=0, description="wall ends are also looked for in discs of this radius, where a cabinet or pillar against the end fills the larger disc; 0 turns this off, m")
+        jamb_tip_radius_m: float = Field(0.35, ge=0, le=CELL_TIP_RADIUS_M, description="wall ends are also looked for in discs of this radius (at most the 0.5 m of the first discs), where a cabinet or pillar against the end fills the larger disc; 0 turns this off, m")
         straight_face_m: float = Field(0.3, ge=0, description="no cut where a critical line runs from a wall face running straight this far on both sides of its end to free-standing furniture (a table beside a wall); 0 turns this off, m")
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:

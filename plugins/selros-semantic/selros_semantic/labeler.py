@@ -235,6 +235,9 @@ def _complete_many(backend: LLMBackend, requests: list[CompletionRequest]) -> li
         results = backend.complete_many(requests)
     except Exception as error:  # a backend whose batch call fails as a whole
         return [error] * len(requests)
+    if not isinstance(results, (list, tuple)):
+        return [TypeError(f"the backend's complete_many returned {type(results).__name__}, not a list of "
+                          "one answer per request")] * len(requests)
     if len(results) != len(requests):
         return [RuntimeError(f"the backend returned {len(results)} answers for {len(requests)} requests")] \
             * len(requests)
