@@ -284,6 +284,8 @@ def test_checks_are_plain_functions():
     assert check_labels(labels, (2, 2), "x").dtype == np.int32
     with pytest.raises(SelrosError, match="rooms \\[1\\] are not the rooms of its mapping \\[1, 2\\]"):
         check_merge((np.array([[1, 1], [0, 1]]), {1: 1, 2: 2}), [1, 2], (2, 2), "merger 'm'")
+    merged, mapping = check_merge([np.array([[1, 1], [0, 1]]), {1: 1, 2: 1}], [1, 2], (2, 2), "merger 'm'")
+    assert mapping == {1: 1, 2: 1} and merged.dtype == np.int32  # a list of two is a pair too
 
 
 def test_conflicting_labels_for_one_segment_are_warned_about(tmp_path, map_png, capsys):
