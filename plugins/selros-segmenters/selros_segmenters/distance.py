@@ -31,7 +31,7 @@ from .common import (
     segment_by_seeds,
     threshold_levels,
 )
-from .voronoi import CELL_TIP_RADIUS_M, split_open_cells
+from .voronoi import CELL_TIP_RADIUS_M, JAMB_TIP_DESCRIPTION, split_open_cells
 
 THRESHOLD_CHOICES = ("per-region", "global")
 
@@ -182,10 +182,7 @@ class DistanceSegmenter(Segmenter):
         max_cell_opening_m: float = Field(2.6, ge=0, description="a small room whose opening runs between two "
                                           "wall tips at most this far apart is split off (cells open to an aisle); "
                                           "0 turns this off, m")
-        jamb_tip_radius_m: float = Field(0.35, ge=0, le=CELL_TIP_RADIUS_M,
-                                         description="wall ends are also looked for in discs of this radius (at most "
-                                                     "the 0.5 m of the first discs), where a cabinet or pillar against "
-                                                     "the end fills the larger disc; 0 turns this off, m")
+        jamb_tip_radius_m: float = Field(0.35, ge=0, le=CELL_TIP_RADIUS_M, description=JAMB_TIP_DESCRIPTION)
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
         return segment_distance(occupancy.cells, occupancy.resolution, **self.params.model_dump())

@@ -289,6 +289,8 @@ CELL_TIP_RADIUS_M = 0.5  # wall tips are found in discs of this radius: walls up
 CELL_TIP_SHARE = 0.22  # of which obstacles cover at most this share
 # Set on generated cell plans (cabinets and pillars beside every opening at the door rate), as jamb_tip_radius_m:
 JAMB_TIP_SHARE = 0.25  # obstacle share of a wall tip in the smaller disc of jamb_tip_radius_m
+JAMB_TIP_DESCRIPTION = ("wall ends are also looked for in discs of this radius (at most the 0.5 m of the first "
+                        "discs), where a cabinet or pillar against the end fills the larger disc; 0 turns this off, m")
 CELL_OPENING_SHARE = 0.35  # an open cell's opening makes at most this share of its perimeter
 CELL_REST_BORDER_FRACTION = 0.2  # as voronoi's merge_border_fraction
 # Free-standing furniture (:func:`free_furniture`); set on generated cell plans and vrf_train offices:
@@ -477,11 +479,12 @@ def split_open_cells(labels: np.ndarray, resolution: float, max_opening_m: float
     -------
     (H, W) int32 array, segments on the same free pixels.
     """
-    if max_opening_m <= 0 or not (labels > 0).any():
+    segmented = labels > 0
+    if max_opening_m <= 0 or not segmented.any():
         return labels
     # The free space's bounding box, with room for the tips' discs: the same tips, on fewer pixels.
-    window = bounding_slices(labels > 0, margin=int(np.ceil(CELL_TIP_RADIUS_M / resolution)) + 2)
-    free = labels[window] > 0
+    window = bounding_slices(segmented, margin=int(np.ceil(CELL_TIP_RADIUS_M / resolution)) + 2)
+    free = segmented[window]
     filled = without_clutter(free, clutter_area_m2 / resolution**2, free_standing_area_m2 / resolution**2)
     clearance = cv2.distanceTransform(np.pad(filled, 1).astype(np.uint8), cv2.DIST_L2, 5)[1:-1, 1:-1]
     tips, directions = cell_wall_tips(filled, 1 / resolution, jamb_tip_radius_m)
@@ -673,7 +676,7 @@ class VoronoiSegmenter(Segmenter):
         clutter_area_m2: float = Field(0.25, ge=0, description="obstacle blobs smaller than this count as free while the skeleton is computed, m²")
         free_standing_area_m2: float = Field(4.0, ge=0, description="compact obstacle blobs touching nothing (pillars, plants, solid tables) smaller than this count as free for the skeleton too, m²")
         max_cell_opening_m: float = Field(2.6, ge=0, description="a small room whose opening runs between two wall tips at most this far apart is split off (cells open to an aisle); 0 turns this off, m")
-        jamb_tip_radius_m: float = Field(0.35, ge=0, le=CELL_TIP_RADIUS_M, description="wall ends are also looked for in discs of this radius (at most the 0.5 m of the first discs), where a cabinet or pillar against the end fills the larger disc; 0 turns this off, m")
+        jamb_tip_radius_m: float = Field(0.35, ge=0, le=CELL_TIP_RADIUS_M, description=JAMB_TIP_DESCRIPTION)
         straight_face_m: float = Field(0.3, ge=0, description="no cut where a critical line runs from a wall face running straight this far on both sides of its end to free-standing furniture (a table beside a wall); 0 turns this off, m")
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
