@@ -91,6 +91,8 @@ CV_GRIDS = {
     "voronoi": {"max_cell_opening_m": [0.0, 2.6], "jamb_tip_radius_m": [0.0, 0.35],
                 "free_standing_area_m2": [0.0, 4.0], "straight_face_m": [0.0, 0.3, 0.5]},
 }
+# A parameter that has no effect while another is 0: such candidates are scored once, at its first grid value.
+INERT_WHILE_OFF = {"jamb_tip_radius_m": "max_cell_opening_m"}
 CV_FOLDS = 5
 CORPUS_PLANS = 120
 CELL_PLANS = 24  # plans of the floorplans generator's "cells" kind (rows of small cells open to aisles)
@@ -273,8 +275,11 @@ def objective(scores: np.ndarray, parts: np.ndarray, mask: np.ndarray) -> np.nda
 
 
 def grid_candidates(grid: dict[str, list]) -> list[dict]:
-    """Every combination of a grid of parameter values."""
-    return [dict(zip(grid, values)) for values in itertools.product(*grid.values())]
+    """Every combination of a grid of parameter values that differs in effect (see ``INERT_WHILE_OFF``)."""
+    candidates = [dict(zip(grid, values)) for values in itertools.product(*grid.values())]
+    return [candidate for candidate in candidates
+            if not any(key in grid and switch in grid and candidate[switch] == 0 and candidate[key] != grid[key][0]
+                       for key, switch in INERT_WHILE_OFF.items())]
 
 
 def fold_choices(scores: np.ndarray, parts: np.ndarray, folds: np.ndarray) -> tuple[np.ndarray, dict]:
