@@ -8,6 +8,7 @@ it from the recipe; embedding code can build it directly.
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, ClassVar, Iterable, Literal
 
@@ -39,8 +40,12 @@ class Plugin:
 
     Params: ClassVar[type[BaseModel]] = NoParams
 
-    def __init__(self, params: BaseModel | None = None) -> None:
-        self.params = params if params is not None else self.Params()
+    def __init__(self, params: BaseModel | Mapping[str, Any] | None = None) -> None:
+        if params is None or isinstance(params, Mapping):
+            from .registry import validated_params
+
+            params = validated_params(self.Params, params, f"{type(self).__name__} params")
+        self.params = params
 
 
 class Segmenter(Plugin, ABC):

@@ -6,7 +6,9 @@ import cv2
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
+from .checks import check_labels
 from .interfaces import RoomInterpreter
+from .mapio import check_resolution
 from .types import Boundary, OccupancyMap, RoomInfo
 
 
@@ -45,9 +47,11 @@ def interpret_rooms(labels: np.ndarray, resolution: float, adjacency_m: float = 
     dict of segment id -> :class:`RoomInfo`, with ``area_pct`` relative to all
     segmented area and ``centroid`` as (row, col) pixel coordinates.
     """
+    resolution = check_resolution(resolution, "interpret_rooms")
     ids = segment_ids(labels)
     if not ids:
         return {}
+    labels = check_labels(labels, np.shape(labels), "the input of interpret_rooms")
     counts = np.bincount(labels.ravel(), minlength=max(ids) + 1)
     total_area = float(counts[ids].sum())
     radius = max(1, int(round(adjacency_m / resolution)))

@@ -31,7 +31,7 @@ import inspect
 import re
 import types
 import typing
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -360,14 +360,8 @@ class Registry:
 
     def create(self, kind: str, name: str, params: dict[str, Any] | None = None, where: str = "") -> Plugin:
         """Build a plugin instance from its name and recipe parameters."""
-        from pydantic import ValidationError
-
         cls = self.load_class(kind, name)
-        try:
-            validated: BaseModel = cls.Params.model_validate(params or {})
-        except ValidationError as error:
-            raise SelrosError(describe_validation_error(error, prefix=where or f"{kind}.params",
-                                                        model=cls.Params)) from None
+        validated = validated_params(cls.Params, params, where or f"{kind}.params")
         try:
             inspect.signature(cls).bind(validated)
         except TypeError as error:
@@ -415,6 +409,16 @@ def _type_name(annotation: Any) -> str:
 # provides each: a minimal install (the core alone) names them in its error.
 RECIPE_DEFAULTS_FROM = {("segmenter", "vrf"): "selros-segmenters", ("detector", "visibility"): "selros-environments",
                         ("labeler", "hierarchical"): "selros-semantic", ("backend", "offline"): "selros-semantic"}
+
+
+def validated_params(model: type[BaseModel], params: Mapping[str, Any] | None, prefix: str) -> BaseModel:
+    """``params`` checked against a plugin's ``Params`` model; a :class:`SelrosError` naming every bad key."""
+    from pydantic import ValidationError
+
+    try:
+        return model.model_validate(params or {})
+    except ValidationError as error:
+        raise SelrosError(describe_validation_error(error, prefix=prefix, model=model)) from None
 
 
 def describe_validation_error(error: ValidationError, prefix: str = "", model: type[BaseModel] | None = None) -> str:

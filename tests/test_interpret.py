@@ -1,6 +1,7 @@
 import numpy as np
 import pytest
 
+from selros_core import SelrosError
 from selros_core.interpret import interpret_rooms, min_area_rectangle
 from selros_core.viewpoints import choose_viewpoint
 
@@ -64,3 +65,14 @@ def test_viewpoints_inside_and_mean():
     assert mask[row, col]
     with pytest.raises(ValueError, match="valid: inside, mean"):
         choose_viewpoint(mask, "centre")
+
+
+@pytest.mark.parametrize("labels, resolution, message", [
+    (_layout().astype(float), 0.1, r"the input of interpret_rooms gave labels of type float64; segment ids must be integers"),
+    (_layout()[None], 0.1, r"the input of interpret_rooms gave a 3-D array; a label image is 2-D"),
+    (_layout(), 0.0, r"interpret_rooms: resolution must be a positive number of metres per pixel"),
+    (_layout(), "5cm", r"interpret_rooms: resolution must be a positive number of metres per pixel, got '5cm'"),
+])
+def test_bad_labels_or_resolution_are_one_clear_error(labels, resolution, message):
+    with pytest.raises(SelrosError, match=message):
+        interpret_rooms(labels, resolution)

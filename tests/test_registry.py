@@ -40,6 +40,14 @@ def test_bad_params_name_the_field_and_valid_keys():
         registry.create("segmenter", "components", {"erosion": 3})
 
 
+def test_a_plugin_built_directly_checks_a_dict_of_params_like_a_recipe():
+    segmenter = ComponentSegmenter({"erosion_px": 3})
+    assert segmenter.params.erosion_px == 3
+    assert ComponentSegmenter().params == ComponentSegmenter.Params()
+    with pytest.raises(SelrosError, match=r"^ComponentSegmenter params.erosion: unknown key; valid keys: erosion_px$"):
+        ComponentSegmenter({"erosion": 3})
+
+
 def test_a_parameter_given_to_a_plugin_without_parameters_says_it_takes_none():
     class Plain(Segmenter):  # no Params of its own: the base class's empty NoParams
         def segment(self, occupancy):
