@@ -90,6 +90,8 @@ CV_GRIDS = {
                  "free_standing_area_m2": [0.0, 2.0, 4.0], "jamb_tip_radius_m": [0.0, 0.35]},
     "voronoi": {"max_cell_opening_m": [0.0, 2.6], "jamb_tip_radius_m": [0.0, 0.35],
                 "free_standing_area_m2": [0.0, 4.0], "straight_face_m": [0.0, 0.3, 0.5]},
+    # vrf's doorway and merge thresholds are cross-validated on homes by benchmarks/segmentation_homes.py
+    "vrf": {"max_cell_opening_m": [0.0, 2.6], "jamb_tip_radius_m": [0.0, 0.35]},
 }
 # A parameter that has no effect while another is 0: such candidates are scored once, at its first grid value.
 INERT_WHILE_OFF = {"jamb_tip_radius_m": "max_cell_opening_m"}

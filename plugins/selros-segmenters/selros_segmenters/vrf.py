@@ -10,7 +10,10 @@ obstacle points on opposite sides); the pieces of free space are merged where
 they are too small or share much border, then where a learned merge model (also in
 the weights) scores two adjacent pieces as one room (furniture splits rooms of maps
 without walls), and grown back over the lines, so every free pixel lies in one
-segment. VRF over-segments somewhat on purpose: the semantic stage merges.
+segment. Small rooms open to an aisle across their whole width (rows of cells),
+which no doorway closes, are then split off as in the other segmenters
+(:func:`selros_segmenters.voronoi.split_open_cells`). VRF over-segments somewhat on
+purpose: the semantic stage merges.
 """
 
 from __future__ import annotations
@@ -47,7 +50,7 @@ from .skeleton import (
     skeleton_graph,
     working_factor,
 )
-from .voronoi import cut_at_critical_points, merge_pieces
+from .voronoi import CELL_TIP_RADIUS_M, JAMB_TIP_DESCRIPTION, cut_at_critical_points, merge_pieces, split_open_cells
 from .vrf_features import FEATURE_NAMES, PAIR_FEATURE_NAMES, VoronoiGraph, node_features, pair_features, voronoi_graph
 from .vrf_model import DOORWAY, VRFModel
 
@@ -190,7 +193,7 @@ def segment_vrf(free: np.ndarray, resolution: float, model: VRFModel | None = No
                 merge_border_fraction: float = 0.3, merge_score_threshold: float | None = 1.5,
                 node_spacing_m: float = 0.3, min_cut_spacing_m: float = 0.35,
                 spur_length_m: float = 0.3, small_obstacle_m: float = SMALL_OBSTACLE_M, working_resolution_m: float = 0.05,
-                bp_iterations: int = 30) -> np.ndarray:
+                bp_iterations: int = 30, max_cell_opening_m: float = 2.6, jamb_tip_radius_m: float = 0.35) -> np.ndarray:
     """VRF room segmentation of a free-space mask.
 
     Parameters
@@ -225,6 +228,11 @@ def segment_vrf(free: np.ndarray, resolution: float, model: VRFModel | None = No
         are grown back at full resolution.
     bp_iterations : int
         Loopy belief propagation iterations.
+    max_cell_opening_m : float
+        A small room whose opening runs between two wall tips at most this far apart
+        is split off (:func:`selros_segmenters.voronoi.split_open_cells`); 0 turns this off.
+    jamb_tip_radius_m : float
+        The smaller disc of :func:`selros_segmenters.voronoi.cell_wall_tips`; 0: one disc only.
 
     Returns
     -------
@@ -242,7 +250,8 @@ def segment_vrf(free: np.ndarray, resolution: float, model: VRFModel | None = No
                             bp_iterations=bp_iterations)
     return cut_at_doorways(doorways, doorway_threshold=doorway_threshold, min_room_area_m2=min_room_area_m2,
                            max_merge_area_m2=max_merge_area_m2, merge_border_fraction=merge_border_fraction,
-                           merge_score_threshold=merge_score_threshold, min_cut_spacing_m=min_cut_spacing_m)
+                           merge_score_threshold=merge_score_threshold, min_cut_spacing_m=min_cut_spacing_m,
+                           max_cell_opening_m=max_cell_opening_m, jamb_tip_radius_m=jamb_tip_radius_m)
 
 
 @dataclass
@@ -260,6 +269,11 @@ class VRFDoorways:
     vrf: VRFGraph | None
     doorway: np.ndarray
     model: VRFModel
+
+    @property
+    def resolution(self) -> float:
+        """Metres per pixel of ``free``."""
+        return self.step / self.factor
 
     @cached_property
     def image(self) -> np.ndarray:
@@ -296,8 +310,10 @@ def cut_pieces(doorways: VRFDoorways, doorway_threshold: float, min_area_px: flo
 
 def cut_at_doorways(doorways: VRFDoorways, *, doorway_threshold: float = 0.1, min_room_area_m2: float = 1.0,
                     max_merge_area_m2: float = 40.0, merge_border_fraction: float = 0.3,
-                    merge_score_threshold: float | None = 1.5, min_cut_spacing_m: float = 0.35) -> np.ndarray:
-    """Segments of :func:`vrf_doorways`'s result: cut, merge, grow (parameters as :func:`segment_vrf`)."""
+                    merge_score_threshold: float | None = 1.5, min_cut_spacing_m: float = 0.35,
+                    max_cell_opening_m: float = 2.6, jamb_tip_radius_m: float = 0.35) -> np.ndarray:
+    """Segments of :func:`vrf_doorways`'s result: cut, merge, grow, split off open cells (parameters as
+    :func:`segment_vrf`)."""
     step, vrf, doorway = doorways.step, doorways.vrf, doorways.doorway
     if merge_score_threshold is not None and not doorways.model.merge_stumps:
         raise SelrosError("merge_score_threshold is set but the VRF weights have no merge model; unset it or "
@@ -320,13 +336,21 @@ def cut_at_doorways(doorways: VRFDoorways, *, doorway_threshold: float = 0.1, mi
     free_cells = int(vrf.skeleton.free.sum())
     if pieces.max(initial=0) == 1 and free_cells >= 2 * min_area_px:
         pieces = _split_at_strongest_doorways(split, doorway[~vrf.nodes.is_junction], doorway_threshold, pieces)
-        if pieces.max(initial=0) == 1 and likely_several_rooms(vrf.skeleton, step):
-            warnings.warn(f"vrf returns the map as one segment ({free_cells * step ** 2:.1f} m² of free space, "
-                          "larger or longer than one room): no doorway separates pieces of at least "
-                          f"{min_room_area_m2} m² that the merge rules keep apart", SegmentationWarning, stacklevel=3)
     labels[doorways.window] = complete_segmentation(
         np.where(crop, fine_labels(pieces, doorways.factor, crop.shape), 0), crop)
+    labels = split_open_cells(labels, doorways.resolution, max_cell_opening_m, CELL_CLUTTER_AREA_M2,
+                              CELL_FREE_STANDING_AREA_M2, jamb_tip_radius_m)
+    if labels.max(initial=0) == 1 and free_cells >= 2 * min_area_px and likely_several_rooms(vrf.skeleton, step):
+        warnings.warn(f"vrf returns the map as one segment ({free_cells * step ** 2:.1f} m² of free space, "
+                      "larger or longer than one room): no doorway separates pieces of at least "
+                      f"{min_room_area_m2} m² that the merge rules keep apart", SegmentationWarning, stacklevel=3)
     return labels
+
+
+# Obstacles counted as free while open cells are found: the defaults of distance's and morphological's
+# clutter_area_m2 and free_standing_area_m2 (VRF's graph has its own rule, small_obstacle_m).
+CELL_CLUTTER_AREA_M2 = 0.25
+CELL_FREE_STANDING_AREA_M2 = 4.0
 
 
 SEVERAL_ROOMS_AREA_M2 = 40.0  # free space beyond what one room of a home holds
@@ -386,6 +410,10 @@ class VRFSegmenter(Segmenter):
         small_obstacle_m: float = Field(SMALL_OBSTACLE_M, ge=0, description="isolated obstacles fitting in a square of this side (chairs) are ignored when building the graph, m")
         working_resolution_m: float = Field(0.05, gt=0, description="the graph is built on a grid downsampled to about this resolution, m/px")
         bp_iterations: int = Field(30, ge=1, le=500, description="loopy belief propagation iterations")
+        max_cell_opening_m: float = Field(2.6, ge=0, description="a small room whose opening runs between two "
+                                          "wall tips at most this far apart is split off (cells open to an aisle); "
+                                          "0 turns this off, m")
+        jamb_tip_radius_m: float = Field(0.35, ge=0, le=CELL_TIP_RADIUS_M, description=JAMB_TIP_DESCRIPTION)
 
     def __init__(self, params=None) -> None:
         super().__init__(params)
@@ -407,4 +435,5 @@ class VRFSegmenter(Segmenter):
         p = self.params
         return cut_at_doorways(doorways, doorway_threshold=p.doorway_threshold, min_room_area_m2=p.min_room_area_m2,
                                max_merge_area_m2=p.max_merge_area_m2, merge_border_fraction=p.merge_border_fraction,
-                               merge_score_threshold=p.merge_score_threshold, min_cut_spacing_m=p.min_cut_spacing_m)
+                               merge_score_threshold=p.merge_score_threshold, min_cut_spacing_m=p.min_cut_spacing_m,
+                               max_cell_opening_m=p.max_cell_opening_m, jamb_tip_radius_m=p.jamb_tip_radius_m)

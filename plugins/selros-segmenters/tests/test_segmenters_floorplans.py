@@ -163,7 +163,7 @@ def cell_plan():
     return generate_floorplan(4, CELLS)
 
 
-@pytest.mark.parametrize("name", ["voronoi", "morphological", "distance"])
+@pytest.mark.parametrize("name", ["voronoi", "morphological", "distance", "vrf"])
 def test_rows_of_open_cells_are_split_into_their_cells(cell_plan, name):
     occupancy = OccupancyMap.from_free(cell_plan.free, cell_plan.resolution)
 

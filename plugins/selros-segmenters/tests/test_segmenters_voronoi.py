@@ -185,7 +185,7 @@ def test_cells_open_across_their_width_are_split_off_and_corridors_are_not():
         assert np.bincount(labels[rooms == room]).max() >= 0.9 * (rooms == room).sum()
 
 
-@pytest.mark.parametrize("name", ["voronoi", "distance", "morphological"])
+@pytest.mark.parametrize("name", ["voronoi", "distance", "morphological", "vrf"])
 def test_a_pillar_against_a_cells_side_wall_does_not_hide_the_walls_end(name):
     import cv2
 

@@ -72,7 +72,9 @@ def room_row(rooms: int, side_m: float, resolution: float = 0.05) -> np.ndarray:
 
 
 # Merge rules that join every piece: the fallback cannot split either, whatever the map.
-MERGE_EVERYTHING = {"merge_border_fraction": 0.001, "max_merge_area_m2": 1e6, "merge_score_threshold": None}
+# Every piece merges, and no open cell is split off afterwards (the 0.9 m doors of room_row would be openings).
+MERGE_EVERYTHING = {"merge_border_fraction": 0.001, "max_merge_area_m2": 1e6, "merge_score_threshold": None,
+                    "max_cell_opening_m": 0.0}
 
 
 def test_a_single_room_stays_one_segment_without_a_warning():
@@ -101,6 +103,11 @@ def test_rooms_left_in_one_segment_say_so(rooms, side_m):
         labels = segment_vrf(free, 0.05, **MERGE_EVERYTHING)
     assert labels.max() == 1
     assert segment_vrf(free, 0.05).max() >= 2
+    # Small rooms behind narrow openings are split off after the merge, and then nothing is to be said.
+    if side_m < 3:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", SegmentationWarning)
+            assert segment_vrf(free, 0.05, **{**MERGE_EVERYTHING, "max_cell_opening_m": 2.6}).max() >= 2
 
 
 def test_the_several_rooms_criterion_by_area_and_by_length():
