@@ -44,7 +44,7 @@ class HomeKind:
     clutter: tuple[int, int]  # range of further small objects per room
     house_scale: tuple[float, float]  # range of the scale of a ProcTHOR house's floor plan (not its objects)
     # the vrf segmenter's params when the corpus uses it: all those that shape S, so that S keeps imitating the
-    # authors' VRF when vrf's own defaults change (no learned merge: theirs over-segments)
+    # authors' VRF when vrf's own defaults change (no learned merge: theirs over-segments; no split of open cells)
     vrf_params: dict[str, float | None]
 
 
@@ -54,12 +54,13 @@ HOME_KINDS: dict[str, HomeKind] = {
                               (0.1, (), ("Bathroom",))),
                     extra_living=(0,), extra_other=(None,), room_scale=(0.55, 1.1), clutter=(0, 4), house_scale=(0.8, 1.0),
                     vrf_params={"min_room_area_m2": 0.5, "max_merge_area_m2": 2.0, "doorway_threshold": 0.05,
-                                "min_cut_spacing_m": 0.4, "merge_border_fraction": 0.2, "merge_score_threshold": None}),
+                                "min_cut_spacing_m": 0.4, "merge_border_fraction": 0.2, "merge_score_threshold": None,
+                                "max_cell_opening_m": 0.0}),
     "025m": HomeKind(programs=((1.0, (), ()),), extra_living=(0, 1, 2, 2), extra_other=(None, "Bathroom", "Kitchen"),
                      room_scale=(0.3, 0.5), clutter=(4, 10), house_scale=(0.7, 0.85),
                      vrf_params={"min_room_area_m2": 0.4, "max_merge_area_m2": 1.5, "doorway_threshold": 0.04,
                                  "min_cut_spacing_m": 0.35, "merge_border_fraction": 0.35,
-                                 "merge_score_threshold": None}),
+                                 "merge_score_threshold": None, "max_cell_opening_m": 0.0}),
 }
 
 
