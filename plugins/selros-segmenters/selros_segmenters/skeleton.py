@@ -468,6 +468,9 @@ class ChainProfiles:
         Extremes of the ``reach`` profile values just before / after the pixel
         (end junctions included, see :func:`chain_clearance`); +inf / -inf where
         the window is empty.
+    profiles : (P,) float array
+        The profiles laid end to end, ``reach`` NaNs before, between and after them.
+    positions : (M,) int array, the index of every chain pixel in ``profiles``
     """
 
     pixels: np.ndarray
@@ -477,6 +480,8 @@ class ChainProfiles:
     after_min: np.ndarray
     before_max: np.ndarray
     after_max: np.ndarray
+    profiles: np.ndarray
+    positions: np.ndarray
 
 
 def chain_profiles(graph: "SkeletonGraph", skeleton: FreeSpaceSkeleton, reach: int) -> ChainProfiles:
@@ -503,7 +508,8 @@ def chain_profiles(graph: "SkeletonGraph", skeleton: FreeSpaceSkeleton, reach: i
         cursor += len(profile) + reach
     if not pieces:
         empty = np.empty(0)
-        return ChainProfiles(np.empty((0, 2), np.int64), np.empty(0, np.int64), empty, empty, empty, empty, empty)
+        return ChainProfiles(np.empty((0, 2), np.int64), np.empty(0, np.int64), empty, empty, empty, empty, empty,
+                             np.full(2 * reach, np.nan), np.empty(0, np.int64))
     values = np.concatenate([np.full(reach, np.nan, dtype=np.float32)] + pieces + [np.full(reach, np.nan, np.float32)])
     low = np.where(np.isnan(values), np.inf, values)
     high = np.where(np.isnan(values), -np.inf, values)
@@ -513,7 +519,7 @@ def chain_profiles(graph: "SkeletonGraph", skeleton: FreeSpaceSkeleton, reach: i
     return ChainProfiles(
         pixels=np.concatenate(pixel_list), chain=np.concatenate(chain_ids), value=values[at].astype(np.float64),
         before_min=forward_min[at - reach], after_min=forward_min[at + 1],
-        before_max=forward_max[at - reach], after_max=forward_max[at + 1])
+        before_max=forward_max[at - reach], after_max=forward_max[at + 1], profiles=values, positions=at)
 
 
 def fill_small_obstacles(free: np.ndarray, max_extent_px: float) -> np.ndarray:

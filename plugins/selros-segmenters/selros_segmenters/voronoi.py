@@ -37,6 +37,7 @@ from .common import (
     without_clutter,
 )
 from .skeleton import (
+    ChainProfiles,
     FreeSpaceSkeleton,
     SkeletonGraph,
     basis_points,
@@ -50,7 +51,7 @@ from .skeleton import (
 
 def critical_points(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, max_passage_px: float,
                     window_px: float, rise_ratio: float, min_spacing_px: float,
-                    tolerance_px: float = 0.0) -> list[tuple[int, int]]:
+                    tolerance_px: float = 0.0, stop_ratio: float = 0.0) -> list[tuple[int, int]]:
     """Skeleton pixels where the clearance has a pronounced local minimum along the skeleton.
 
     Parameters
@@ -70,16 +71,25 @@ def critical_points(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, max_passa
     tolerance_px : float
         A point counts as a minimum when no clearance within the window is smaller
         by more than this (a doorway as wide as the corridor it opens onto).
+    stop_ratio : float
+        When positive, on each side only the stretch before the clearance first reaches
+        ``stop_ratio`` times the point's is checked for narrower places: beyond it lies the room
+        the passage opens into, and a narrower place there (a gap between a cabinet and the far
+        wall) belongs to that room. 0 checks the whole window.
 
     Returns
     -------
     list of (row, col), narrowest first.
     """
-    profiles = chain_profiles(graph, skeleton, int(round(window_px)))
+    reach = max(1, int(round(window_px)))
+    profiles = chain_profiles(graph, skeleton, reach)
     value = profiles.value
     critical = ((2 * value <= max_passage_px) & np.isfinite(profiles.before_min) & np.isfinite(profiles.after_min)
-                & (value <= profiles.before_min + tolerance_px) & (value <= profiles.after_min + tolerance_px)
                 & (np.maximum(profiles.before_max, profiles.after_max) >= rise_ratio * value))
+    if stop_ratio > 0:
+        critical[critical] = _minimum_until_rise(profiles, np.flatnonzero(critical), reach, stop_ratio, tolerance_px)
+    else:
+        critical &= (value <= profiles.before_min + tolerance_px) & (value <= profiles.after_min + tolerance_px)
     candidates = [(float(value[i]), int(profiles.pixels[i, 0]), int(profiles.pixels[i, 1]))
                   for i in np.flatnonzero(critical)]
     candidates.sort()
@@ -91,6 +101,24 @@ def critical_points(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, max_passa
             kept.append((row, col))
             cv2.circle(blocked, (col, row), radius, 1, -1)
     return kept
+
+
+def _minimum_until_rise(profiles: ChainProfiles, index: np.ndarray, reach: int, stop_ratio: float,
+                        tolerance_px: float) -> np.ndarray:
+    """Whether each chain pixel ``index`` is a minimum (within ``tolerance_px``) on both sides up to where the
+    clearance first reaches ``stop_ratio`` times its own, within ``reach`` (see :func:`critical_points`)."""
+    windows = np.lib.stride_tricks.sliding_window_view(np.nan_to_num(profiles.profiles, nan=np.inf), reach)
+    at = profiles.positions[index]
+    value = profiles.value[index]
+    is_minimum = np.ones(index.size, dtype=bool)
+    for start in range(0, index.size, 4096):  # bounded memory: 4096 windows of each side at a time
+        part = slice(start, start + 4096)
+        for window in (windows[at[part] + 1], windows[at[part] - reach][:, ::-1]):  # nearest value first
+            risen = window >= stop_ratio * value[part, None]
+            stop = np.where(risen.any(axis=1), risen.argmax(axis=1), reach)
+            before_rise = np.where(np.arange(reach) < stop[:, None], window, np.inf).min(axis=1)
+            is_minimum[part] &= value[part] <= before_rise + tolerance_px
+    return is_minimum
 
 
 def runs_along_passage(free: np.ndarray, point: tuple[int, int], end: tuple[int, int], half_length_px: float,
@@ -523,7 +551,8 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
                     merge_border_fraction: float = 0.2, clearance_tolerance_m: float = 0.05, spur_length_m: float = 0.3,
                     working_resolution_m: float = 0.05, clutter_area_m2: float = 0.25,
                     free_standing_area_m2: float = 4.0, max_cell_opening_m: float = 2.6,
-                    jamb_tip_radius_m: float = 0.35, straight_face_m: float = 0.3) -> np.ndarray:
+                    jamb_tip_radius_m: float = 0.35, straight_face_m: float = 0.3,
+                    minimum_stop_ratio: float = 2.0) -> np.ndarray:
     """Voronoi room segmentation of a free-space mask.
 
     Parameters
@@ -576,6 +605,11 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
         this far on both sides of the line's end (:func:`runs_along_passage`) to free-standing
         furniture (:func:`free_furniture`: a table or desk beside a wall narrows a room, a doorway
         lies between jambs); 0 turns this off.
+    minimum_stop_ratio : float
+        Nothing along the skeleton may be narrower than a critical point only up to where the
+        clearance has grown by this factor on each side (the room the passage opens into; a gap
+        between furniture and the room's far wall no longer hides its door); 0 checks the whole
+        ``rise_window_m`` (see :func:`critical_points`).
 
     Returns
     -------
@@ -598,7 +632,7 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
         clearance_tolerance_m=clearance_tolerance_m, spur_length_m=spur_length_m,
         working_resolution_m=working_resolution_m, clutter_area_m2=clutter_area_m2,
         free_standing_area_m2=free_standing_area_m2, max_cell_opening_m=max_cell_opening_m,
-        jamb_tip_radius_m=jamb_tip_radius_m, straight_face_m=straight_face_m)
+        jamb_tip_radius_m=jamb_tip_radius_m, straight_face_m=straight_face_m, minimum_stop_ratio=minimum_stop_ratio)
     return labels
 
 
@@ -607,7 +641,8 @@ def _segment_voronoi_crop(free: np.ndarray, resolution: float, *, min_room_area_
                           rise_ratio: float, min_critical_spacing_m: float, merge_border_fraction: float,
                           clearance_tolerance_m: float, spur_length_m: float, working_resolution_m: float,
                           clutter_area_m2: float, free_standing_area_m2: float,
-                          max_cell_opening_m: float, jamb_tip_radius_m: float, straight_face_m: float) -> np.ndarray:
+                          max_cell_opening_m: float, jamb_tip_radius_m: float, straight_face_m: float,
+                          minimum_stop_ratio: float) -> np.ndarray:
     factor = working_factor(resolution, working_resolution_m, free.shape)
     coarse = coarse_free(without_clutter(free, clutter_area_m2 / resolution**2,
                                          free_standing_area_m2 / resolution**2), factor)
@@ -617,7 +652,7 @@ def _segment_voronoi_crop(free: np.ndarray, resolution: float, *, min_room_area_
     skeleton = free_space_skeleton(coarse, spur_length_m / step)
     graph = skeleton_graph(skeleton.skeleton)
     points = critical_points(skeleton, graph, max_passage_width_m / step, rise_window_m / step, rise_ratio,
-                             min_critical_spacing_m / step, clearance_tolerance_m / step)
+                             min_critical_spacing_m / step, clearance_tolerance_m / step, minimum_stop_ratio)
     if straight_face_m > 0:
         furniture = free_furniture(coarse, step)
         if furniture.any():
@@ -678,6 +713,7 @@ class VoronoiSegmenter(Segmenter):
         max_cell_opening_m: float = Field(2.6, ge=0, description="a small room whose opening runs between two wall tips at most this far apart is split off (cells open to an aisle); 0 turns this off, m")
         jamb_tip_radius_m: float = Field(0.35, ge=0, le=CELL_TIP_RADIUS_M, description=JAMB_TIP_DESCRIPTION)
         straight_face_m: float = Field(0.3, ge=0, description="no cut where a critical line runs from a wall face running straight this far on both sides of its end to free-standing furniture (a table beside a wall); 0 turns this off, m")
+        minimum_stop_ratio: float = Field(2.0, ge=0, description="nothing along the skeleton may be narrower than a critical point up to where the clearance has grown by this factor on each side (the room beyond); 0 checks the whole rise window")
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
         p = self.params
@@ -689,4 +725,5 @@ class VoronoiSegmenter(Segmenter):
             clearance_tolerance_m=p.clearance_tolerance_m, spur_length_m=p.spur_length_m,
             working_resolution_m=p.working_resolution_m, clutter_area_m2=p.clutter_area_m2,
             free_standing_area_m2=p.free_standing_area_m2, max_cell_opening_m=p.max_cell_opening_m,
-            jamb_tip_radius_m=p.jamb_tip_radius_m, straight_face_m=p.straight_face_m)
+            jamb_tip_radius_m=p.jamb_tip_radius_m, straight_face_m=p.straight_face_m,
+            minimum_stop_ratio=p.minimum_stop_ratio)
