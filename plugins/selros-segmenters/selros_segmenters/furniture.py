@@ -32,8 +32,11 @@ STATISTICS = {
     "narrowed_doorways": "doorways with furniture within 0.5 m of the opening, %",
     "doorway_narrowing": "mean loss of a doorway's clearance to furniture, %",
     "furnished_openings": "doorways with solid furniture (blobs of >= 0.1 m²) within 0.3 m of the opening, %",
+    "slit_ends_per_100m2": "dead ends of the furnished plan's skeleton (as voronoi computes it) in gaps under 0.5 m "
+                           "wide beside furniture, per 100 m²",
 }
 SOLID_BLOB_M2 = 0.1
+SLIT_WIDTH_M = 0.5
 
 
 def _rooms_on_free(rooms: np.ndarray, free: np.ndarray) -> np.ndarray:
@@ -141,4 +144,19 @@ def furniture_statistics(free: np.ndarray, furnished: np.ndarray, rooms: np.ndar
         "narrowed_doorways": 100 * float(np.mean(narrowed)) if narrowed else 0.0,
         "doorway_narrowing": 100 * float(np.mean(narrowing)) if narrowing else 0.0,
         "furnished_openings": 100 * float(np.mean(furnished_openings)) if furnished_openings else 0.0,
+        "slit_ends_per_100m2": 100 * _slit_ends(free, furnished, resolution) / free_m2,
     }
+
+
+def _slit_ends(free: np.ndarray, furnished: np.ndarray, resolution: float) -> int:
+    """Dead ends of the skeleton of ``furnished`` (voronoi's clutter and free-standing blobs counted as free, side
+    branches pruned) in gaps narrower than ``SLIT_WIDTH_M`` with furniture within their clearance (plus 1.5 px):
+    a slit between a cabinet and a wall, which voronoi's skeleton enters."""
+    solid = without_clutter(furnished, 0.25 / resolution**2, 4.0 / resolution**2)
+    skeleton = free_space_skeleton(solid, 0.3 / resolution)
+    lines = skeleton.skeleton.astype(np.uint8)
+    around = cv2.filter2D(lines, -1, np.ones((3, 3), np.float32), borderType=cv2.BORDER_CONSTANT)
+    to_furniture = cv2.distanceTransform((~(free & ~solid)).astype(np.uint8), cv2.DIST_L2, 5)
+    ends = ((lines > 0) & (around == 2) & (2 * skeleton.clearance * resolution < SLIT_WIDTH_M)
+            & (to_furniture <= skeleton.clearance + 1.5))
+    return int(ends.sum())
