@@ -21,6 +21,7 @@ from selros_core.types import OccupancyMap
 
 from .common import (
     RoomAreaParams,
+    level_labels,
     paint_levels,
     segment_by_seeds,
     threshold_levels,
@@ -32,7 +33,8 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, *, min_room_
                           max_room_area_m2: float = 10.0, min_free_area_m2: float = 0.1,
                           erosion_step_m: float = 0.1, clutter_area_m2: float = 0.25,
                           keep_large_cores: bool = True, free_standing_area_m2: float = 4.0,
-                          max_cell_opening_m: float = 2.6, jamb_tip_radius_m: float = 0.35) -> np.ndarray:
+                          max_cell_opening_m: float = 2.6, jamb_tip_radius_m: float = 0.35,
+                          corridor_core_area_m2: float = 0.0) -> np.ndarray:
     """Segment a map into rooms by repeated erosion of its free space.
 
     Parameters
@@ -89,13 +91,16 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, *, min_room_
     """
     labels = segment_by_seeds(occupancy, resolution, min_free_area_m2, min_room_area_m2, max_room_area_m2,
                               erosion_step_m, clutter_area_m2,
-                              lambda free, min_px, max_px: erosion_seeds(free, min_px, max_px, keep_large_cores),
+                              lambda free, min_px, max_px: erosion_seeds(
+                                  free, min_px, max_px, keep_large_cores,
+                                  corridor_core_area_m2 / max(erosion_step_m, resolution)**2),
                               free_standing_area_m2)
     return split_open_cells(labels, resolution, max_cell_opening_m, clutter_area_m2, free_standing_area_m2,
                             jamb_tip_radius_m)
 
 
-def erosion_seeds(free: np.ndarray, min_px: float, max_px: float, keep_large_cores: bool = True) -> np.ndarray:
+def erosion_seeds(free: np.ndarray, min_px: float, max_px: float, keep_large_cores: bool = True,
+                  corridor_min_px: float = 0.0) -> np.ndarray:
     """Room cores: components that fall within the area limits while free space is eroded pixel by pixel.
 
     Parameters
@@ -117,11 +122,12 @@ def erosion_seeds(free: np.ndarray, min_px: float, max_px: float, keep_large_cor
     # distance to the nearest non-free pixel (outside the map counts as such) exceeds k.
     distance = cv2.distanceTransform(np.pad(free, 1).astype(np.uint8), cv2.DIST_C, 3)[1:-1, 1:-1]
     levels = threshold_levels(distance, math.floor(max_px) + 1)
-    chosen = []
+    chosen, eroded = [], []
     still_eroded = np.ones(levels[0].area.size, dtype=bool)
     for index, level in enumerate(levels):
         if index:
-            still_eroded = (still_eroded & levels[index - 1].followed)[level.parent]
+            still_eroded = (still_eroded & ~chosen[-1] & levels[index - 1].followed)[level.parent]
+        eroded.append(still_eroded)
         chosen.append(still_eroded & (level.area >= min_px) & (level.area <= max_px))
         if keep_large_cores and index + 1 < len(levels):
             following = levels[index + 1]
@@ -129,7 +135,47 @@ def erosion_seeds(free: np.ndarray, min_px: float, max_px: float, keep_large_cor
             splits[following.parent[1:][following.area[1:] >= min_px]] = True
             chosen[-1] |= still_eroded & (level.area > max_px) & ~splits
         chosen[-1][0] = False
-    return paint_levels(distance, levels, chosen)
+    seeds = paint_levels(distance, levels, chosen)
+    if corridor_min_px > 0:
+        add_vanishing_cores(seeds, distance, levels, [e & ~c for e, c in zip(eroded, chosen)], min_px, max_px,
+                            corridor_min_px)
+    return seeds
+
+
+def add_vanishing_cores(seeds, distance, levels, eroded, min_px, max_px, corridor_min_px):
+    next_label = int(seeds.max()) + 1
+    next_labels = None
+    for index in range(len(levels) - 1):
+        level, following = levels[index], levels[index + 1]
+        candidate = eroded[index] & (level.area > max_px)
+        candidate[0] = False
+        if not candidate.any():
+            next_labels = None
+            continue
+        labels = next_labels if next_labels is not None else level_labels(distance, level)[0]
+        next_labels = level_labels(distance, following)[0]
+        big = (following.area >= min_px) & candidate[following.parent]
+        big[0] = False
+        survivors = np.zeros(labels.shape, dtype=np.uint8)
+        r0 = following.window[0].start - level.window[0].start
+        c0 = following.window[1].start - level.window[1].start
+        survivors[r0:r0 + next_labels.shape[0], c0:c0 + next_labels.shape[1]] = big[next_labels]
+        reach = following.threshold - level.threshold
+        grown = cv2.dilate(survivors, np.ones((2 * reach + 1, 2 * reach + 1), np.uint8)).astype(bool)
+        rest = candidate[labels] & ~grown
+        if not rest.any():
+            continue
+        count, pieces, stats, _ = cv2.connectedComponentsWithStats(rest.astype(np.uint8), connectivity=8,
+                                                                    ltype=cv2.CV_32S)
+        keep = stats[:, cv2.CC_STAT_AREA] >= corridor_min_px
+        keep[0] = False
+        if keep.any():
+            new = np.zeros(count, dtype=np.int32)
+            new[keep] = np.arange(next_label, next_label + int(keep.sum()))
+            next_label += int(keep.sum())
+            window = seeds[level.window]
+            painted = keep[pieces] & (window == 0)
+            window[painted] = new[pieces[painted]]
 
 
 class MorphologicalSegmenter(Segmenter):
@@ -151,6 +197,7 @@ class MorphologicalSegmenter(Segmenter):
                                           "wall tips at most this far apart is split off (cells open to an aisle); "
                                           "0 turns this off, m")
         jamb_tip_radius_m: float = Field(0.35, ge=0, le=CELL_TIP_RADIUS_M, description=JAMB_TIP_DESCRIPTION)
+        corridor_core_area_m2: float = Field(0.0, ge=0, description="corridor cores")
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
         return segment_morphological(occupancy.cells, occupancy.resolution, **self.params.model_dump())
