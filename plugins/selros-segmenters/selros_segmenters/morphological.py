@@ -5,7 +5,10 @@ the eroded free space are examined: a component whose area lies within the
 room-area limits has separated from the rest as a room core and is kept as a
 seed (and removed from further erosion); a component smaller than the lower
 limit can never become a room and is dropped; larger components are eroded
-further. Finally every free pixel is given the label of the nearest seed by a
+further. A corridor of even width erodes away along its whole length in one step
+while the rooms beside it still stand; the line it leaves last (a ridge of the
+distance map outside every room core) is kept as its core when it is long for its
+width. Finally every free pixel is given the label of the nearest seed by a
 wavefront through free space.
 """
 
@@ -21,12 +24,13 @@ from selros_core.types import OccupancyMap
 
 from .common import (
     RoomAreaParams,
-    level_labels,
     paint_levels,
     segment_by_seeds,
     threshold_levels,
 )
 from .voronoi import CELL_TIP_RADIUS_M, JAMB_TIP_DESCRIPTION, split_open_cells
+
+_SQUARE = np.ones((3, 3), dtype=np.uint8)
 
 
 def segment_morphological(occupancy: np.ndarray, resolution: float, *, min_room_area_m2: float = 0.4,
@@ -34,7 +38,7 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, *, min_room_
                           erosion_step_m: float = 0.1, clutter_area_m2: float = 0.25,
                           keep_large_cores: bool = True, free_standing_area_m2: float = 4.0,
                           max_cell_opening_m: float = 2.6, jamb_tip_radius_m: float = 0.35,
-                          corridor_core_area_m2: float = 0.0) -> np.ndarray:
+                          corridor_elongation: float = 0.0) -> np.ndarray:
     """Segment a map into rooms by repeated erosion of its free space.
 
     Parameters
@@ -68,6 +72,12 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, *, min_room_
         splitting into parts of at least ``min_room_area_m2`` (a corridor network of
         even width) is taken as a room core as it was before the last step; without
         this its space goes to the rooms around it.
+    corridor_elongation : float
+        A ridge of the eroded free space (the line a stretch of even width leaves when
+        it erodes away) that lies outside every room core, covers at least
+        ``min_room_area_m2`` and whose bounding box is at least this many times as long
+        as the stretch is wide becomes one more core: a corridor that vanishes while
+        the rooms beside it survive the erosion. 0 turns this off.
     max_cell_opening_m : float
         Rooms of 1.5-12 m² whose opening runs between two wall tips at most this far apart
         are split off afterwards (cells open to an aisle across most of their width; see
@@ -91,16 +101,15 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, *, min_room_
     """
     labels = segment_by_seeds(occupancy, resolution, min_free_area_m2, min_room_area_m2, max_room_area_m2,
                               erosion_step_m, clutter_area_m2,
-                              lambda free, min_px, max_px: erosion_seeds(
-                                  free, min_px, max_px, keep_large_cores,
-                                  corridor_core_area_m2 / max(erosion_step_m, resolution)**2),
+                              lambda free, min_px, max_px: erosion_seeds(free, min_px, max_px, keep_large_cores,
+                                                                                 corridor_elongation),
                               free_standing_area_m2)
     return split_open_cells(labels, resolution, max_cell_opening_m, clutter_area_m2, free_standing_area_m2,
                             jamb_tip_radius_m)
 
 
 def erosion_seeds(free: np.ndarray, min_px: float, max_px: float, keep_large_cores: bool = True,
-                  corridor_min_px: float = 0.0) -> np.ndarray:
+                  corridor_elongation: float = 0.0) -> np.ndarray:
     """Room cores: components that fall within the area limits while free space is eroded pixel by pixel.
 
     Parameters
@@ -111,6 +120,10 @@ def erosion_seeds(free: np.ndarray, min_px: float, max_px: float, keep_large_cor
     keep_large_cores : bool
         Also keep a component above ``max_px`` whose next erosion leaves no part of
         at least ``min_px``.
+    corridor_elongation : float
+        Also keep the ridges outside those cores of at least ``min_px`` pixels whose
+        bounding box is at least this many times as long as twice their depth
+        (:func:`corridor_ridges`); 0 keeps none.
 
     Returns
     -------
@@ -122,12 +135,11 @@ def erosion_seeds(free: np.ndarray, min_px: float, max_px: float, keep_large_cor
     # distance to the nearest non-free pixel (outside the map counts as such) exceeds k.
     distance = cv2.distanceTransform(np.pad(free, 1).astype(np.uint8), cv2.DIST_C, 3)[1:-1, 1:-1]
     levels = threshold_levels(distance, math.floor(max_px) + 1)
-    chosen, eroded = [], []
+    chosen = []
     still_eroded = np.ones(levels[0].area.size, dtype=bool)
     for index, level in enumerate(levels):
         if index:
-            still_eroded = (still_eroded & ~chosen[-1] & levels[index - 1].followed)[level.parent]
-        eroded.append(still_eroded)
+            still_eroded = (still_eroded & levels[index - 1].followed)[level.parent]
         chosen.append(still_eroded & (level.area >= min_px) & (level.area <= max_px))
         if keep_large_cores and index + 1 < len(levels):
             following = levels[index + 1]
@@ -136,46 +148,44 @@ def erosion_seeds(free: np.ndarray, min_px: float, max_px: float, keep_large_cor
             chosen[-1] |= still_eroded & (level.area > max_px) & ~splits
         chosen[-1][0] = False
     seeds = paint_levels(distance, levels, chosen)
-    if corridor_min_px > 0:
-        add_vanishing_cores(seeds, distance, levels, [e & ~c for e, c in zip(eroded, chosen)], min_px, max_px,
-                            corridor_min_px)
+    if corridor_elongation > 0:
+        ridges = corridor_ridges(distance, seeds == 0, min_px, corridor_elongation)
+        seeds[ridges > 0] = ridges[ridges > 0] + seeds.max()
     return seeds
 
 
-def add_vanishing_cores(seeds, distance, levels, eroded, min_px, max_px, corridor_min_px):
-    next_label = int(seeds.max()) + 1
-    next_labels = None
-    for index in range(len(levels) - 1):
-        level, following = levels[index], levels[index + 1]
-        candidate = eroded[index] & (level.area > max_px)
-        candidate[0] = False
-        if not candidate.any():
-            next_labels = None
-            continue
-        labels = next_labels if next_labels is not None else level_labels(distance, level)[0]
-        next_labels = level_labels(distance, following)[0]
-        big = (following.area >= min_px) & candidate[following.parent]
-        big[0] = False
-        survivors = np.zeros(labels.shape, dtype=np.uint8)
-        r0 = following.window[0].start - level.window[0].start
-        c0 = following.window[1].start - level.window[1].start
-        survivors[r0:r0 + next_labels.shape[0], c0:c0 + next_labels.shape[1]] = big[next_labels]
-        reach = following.threshold - level.threshold
-        grown = cv2.dilate(survivors, np.ones((2 * reach + 1, 2 * reach + 1), np.uint8)).astype(bool)
-        rest = candidate[labels] & ~grown
-        if not rest.any():
-            continue
-        count, pieces, stats, _ = cv2.connectedComponentsWithStats(rest.astype(np.uint8), connectivity=8,
-                                                                    ltype=cv2.CV_32S)
-        keep = stats[:, cv2.CC_STAT_AREA] >= corridor_min_px
-        keep[0] = False
-        if keep.any():
-            new = np.zeros(count, dtype=np.int32)
-            new[keep] = np.arange(next_label, next_label + int(keep.sum()))
-            next_label += int(keep.sum())
-            window = seeds[level.window]
-            painted = keep[pieces] & (window == 0)
-            window[painted] = new[pieces[painted]]
+def corridor_ridges(distance: np.ndarray, outside: np.ndarray, min_px: float, elongation: float) -> np.ndarray:
+    """Long plateaus of local maxima of a distance map: the lines corridors of even width leave last under erosion.
+
+    Parameters
+    ----------
+    distance : (H, W) float32 array
+        Chessboard distance of every pixel to the nearest non-free pixel.
+    outside : (H, W) bool array
+        Where ridges may lie (outside the room cores).
+    min_px : float
+        Smallest ridge, in pixels.
+    elongation : float
+        Smallest ratio of the longer side of a ridge's bounding box to the width of its
+        stretch (twice its distance value).
+
+    Returns
+    -------
+    (H, W) int32 array
+        The kept ridges (8-connected pixels of one distance value, none of whose
+        neighbours is farther from the walls) labelled 1..N, 0 elsewhere.
+    """
+    ridge = (distance >= cv2.dilate(distance, _SQUARE)) & (distance > 0) & outside
+    count, pieces, stats, _ = cv2.connectedComponentsWithStats(ridge.astype(np.uint8), connectivity=8,
+                                                                ltype=cv2.CV_32S)
+    depth = np.zeros(count, dtype=np.float32)
+    depth[pieces[ridge]] = distance[ridge]
+    length = np.maximum(stats[:, cv2.CC_STAT_WIDTH], stats[:, cv2.CC_STAT_HEIGHT])
+    keep = (stats[:, cv2.CC_STAT_AREA] >= min_px) & (length >= elongation * 2 * depth)
+    keep[0] = False
+    new_label = np.zeros(count, dtype=np.int32)
+    new_label[keep] = np.arange(1, int(keep.sum()) + 1, dtype=np.int32)
+    return new_label[pieces]
 
 
 class MorphologicalSegmenter(Segmenter):
@@ -197,7 +207,9 @@ class MorphologicalSegmenter(Segmenter):
                                           "wall tips at most this far apart is split off (cells open to an aisle); "
                                           "0 turns this off, m")
         jamb_tip_radius_m: float = Field(0.35, ge=0, le=CELL_TIP_RADIUS_M, description=JAMB_TIP_DESCRIPTION)
-        corridor_core_area_m2: float = Field(0.0, ge=0, description="corridor cores")
+        corridor_elongation: float = Field(0.0, ge=0, description="a ridge left by a stretch of even width "
+                                           "that erodes away outside every room core (a corridor) is a room core "
+                                           "when its length is at least this many times its width; 0 turns this off")
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
         return segment_morphological(occupancy.cells, occupancy.resolution, **self.params.model_dump())
