@@ -38,7 +38,7 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, *, min_room_
                           erosion_step_m: float = 0.1, clutter_area_m2: float = 0.25,
                           keep_large_cores: bool = True, free_standing_area_m2: float = 4.0,
                           max_cell_opening_m: float = 2.6, jamb_tip_radius_m: float = 0.35,
-                          corridor_elongation: float = 0.0) -> np.ndarray:
+                          corridor_elongation: float = 0.0, corridor_min_width_m: float = 0.0) -> np.ndarray:
     """Segment a map into rooms by repeated erosion of its free space.
 
     Parameters
@@ -78,6 +78,9 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, *, min_room_
         ``min_room_area_m2`` and whose bounding box is at least this many times as long
         as the stretch is wide becomes one more core: a corridor that vanishes while
         the rooms beside it survive the erosion. 0 turns this off.
+    corridor_min_width_m : float
+        Only stretches at least this wide, in metres, get such a core (not the gap
+        between a long table and a wall).
     max_cell_opening_m : float
         Rooms of 1.5-12 m² whose opening runs between two wall tips at most this far apart
         are split off afterwards (cells open to an aisle across most of their width; see
@@ -99,17 +102,19 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, *, min_room_
         For an empty, all-occupied or over-large map, a non-positive resolution,
         or area limits that are unordered or smaller than one pixel.
     """
+    def find_seeds(free: np.ndarray, min_cells: float, max_cells: float) -> np.ndarray:
+        cell_m = math.sqrt(min_room_area_m2 / min_cells)
+        return erosion_seeds(free, min_cells, max_cells, keep_large_cores, corridor_elongation,
+                             corridor_min_width_m / cell_m)
+
     labels = segment_by_seeds(occupancy, resolution, min_free_area_m2, min_room_area_m2, max_room_area_m2,
-                              erosion_step_m, clutter_area_m2,
-                              lambda free, min_px, max_px: erosion_seeds(free, min_px, max_px, keep_large_cores,
-                                                                                 corridor_elongation),
-                              free_standing_area_m2)
+                              erosion_step_m, clutter_area_m2, find_seeds, free_standing_area_m2)
     return split_open_cells(labels, resolution, max_cell_opening_m, clutter_area_m2, free_standing_area_m2,
                             jamb_tip_radius_m)
 
 
 def erosion_seeds(free: np.ndarray, min_px: float, max_px: float, keep_large_cores: bool = True,
-                  corridor_elongation: float = 0.0) -> np.ndarray:
+                  corridor_elongation: float = 0.0, corridor_min_width: float = 0.0) -> np.ndarray:
     """Room cores: components that fall within the area limits while free space is eroded pixel by pixel.
 
     Parameters
@@ -124,6 +129,8 @@ def erosion_seeds(free: np.ndarray, min_px: float, max_px: float, keep_large_cor
         Also keep the ridges outside those cores of at least ``min_px`` pixels whose
         bounding box is at least this many times as long as twice their depth
         (:func:`corridor_ridges`); 0 keeps none.
+    corridor_min_width : float
+        Only ridges of stretches at least this wide (twice their depth), in pixels.
 
     Returns
     -------
@@ -149,12 +156,13 @@ def erosion_seeds(free: np.ndarray, min_px: float, max_px: float, keep_large_cor
         chosen[-1][0] = False
     seeds = paint_levels(distance, levels, chosen)
     if corridor_elongation > 0:
-        ridges = corridor_ridges(distance, seeds == 0, min_px, corridor_elongation)
+        ridges = corridor_ridges(distance, seeds == 0, min_px, corridor_elongation, corridor_min_width)
         seeds[ridges > 0] = ridges[ridges > 0] + seeds.max()
     return seeds
 
 
-def corridor_ridges(distance: np.ndarray, outside: np.ndarray, min_px: float, elongation: float) -> np.ndarray:
+def corridor_ridges(distance: np.ndarray, outside: np.ndarray, min_px: float, elongation: float,
+                    min_width: float = 0.0) -> np.ndarray:
     """Long plateaus of local maxima of a distance map: the lines corridors of even width leave last under erosion.
 
     Parameters
@@ -168,6 +176,8 @@ def corridor_ridges(distance: np.ndarray, outside: np.ndarray, min_px: float, el
     elongation : float
         Smallest ratio of the longer side of a ridge's bounding box to the width of its
         stretch (twice its distance value).
+    min_width : float
+        Smallest width of the stretch (twice the ridge's distance value), in pixels.
 
     Returns
     -------
@@ -181,7 +191,7 @@ def corridor_ridges(distance: np.ndarray, outside: np.ndarray, min_px: float, el
     depth = np.zeros(count, dtype=np.float32)
     depth[pieces[ridge]] = distance[ridge]
     length = np.maximum(stats[:, cv2.CC_STAT_WIDTH], stats[:, cv2.CC_STAT_HEIGHT])
-    keep = (stats[:, cv2.CC_STAT_AREA] >= min_px) & (length >= elongation * 2 * depth)
+    keep = (stats[:, cv2.CC_STAT_AREA] >= min_px) & (length >= elongation * 2 * depth) & (2 * depth >= min_width)
     keep[0] = False
     new_label = np.zeros(count, dtype=np.int32)
     new_label[keep] = np.arange(1, int(keep.sum()) + 1, dtype=np.int32)
@@ -210,6 +220,8 @@ class MorphologicalSegmenter(Segmenter):
         corridor_elongation: float = Field(0.0, ge=0, description="a ridge left by a stretch of even width "
                                            "that erodes away outside every room core (a corridor) is a room core "
                                            "when its length is at least this many times its width; 0 turns this off")
+        corridor_min_width_m: float = Field(0.0, ge=0, description="only stretches at least this wide get such a "
+                                            "core (not the gap between a long table and a wall), m")
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
         return segment_morphological(occupancy.cells, occupancy.resolution, **self.params.model_dump())
