@@ -84,8 +84,9 @@ REPEAT_BELOW_S = 1.0  # slower calls are timed once
 # Each fold holds out a fifth of the maps of every part (dev maps, generated plans, homes); a candidate's
 # score is the mean over the parts of its mean IoU on the training folds.
 CV_GRIDS = {
-    "morphological": {"max_room_area_m2": [6.0, 10.0, 15.0], "max_cell_opening_m": [0.0, 2.6],
-                      "free_standing_area_m2": [0.0, 2.0, 4.0], "jamb_tip_radius_m": [0.0, 0.35]},
+    # max_cell_opening_m 2.6 and jamb_tip_radius_m 0.35 were chosen in every fold before the corridor ridges
+    "morphological": {"max_room_area_m2": [6.0, 10.0, 15.0], "free_standing_area_m2": [0.0, 2.0, 4.0],
+                      "corridor_elongation": [0.0, 3.0], "corridor_min_width_m": [0.0, 0.8]},
     "distance": {"clutter_area_m2": [0.1, 0.25], "max_cell_opening_m": [0.0, 2.6],
                  "free_standing_area_m2": [0.0, 2.0, 4.0], "jamb_tip_radius_m": [0.0, 0.35]},
     "voronoi": {"jamb_tip_radius_m": [0.0, 0.35], "free_standing_area_m2": [0.0, 4.0],
@@ -94,7 +95,7 @@ CV_GRIDS = {
     "vrf": {"max_cell_opening_m": [0.0, 2.6], "jamb_tip_radius_m": [0.0, 0.35]},
 }
 # A parameter that has no effect while another is 0: such candidates are scored once, at its first grid value.
-INERT_WHILE_OFF = {"jamb_tip_radius_m": "max_cell_opening_m"}
+INERT_WHILE_OFF = {"jamb_tip_radius_m": "max_cell_opening_m", "corridor_min_width_m": "corridor_elongation"}
 CV_FOLDS = 5
 CORPUS_PLANS = 120
 CELL_PLANS = 24  # plans of the floorplans generator's "cells" kind (rows of small cells open to aisles)

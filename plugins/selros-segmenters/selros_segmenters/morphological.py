@@ -38,7 +38,7 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, *, min_room_
                           erosion_step_m: float = 0.1, clutter_area_m2: float = 0.25,
                           keep_large_cores: bool = True, free_standing_area_m2: float = 4.0,
                           max_cell_opening_m: float = 2.6, jamb_tip_radius_m: float = 0.35,
-                          corridor_elongation: float = 0.0, corridor_min_width_m: float = 0.0) -> np.ndarray:
+                          corridor_elongation: float = 3.0, corridor_min_width_m: float = 0.8) -> np.ndarray:
     """Segment a map into rooms by repeated erosion of its free space.
 
     Parameters
@@ -217,10 +217,10 @@ class MorphologicalSegmenter(Segmenter):
                                           "wall tips at most this far apart is split off (cells open to an aisle); "
                                           "0 turns this off, m")
         jamb_tip_radius_m: float = Field(0.35, ge=0, le=CELL_TIP_RADIUS_M, description=JAMB_TIP_DESCRIPTION)
-        corridor_elongation: float = Field(0.0, ge=0, description="a ridge left by a stretch of even width "
+        corridor_elongation: float = Field(3.0, ge=0, description="a ridge left by a stretch of even width "
                                            "that erodes away outside every room core (a corridor) is a room core "
                                            "when its length is at least this many times its width; 0 turns this off")
-        corridor_min_width_m: float = Field(0.0, ge=0, description="only stretches at least this wide get such a "
+        corridor_min_width_m: float = Field(0.8, ge=0, description="only stretches at least this wide get such a "
                                             "core (not the gap between a long table and a wall), m")
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
