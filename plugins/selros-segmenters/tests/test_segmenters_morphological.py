@@ -1,10 +1,11 @@
 """The morphological segmenter: room cores found by repeated erosion."""
 
+import cv2
 import numpy as np
 from selros_core.registry import default_registry
 from selros_core.types import FREE, OCCUPIED, OccupancyMap
 
-from selros_segmenters.morphological import erosion_seeds, segment_morphological
+from selros_segmenters.morphological import corridor_ridges, erosion_seeds, segment_morphological
 
 RESOLUTION = 0.05
 
@@ -87,3 +88,58 @@ def test_a_corridor_that_erodes_away_unsplit_is_one_core():
     assert not np.isin(corridor_cores[1], kept[rooms > 1])
     lost = erosion_seeds(free, min_px=50, max_px=1000, keep_large_cores=False)
     assert not lost[rooms == 1].any()  # without the rule the corridor has no core: the offices grow over it
+
+
+def corridor_to_hall() -> tuple[np.ndarray, np.ndarray]:
+    """A 1.6 m x 20 m corridor between ten 3.8 m x 4 m offices (0.9 m doors), open across its width to an 8 m x 7 m hall.
+
+    Returns the occupancy cells and the rooms (1 = corridor, 2 = hall, 3-12 = offices).
+    """
+    rooms = np.zeros((px(10.4), px(28.4)), dtype=np.int32)
+    rooms[px(4.4):px(6.0), px(0.2):px(20.2)] = 1
+    rooms[px(1.7):px(8.7), px(20.2):px(28.2)] = 2
+    for index in range(5):
+        left = 0.2 + index * 4.0
+        for side, (top, bottom, door_top, door_bottom) in enumerate(((0.2, 4.2, 4.2, 4.4), (6.2, 10.2, 6.0, 6.2))):
+            label = 3 + 2 * index + side
+            rooms[px(top):px(bottom), px(left):px(left + 3.8)] = label
+            rooms[px(door_top):px(door_bottom), px(left + 1.4):px(left + 2.3)] = label
+    return np.where(rooms > 0, FREE, OCCUPIED).astype(np.uint8), rooms
+
+
+def best_iou(labels: np.ndarray, room: np.ndarray) -> float:
+    """IoU of a true room with the segment that covers most of it."""
+    segments, counts = np.unique(labels[room], return_counts=True)
+    return counts.max() / (room | (labels == segments[counts.argmax()])).sum()
+
+
+def test_a_corridor_that_vanishes_while_a_hall_survives_keeps_a_core():
+    cells, rooms = corridor_to_hall()
+    # The corridor erodes away at 0.8 m while the hall is still larger than max_room_area_m2, so the
+    # component never erodes away whole: only its ridge can seed the corridor.
+    labels = segment_morphological(cells, RESOLUTION)
+    assert best_iou(labels, rooms == 1) > 0.7
+    assert all(best_iou(labels, rooms == office) > 0.95 for office in range(3, 13))
+    without = segment_morphological(cells, RESOLUTION, corridor_elongation=0)
+    assert best_iou(without, rooms == 1) < 0.2  # the offices grow over the corridor
+    assert all(best_iou(without, rooms == office) < 0.9 for office in range(3, 13))
+
+
+def test_the_gap_between_a_long_table_and_a_wall_is_no_corridor():
+    cells = np.full((px(6.4), px(8.4)), OCCUPIED, dtype=np.uint8)
+    cells[px(0.2):px(6.2), px(0.2):px(8.2)] = FREE
+    cells[px(0.7):px(1.5), px(1.2):px(7.2)] = OCCUPIED  # a 6 m x 0.8 m table 0.5 m from the wall
+    assert segment_morphological(cells, RESOLUTION).max() == 1
+    assert segment_morphological(cells, RESOLUTION, corridor_min_width_m=0).max() == 2
+
+
+def test_corridor_ridges_keep_long_plateaus_outside_the_cores():
+    free = np.zeros((20, 60), dtype=bool)
+    free[2:8, 2:58] = True  # a stretch 6 px wide: its ridge is two rows at distance 3
+    free[10:18, 2:12] = True  # a square: its ridge is one short plateau
+    distance = cv2.distanceTransform(np.pad(free, 1).astype(np.uint8), cv2.DIST_C, 3)[1:-1, 1:-1]
+    ridges = corridor_ridges(distance, free, min_px=10, elongation=3)
+    assert ridges.max() == 1
+    assert (ridges > 0).sum() == 2 * 52 and ridges[4:6, 4:56].all()  # rows and columns at distance 3
+    assert corridor_ridges(distance, free, min_px=10, elongation=3, min_width=8).max() == 0
+    assert corridor_ridges(distance, np.zeros_like(free), min_px=10, elongation=3).max() == 0
