@@ -183,7 +183,9 @@ def corridor_ridges(distance: np.ndarray, outside: np.ndarray, min_px: float, el
     -------
     (H, W) int32 array
         The kept ridges (8-connected pixels of one distance value, none of whose
-        neighbours is farther from the walls) labelled 1..N, 0 elsewhere.
+        neighbours is farther from the walls) labelled 1..N, 0 elsewhere. Ridges that a
+        path inside ``outside`` joins without coming nearer to the walls than the
+        shallower of them are one corridor network and share a label.
     """
     ridge = (distance >= cv2.dilate(distance, _SQUARE)) & (distance > 0) & outside
     count, pieces, stats, _ = cv2.connectedComponentsWithStats(ridge.astype(np.uint8), connectivity=8,
@@ -193,9 +195,37 @@ def corridor_ridges(distance: np.ndarray, outside: np.ndarray, min_px: float, el
     length = np.maximum(stats[:, cv2.CC_STAT_WIDTH], stats[:, cv2.CC_STAT_HEIGHT])
     keep = (stats[:, cv2.CC_STAT_AREA] >= min_px) & (length >= elongation * 2 * depth) & (2 * depth >= min_width)
     keep[0] = False
-    new_label = np.zeros(count, dtype=np.int32)
-    new_label[keep] = np.arange(1, int(keep.sum()) + 1, dtype=np.int32)
-    return new_label[pieces]
+    network = np.zeros(count, dtype=np.int32)
+    network[keep] = corridor_networks(pieces, distance, outside, np.flatnonzero(keep))
+    return network[pieces]
+
+
+def corridor_networks(pieces: np.ndarray, distance: np.ndarray, outside: np.ndarray,
+                      kept: np.ndarray) -> np.ndarray:
+    """Network number 1..M of each kept ridge: ridges joined through ``outside`` at their own depth or deeper."""
+    where = np.zeros(int(pieces.max()) + 1, dtype=np.int64)
+    where[pieces.ravel()] = np.arange(pieces.size)  # one pixel of every ridge
+    first = where[kept]
+    depth = distance.ravel()[first]
+    parent = np.arange(kept.size)
+
+    def root(index: int) -> int:
+        while parent[index] != index:
+            index = parent[index]
+        return index
+
+    for value in np.unique(depth):
+        _, paths = cv2.connectedComponents(((distance >= value) & outside).astype(np.uint8), connectivity=8,
+                                           ltype=cv2.CV_32S)
+        leader: dict[int, int] = {}
+        for index in np.flatnonzero(depth >= value):
+            path = int(paths.ravel()[first[index]])
+            if path in leader:
+                parent[root(index)] = root(leader[path])
+            else:
+                leader[path] = index
+    roots = np.array([root(index) for index in range(kept.size)])
+    return (np.unique(roots, return_inverse=True)[1] + 1).astype(np.int32)
 
 
 class MorphologicalSegmenter(Segmenter):

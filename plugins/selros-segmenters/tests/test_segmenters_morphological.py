@@ -143,3 +143,17 @@ def test_corridor_ridges_keep_long_plateaus_outside_the_cores():
     assert (ridges > 0).sum() == 2 * 52 and ridges[4:6, 4:56].all()  # rows and columns at distance 3
     assert corridor_ridges(distance, free, min_px=10, elongation=3, min_width=8).max() == 0
     assert corridor_ridges(distance, np.zeros_like(free), min_px=10, elongation=3).max() == 0
+
+
+def test_ridges_of_one_corridor_network_share_a_label():
+    free = np.zeros((40, 120), dtype=bool)
+    free[2:8, 2:60] = True  # 6 px wide, ridge at distance 3
+    free[2:12, 60:118] = True  # 10 px wide, ridge at distance 5, joined to the first without narrowing
+    free[20:26, 2:60] = True  # 6 px wide, apart from both
+    free[12:20, 100:104] = True  # a 4 px passage: to reach the third stretch a path comes within 2 px of a wall
+    distance = cv2.distanceTransform(np.pad(free, 1).astype(np.uint8), cv2.DIST_C, 3)[1:-1, 1:-1]
+    ridges = corridor_ridges(distance, free, min_px=10, elongation=3)
+    first, second, third = ridges[4, 30], ridges[6, 90], ridges[22, 30]
+    assert first > 0 and first == second
+    assert third > 0 and third != first
+    assert ridges.max() == 2
