@@ -8,7 +8,7 @@ limit can never become a room and is dropped; larger components are eroded
 further. A corridor of even width erodes away along its whole length in one step
 while the rooms beside it still stand; the line it leaves last (a ridge of the
 distance map outside every room core) is kept as its core when it is long for its
-width. Finally every free pixel is given the label of the nearest seed by a
+width, one core for all the ridges of a corridor network. Finally every free pixel is given the label of the nearest seed by a
 wavefront through free space.
 """
 
@@ -77,7 +77,9 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, *, min_room_
         it erodes away) that lies outside every room core, covers at least
         ``min_room_area_m2`` and whose bounding box is at least this many times as long
         as the stretch is wide becomes one more core: a corridor that vanishes while
-        the rooms beside it survive the erosion. 0 turns this off.
+        the rooms beside it survive the erosion. Ridges joined by free space at least as
+        far from the walls as the shallower of them, outside the room cores, are one
+        corridor network and one core. 0 turns this off.
     corridor_min_width_m : float
         Only stretches at least this wide, in metres, get such a core (not the gap
         between a long table and a wall).
