@@ -6,6 +6,7 @@ from selros_core.metrics import segmentation_metrics
 
 from selros_segmenters.furniture import furniture_statistics
 from selros_segmenters.voronoi import segment_voronoi
+from selros_segmenters.vrf_train import generate_office
 
 RESOLUTION = 0.05
 
@@ -52,6 +53,20 @@ def test_a_gap_behind_a_cabinet_does_not_hide_the_office_door():
     # Up to where the office has widened to 1.5 times the door's clearance, the door is the narrowest.
     segments, iou = segments_and_iou(furnished, rooms, minimum_stop_ratio=1.5)
     assert segments == 4 and iou > 0.9
+
+
+def test_furniture_in_a_generated_office_no_longer_hides_a_door():
+    # Office 1001 of the benchmark's vrf_train part: checking the whole rise window, furniture beyond a door
+    # hides it (IoU 0.90); up to where the clearance has doubled (the default) the door is cut, as without furniture.
+    plain, furnished = generate_office(1001, furnished=False), generate_office(1001)
+
+    def iou(office, **params) -> float:
+        labels = segment_voronoi(office.free, office.resolution, **params)
+        return segmentation_metrics(office.rooms, labels, mask=office.free)["iou"]
+
+    assert iou(plain) > 0.97 and iou(plain, minimum_stop_ratio=0.0) > 0.97
+    assert iou(furnished, minimum_stop_ratio=0.0) < 0.93
+    assert iou(furnished) > 0.97
 
 
 def test_slit_statistic_counts_the_gaps_behind_cabinets():
