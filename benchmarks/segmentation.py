@@ -89,8 +89,9 @@ CV_GRIDS = {
                       "corridor_elongation": [0.0, 3.0], "corridor_min_width_m": [0.0, 0.8]},
     "distance": {"clutter_area_m2": [0.1, 0.25], "max_cell_opening_m": [0.0, 2.6],
                  "free_standing_area_m2": [0.0, 2.0, 4.0], "jamb_tip_radius_m": [0.0, 0.35]},
-    "voronoi": {"jamb_tip_radius_m": [0.0, 0.35], "free_standing_area_m2": [0.0, 4.0],
-                "straight_face_m": [0.0, 0.3, 0.5], "minimum_stop_ratio": [0.0, 1.5, 2.0]},
+    # max_cell_opening_m 2.6, jamb_tip_radius_m 0.35 and free_standing_area_m2 4.0 were chosen in every fold of the
+    # grids before minimum_stop_ratio (the last with all three: 36 candidates, 2300 s)
+    "voronoi": {"straight_face_m": [0.0, 0.3, 0.5], "minimum_stop_ratio": [0.0, 1.5, 2.0]},
     # vrf's doorway and merge thresholds are cross-validated on homes by benchmarks/segmentation_homes.py
     "vrf": {"max_cell_opening_m": [0.0, 2.6], "jamb_tip_radius_m": [0.0, 0.35]},
 }
