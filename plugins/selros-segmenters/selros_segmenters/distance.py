@@ -31,7 +31,7 @@ from .common import (
     segment_by_seeds,
     threshold_levels,
 )
-from .voronoi import CELL_TIP_RADIUS_M, JAMB_TIP_DESCRIPTION, split_open_cells
+from .voronoi import CELL_OPENING_DESCRIPTION, CELL_TIP_RADIUS_M, JAMB_TIP_DESCRIPTION, split_open_cells
 
 THRESHOLD_CHOICES = ("per-region", "global")
 
@@ -179,9 +179,7 @@ class DistanceSegmenter(Segmenter):
                                        "while room centres are searched, m²")
         free_standing_area_m2: float = Field(4.0, ge=0, description="compact obstacle blobs touching nothing "
                                              "(pillars, plants, solid tables) smaller than this are ignored too, m²")
-        max_cell_opening_m: float = Field(2.6, ge=0, description="a small room whose opening runs between two "
-                                          "wall tips at most this far apart is split off (cells open to an aisle); "
-                                          "0 turns this off, m")
+        max_cell_opening_m: float = Field(2.6, ge=0, description=CELL_OPENING_DESCRIPTION)
         jamb_tip_radius_m: float = Field(0.35, ge=0, le=CELL_TIP_RADIUS_M, description=JAMB_TIP_DESCRIPTION)
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:

@@ -28,7 +28,7 @@ from .common import (
     segment_by_seeds,
     threshold_levels,
 )
-from .voronoi import CELL_TIP_RADIUS_M, JAMB_TIP_DESCRIPTION, split_open_cells
+from .voronoi import CELL_OPENING_DESCRIPTION, CELL_TIP_RADIUS_M, JAMB_TIP_DESCRIPTION, split_open_cells
 
 _SQUARE = np.ones((3, 3), dtype=np.uint8)
 
@@ -245,9 +245,7 @@ class MorphologicalSegmenter(Segmenter):
                                        "room core")
         free_standing_area_m2: float = Field(4.0, ge=0, description="compact obstacle blobs touching nothing "
                                              "(pillars, plants, solid tables) smaller than this are ignored too, m²")
-        max_cell_opening_m: float = Field(2.6, ge=0, description="a small room whose opening runs between two "
-                                          "wall tips at most this far apart is split off (cells open to an aisle); "
-                                          "0 turns this off, m")
+        max_cell_opening_m: float = Field(2.6, ge=0, description=CELL_OPENING_DESCRIPTION)
         jamb_tip_radius_m: float = Field(0.35, ge=0, le=CELL_TIP_RADIUS_M, description=JAMB_TIP_DESCRIPTION)
         corridor_elongation: float = Field(3.0, ge=0, description="a ridge left by a stretch of even width "
                                            "that erodes away outside every room core (a corridor) is a room core "

@@ -317,6 +317,8 @@ CELL_TIP_RADIUS_M = 0.5  # wall tips are found in discs of this radius: walls up
 CELL_TIP_SHARE = 0.22  # of which obstacles cover at most this share
 # Set on generated cell plans (cabinets and pillars beside every opening at the door rate), as jamb_tip_radius_m:
 JAMB_TIP_SHARE = 0.25  # obstacle share of a wall tip in the smaller disc of jamb_tip_radius_m
+CELL_OPENING_DESCRIPTION = ("a small room whose opening runs between two wall tips at most this far apart is split "
+                            "off (cells open to an aisle); 0 turns this off, m")
 JAMB_TIP_DESCRIPTION = ("wall ends are also looked for in discs of this radius (at most the 0.5 m of the first "
                         "discs), where a cabinet or pillar against the end fills the larger disc; 0 turns this off, m")
 CELL_OPENING_SHARE = 0.35  # an open cell's opening makes at most this share of its perimeter
@@ -710,7 +712,7 @@ class VoronoiSegmenter(Segmenter):
         working_resolution_m: float = Field(0.05, gt=0, description="the skeleton is computed on a grid downsampled to about this resolution, m/px")
         clutter_area_m2: float = Field(0.25, ge=0, description="obstacle blobs smaller than this count as free while the skeleton is computed, m²")
         free_standing_area_m2: float = Field(4.0, ge=0, description="compact obstacle blobs touching nothing (pillars, plants, solid tables) smaller than this count as free for the skeleton too, m²")
-        max_cell_opening_m: float = Field(2.6, ge=0, description="a small room whose opening runs between two wall tips at most this far apart is split off (cells open to an aisle); 0 turns this off, m")
+        max_cell_opening_m: float = Field(2.6, ge=0, description=CELL_OPENING_DESCRIPTION)
         jamb_tip_radius_m: float = Field(0.35, ge=0, le=CELL_TIP_RADIUS_M, description=JAMB_TIP_DESCRIPTION)
         straight_face_m: float = Field(0.3, ge=0, description="no cut where a critical line runs from a wall face running straight this far on both sides of its end to free-standing furniture (a table beside a wall); 0 turns this off, m")
         minimum_stop_ratio: float = Field(2.0, ge=0, description="nothing along the skeleton may be narrower than a critical point up to where the clearance has grown by this factor on each side (the room beyond); 0 checks the whole rise window")

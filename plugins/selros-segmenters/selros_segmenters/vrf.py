@@ -50,7 +50,14 @@ from .skeleton import (
     skeleton_graph,
     working_factor,
 )
-from .voronoi import CELL_TIP_RADIUS_M, JAMB_TIP_DESCRIPTION, cut_at_critical_points, merge_pieces, split_open_cells
+from .voronoi import (
+    CELL_OPENING_DESCRIPTION,
+    CELL_TIP_RADIUS_M,
+    JAMB_TIP_DESCRIPTION,
+    cut_at_critical_points,
+    merge_pieces,
+    split_open_cells,
+)
 from .vrf_features import FEATURE_NAMES, PAIR_FEATURE_NAMES, VoronoiGraph, node_features, pair_features, voronoi_graph
 from .vrf_model import DOORWAY, VRFModel
 
@@ -410,9 +417,7 @@ class VRFSegmenter(Segmenter):
         small_obstacle_m: float = Field(SMALL_OBSTACLE_M, ge=0, description="isolated obstacles fitting in a square of this side (chairs) are ignored when building the graph, m")
         working_resolution_m: float = Field(0.05, gt=0, description="the graph is built on a grid downsampled to about this resolution, m/px")
         bp_iterations: int = Field(30, ge=1, le=500, description="loopy belief propagation iterations")
-        max_cell_opening_m: float = Field(2.6, ge=0, description="a small room whose opening runs between two "
-                                          "wall tips at most this far apart is split off (cells open to an aisle); "
-                                          "0 turns this off, m")
+        max_cell_opening_m: float = Field(2.6, ge=0, description=CELL_OPENING_DESCRIPTION)
         jamb_tip_radius_m: float = Field(0.35, ge=0, le=CELL_TIP_RADIUS_M, description=JAMB_TIP_DESCRIPTION)
 
     def __init__(self, params=None) -> None:
