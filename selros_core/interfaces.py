@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any, ClassVar, Iterable, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
+from .errors import SelrosError
 from .types import (
     DetectedObject,
     OccupancyMap,
@@ -41,10 +42,16 @@ class Plugin:
     Params: ClassVar[type[BaseModel]] = NoParams
 
     def __init__(self, params: BaseModel | Mapping[str, Any] | None = None) -> None:
-        if params is None or isinstance(params, Mapping):
+        if not isinstance(params, self.Params):
             from .registry import validated_params
 
-            params = validated_params(self.Params, params, f"{type(self).__name__} params")
+            where = f"{type(self).__name__} params"
+            if isinstance(params, BaseModel):  # another plugin's Params: its keys are checked against ours
+                params = params.model_dump()
+            elif not (params is None or isinstance(params, Mapping)):
+                raise SelrosError(f"{where} must be a dict or {type(self).__name__}.Params, got "
+                                  f"{type(params).__name__}")
+            params = validated_params(self.Params, params, where)
         self.params = params
 
 

@@ -6,7 +6,7 @@ import cv2
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from .checks import check_labels
+from .errors import SelrosError
 from .interfaces import RoomInterpreter
 from .mapio import check_resolution
 from .types import Boundary, OccupancyMap, RoomInfo
@@ -46,12 +46,22 @@ def interpret_rooms(labels: np.ndarray, resolution: float, adjacency_m: float = 
     -------
     dict of segment id -> :class:`RoomInfo`, with ``area_pct`` relative to all
     segmented area and ``centroid`` as (row, col) pixel coordinates.
+
+    Raises
+    ------
+    SelrosError
+        If ``labels`` is not a 2-D integer array or ``resolution`` not a positive number.
     """
     resolution = check_resolution(resolution, "interpret_rooms")
+    if not (isinstance(labels, np.ndarray) and labels.ndim == 2 and labels.dtype != np.bool_
+            and np.issubdtype(labels.dtype, np.integer)):
+        given = (f"a {labels.ndim}-D {labels.dtype} array" if isinstance(labels, np.ndarray)
+                 else type(labels).__name__)
+        raise SelrosError(f"interpret_rooms: labels must be a 2-D integer array (0 = no room, 1..N segments), "
+                          f"got {given}")
     ids = segment_ids(labels)
     if not ids:
         return {}
-    labels = check_labels(labels, np.shape(labels), "the input of interpret_rooms")
     counts = np.bincount(labels.ravel(), minlength=max(ids) + 1)
     total_area = float(counts[ids].sum())
     radius = max(1, int(round(adjacency_m / resolution)))

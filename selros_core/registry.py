@@ -412,7 +412,26 @@ RECIPE_DEFAULTS_FROM = {("segmenter", "vrf"): "selros-segmenters", ("detector", 
 
 
 def validated_params(model: type[BaseModel], params: Mapping[str, Any] | None, prefix: str) -> BaseModel:
-    """``params`` checked against a plugin's ``Params`` model; a :class:`SelrosError` naming every bad key."""
+    """``params`` checked against a plugin's ``Params`` model.
+
+    Parameters
+    ----------
+    model : pydantic model class
+        The plugin's ``Params``.
+    params : mapping or None
+        The given parameters (None: every default).
+    prefix : str
+        Where they come from, e.g. ``segmenter.params``: the start of each problem's dotted path.
+
+    Returns
+    -------
+    An instance of ``model``.
+
+    Raises
+    ------
+    SelrosError
+        Naming every bad key or value and what is valid (:func:`describe_validation_error`).
+    """
     from pydantic import ValidationError
 
     try:

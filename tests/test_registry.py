@@ -5,6 +5,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from pydantic import BaseModel
 
 from selros_core import Segmenter, SelrosError
 from selros_core.hookspecs import hookimpl
@@ -46,6 +47,15 @@ def test_a_plugin_built_directly_checks_a_dict_of_params_like_a_recipe():
     assert ComponentSegmenter().params == ComponentSegmenter.Params()
     with pytest.raises(SelrosError, match=r"^ComponentSegmenter params.erosion: unknown key; valid keys: erosion_px$"):
         ComponentSegmenter({"erosion": 3})
+    with pytest.raises(SelrosError, match=r"^ComponentSegmenter params must be a dict or ComponentSegmenter.Params, "
+                                          r"got str$"):
+        ComponentSegmenter("erosion_px=3")
+
+    class Other(BaseModel):
+        erosion: int = 3
+
+    with pytest.raises(SelrosError, match=r"params.erosion: unknown key"):  # another plugin's Params
+        ComponentSegmenter(Other())
 
 
 def test_a_parameter_given_to_a_plugin_without_parameters_says_it_takes_none():

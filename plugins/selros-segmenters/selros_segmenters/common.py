@@ -23,6 +23,13 @@ _CROSS = cv2.getStructuringElement(cv2.MORPH_CROSS, (3, 3))
 _CHUNK = 1 << 22
 
 
+# Obstacle blobs counted as floor while rooms are searched, by default: blobs under CLUTTER_AREA_M2 (chairs,
+# bins) and compact ones touching nothing under FREE_STANDING_AREA_M2 (pillars, plants, solid tables)
+# (`clutter_area_m2`, `free_standing_area_m2`; `vrf` uses them for its split of open cells).
+CLUTTER_AREA_M2 = 0.25
+FREE_STANDING_AREA_M2 = 4.0
+
+
 class RoomAreaParams(BaseModel):
     """Parameters every segmenter shares; each segmenter's ``Params`` derives from it.
 

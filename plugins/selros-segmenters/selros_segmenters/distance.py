@@ -25,6 +25,8 @@ from selros_core.interfaces import Segmenter
 from selros_core.types import OccupancyMap
 
 from .common import (
+    CLUTTER_AREA_M2,
+    FREE_STANDING_AREA_M2,
     ComponentLevel,
     RoomAreaParams,
     paint_levels,
@@ -39,7 +41,7 @@ THRESHOLD_CHOICES = ("per-region", "global")
 def segment_distance(occupancy: np.ndarray, resolution: float, *, min_room_area_m2: float = 1.0,
                      max_room_area_m2: float = 163.0, min_free_area_m2: float = 0.1,
                      threshold_step_m: float = 0.1, threshold_choice: str = "per-region",
-                     clutter_area_m2: float = 0.25, free_standing_area_m2: float = 4.0,
+                     clutter_area_m2: float = CLUTTER_AREA_M2, free_standing_area_m2: float = FREE_STANDING_AREA_M2,
                      max_cell_opening_m: float = 2.6, jamb_tip_radius_m: float = 0.35) -> np.ndarray:
     """Segment a map into rooms at the distance thresholds that yield the most rooms.
 
@@ -175,9 +177,9 @@ class DistanceSegmenter(Segmenter):
                                         "(cell size of the threshold grid), m")
         threshold_choice: Literal["per-region", "global"] = Field(
             "per-region", description="choose the threshold per branch of the component tree, or one for the map")
-        clutter_area_m2: float = Field(0.25, ge=0, description="obstacle blobs smaller than this are ignored "
+        clutter_area_m2: float = Field(CLUTTER_AREA_M2, ge=0, description="obstacle blobs smaller than this are ignored "
                                        "while room centres are searched, m²")
-        free_standing_area_m2: float = Field(4.0, ge=0, description="compact obstacle blobs touching nothing "
+        free_standing_area_m2: float = Field(FREE_STANDING_AREA_M2, ge=0, description="compact obstacle blobs touching nothing "
                                              "(pillars, plants, solid tables) smaller than this are ignored too, m²")
         max_cell_opening_m: float = Field(2.6, ge=0, description=CELL_OPENING_DESCRIPTION)
         jamb_tip_radius_m: float = Field(0.35, ge=0, le=CELL_TIP_RADIUS_M, description=JAMB_TIP_DESCRIPTION)

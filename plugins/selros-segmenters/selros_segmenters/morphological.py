@@ -23,6 +23,8 @@ from selros_core.interfaces import Segmenter
 from selros_core.types import OccupancyMap
 
 from .common import (
+    CLUTTER_AREA_M2,
+    FREE_STANDING_AREA_M2,
     RoomAreaParams,
     paint_levels,
     segment_by_seeds,
@@ -35,8 +37,8 @@ _SQUARE = np.ones((3, 3), dtype=np.uint8)
 
 def segment_morphological(occupancy: np.ndarray, resolution: float, *, min_room_area_m2: float = 0.4,
                           max_room_area_m2: float = 10.0, min_free_area_m2: float = 0.1,
-                          erosion_step_m: float = 0.1, clutter_area_m2: float = 0.25,
-                          keep_large_cores: bool = True, free_standing_area_m2: float = 4.0,
+                          erosion_step_m: float = 0.1, clutter_area_m2: float = CLUTTER_AREA_M2,
+                          keep_large_cores: bool = True, free_standing_area_m2: float = FREE_STANDING_AREA_M2,
                           max_cell_opening_m: float = 2.6, jamb_tip_radius_m: float = 0.35,
                           corridor_elongation: float = 3.0, corridor_min_width_m: float = 0.8) -> np.ndarray:
     """Segment a map into rooms by repeated erosion of its free space.
@@ -117,7 +119,8 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, *, min_room_
 
 def erosion_seeds(free: np.ndarray, min_px: float, max_px: float, keep_large_cores: bool = True,
                   corridor_elongation: float = 0.0, corridor_min_width: float = 0.0) -> np.ndarray:
-    """Room cores: components that fall within the area limits while free space is eroded pixel by pixel.
+    """Room cores: components that fall within the area limits while free space is eroded pixel by pixel,
+    and optionally the ridges that corridors leave outside them (:func:`corridor_ridges`).
 
     Parameters
     ----------
@@ -138,7 +141,7 @@ def erosion_seeds(free: np.ndarray, min_px: float, max_px: float, keep_large_cor
     -------
     (H, W) int32 array
         Room cores labelled 1..N (each the component as it was when it first fell
-        within the limits), 0 elsewhere.
+        within the limits; then one label per corridor network), 0 elsewhere.
     """
     # Eroding k times with a 3x3 square keeps exactly the pixels whose chessboard
     # distance to the nearest non-free pixel (outside the map counts as such) exceeds k.
@@ -204,7 +207,25 @@ def corridor_ridges(distance: np.ndarray, outside: np.ndarray, min_px: float, el
 
 def corridor_networks(pieces: np.ndarray, distance: np.ndarray, outside: np.ndarray,
                       kept: np.ndarray) -> np.ndarray:
-    """Network number 1..M of each kept ridge: ridges joined through ``outside`` at their own depth or deeper."""
+    """Network number 1..M of each kept ridge: ridges joined through ``outside`` at their own depth or deeper.
+
+    Parameters
+    ----------
+    pieces : (H, W) int array
+        Ridge labels 0..N (0 = no ridge), as :func:`corridor_ridges` finds them.
+    distance : (H, W) float32 array
+        The distance map the ridges come from.
+    outside : (H, W) bool array
+        Where the paths joining two ridges may run (outside the room cores).
+    kept : (K,) int array
+        The ridge labels to group.
+
+    Returns
+    -------
+    (K,) int32 array
+        The network of each kept ridge, 1..M: two ridges share one when a path inside
+        ``outside`` joins them without coming nearer to the walls than the shallower of them.
+    """
     where = np.zeros(int(pieces.max()) + 1, dtype=np.int64)
     where[pieces.ravel()] = np.arange(pieces.size)  # one pixel of every ridge
     first = where[kept]
@@ -238,12 +259,12 @@ class MorphologicalSegmenter(Segmenter):
         max_room_area_m2: float = Field(10.0, gt=0, description="largest area of an eroded room core, m²")
         erosion_step_m: float = Field(0.1, gt=0, description="depth eroded between two examinations "
                                       "(cell size of the erosion grid), m")
-        clutter_area_m2: float = Field(0.25, ge=0, description="obstacle blobs smaller than this are ignored "
+        clutter_area_m2: float = Field(CLUTTER_AREA_M2, ge=0, description="obstacle blobs smaller than this are ignored "
                                        "while room cores are searched, m²")
         keep_large_cores: bool = Field(True, description="a component above max_room_area_m2 that erodes "
                                        "away without splitting into room-sized parts (a corridor network) is a "
                                        "room core")
-        free_standing_area_m2: float = Field(4.0, ge=0, description="compact obstacle blobs touching nothing "
+        free_standing_area_m2: float = Field(FREE_STANDING_AREA_M2, ge=0, description="compact obstacle blobs touching nothing "
                                              "(pillars, plants, solid tables) smaller than this are ignored too, m²")
         max_cell_opening_m: float = Field(2.6, ge=0, description=CELL_OPENING_DESCRIPTION)
         jamb_tip_radius_m: float = Field(0.35, ge=0, le=CELL_TIP_RADIUS_M, description=JAMB_TIP_DESCRIPTION)

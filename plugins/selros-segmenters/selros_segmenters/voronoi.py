@@ -24,6 +24,8 @@ from selros_core.interfaces import Segmenter
 from selros_core.types import OccupancyMap
 
 from .common import (
+    CLUTTER_AREA_M2,
+    FREE_STANDING_AREA_M2,
     RoomAreaParams,
     area_limits_px,
     bounding_slices,
@@ -72,10 +74,11 @@ def critical_points(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, max_passa
         A point counts as a minimum when no clearance within the window is smaller
         by more than this (a doorway as wide as the corridor it opens onto).
     stop_ratio : float
-        When positive, on each side only the stretch before the clearance first reaches
+        When above 1, on each side only the stretch before the clearance first reaches
         ``stop_ratio`` times the point's is checked for narrower places: beyond it lies the room
         the passage opens into, and a narrower place there (a gap between a cabinet and the far
-        wall) belongs to that room. 0 checks the whole window.
+        wall) belongs to that room. 0 (or any value up to 1, which nothing could stop before)
+        checks the whole window.
 
     Returns
     -------
@@ -86,7 +89,7 @@ def critical_points(skeleton: FreeSpaceSkeleton, graph: SkeletonGraph, max_passa
     value = profiles.value
     critical = ((2 * value <= max_passage_px) & np.isfinite(profiles.before_min) & np.isfinite(profiles.after_min)
                 & (np.maximum(profiles.before_max, profiles.after_max) >= rise_ratio * value))
-    if stop_ratio > 0:
+    if stop_ratio > 1:
         critical[critical] = _minimum_until_rise(profiles, np.flatnonzero(critical), reach, stop_ratio, tolerance_px)
     else:
         critical &= (value <= profiles.before_min + tolerance_px) & (value <= profiles.after_min + tolerance_px)
@@ -492,7 +495,7 @@ def open_cells(pieces: np.ndarray, free: np.ndarray, clearance: np.ndarray, tips
 def split_open_cells(labels: np.ndarray, resolution: float, max_opening_m: float, clutter_area_m2: float,
                      free_standing_area_m2: float, jamb_tip_radius_m: float, min_area_m2: float = 1.5,
                      max_area_m2: float = 12.0) -> np.ndarray:
-    """:func:`open_cells` on a finished segmentation (``morphological``, ``distance``).
+    """:func:`open_cells` on a finished segmentation (``morphological``, ``distance``, ``vrf``).
 
     Parameters
     ----------
@@ -551,8 +554,8 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
                     max_merge_area_m2: float = 12.0, max_passage_width_m: float = 2.6,
                     rise_window_m: float = 3.5, rise_ratio: float = 1.5, min_critical_spacing_m: float = 0.3,
                     merge_border_fraction: float = 0.2, clearance_tolerance_m: float = 0.05, spur_length_m: float = 0.3,
-                    working_resolution_m: float = 0.05, clutter_area_m2: float = 0.25,
-                    free_standing_area_m2: float = 4.0, max_cell_opening_m: float = 2.6,
+                    working_resolution_m: float = 0.05, clutter_area_m2: float = CLUTTER_AREA_M2,
+                    free_standing_area_m2: float = FREE_STANDING_AREA_M2, max_cell_opening_m: float = 2.6,
                     jamb_tip_radius_m: float = 0.35, straight_face_m: float = 0.3,
                     minimum_stop_ratio: float = 2.0) -> np.ndarray:
     """Voronoi room segmentation of a free-space mask.
@@ -608,10 +611,11 @@ def segment_voronoi(free: np.ndarray, resolution: float, *, min_room_area_m2: fl
         furniture (:func:`free_furniture`: a table or desk beside a wall narrows a room, a doorway
         lies between jambs); 0 turns this off.
     minimum_stop_ratio : float
-        Nothing along the skeleton may be narrower than a critical point only up to where the
-        clearance has grown by this factor on each side (the room the passage opens into; a gap
-        between furniture and the room's far wall no longer hides its door); 0 checks the whole
-        ``rise_window_m`` (see :func:`critical_points`).
+        The search for a place narrower than a critical point ends, on each side, where the
+        clearance has grown by this factor (the room the passage opens into), so a gap between
+        furniture and the far wall of a room at least this many times as wide as its door does
+        not hide the door; 0 (or any value up to 1) searches the whole ``rise_window_m`` (see
+        :func:`critical_points`). The rise test itself always uses the whole window.
 
     Returns
     -------
@@ -710,12 +714,12 @@ class VoronoiSegmenter(Segmenter):
         clearance_tolerance_m: float = Field(0.05, ge=0, description="a point is a clearance minimum when nothing within the window is narrower by more than this, m")
         spur_length_m: float = Field(0.3, ge=0, description="skeleton side branches shorter than this plus the local clearance are pruned, m")
         working_resolution_m: float = Field(0.05, gt=0, description="the skeleton is computed on a grid downsampled to about this resolution, m/px")
-        clutter_area_m2: float = Field(0.25, ge=0, description="obstacle blobs smaller than this count as free while the skeleton is computed, m²")
-        free_standing_area_m2: float = Field(4.0, ge=0, description="compact obstacle blobs touching nothing (pillars, plants, solid tables) smaller than this count as free for the skeleton too, m²")
+        clutter_area_m2: float = Field(CLUTTER_AREA_M2, ge=0, description="obstacle blobs smaller than this count as free while the skeleton is computed, m²")
+        free_standing_area_m2: float = Field(FREE_STANDING_AREA_M2, ge=0, description="compact obstacle blobs touching nothing (pillars, plants, solid tables) smaller than this count as free for the skeleton too, m²")
         max_cell_opening_m: float = Field(2.6, ge=0, description=CELL_OPENING_DESCRIPTION)
         jamb_tip_radius_m: float = Field(0.35, ge=0, le=CELL_TIP_RADIUS_M, description=JAMB_TIP_DESCRIPTION)
         straight_face_m: float = Field(0.3, ge=0, description="no cut where a critical line runs from a wall face running straight this far on both sides of its end to free-standing furniture (a table beside a wall); 0 turns this off, m")
-        minimum_stop_ratio: float = Field(2.0, ge=0, description="nothing along the skeleton may be narrower than a critical point up to where the clearance has grown by this factor on each side (the room beyond); 0 checks the whole rise window")
+        minimum_stop_ratio: float = Field(2.0, ge=0, description="the search for a narrower place than a critical point along the skeleton ends where the clearance has grown by this factor on each side (the room beyond); 0 (or any value up to 1) searches the whole rise window")
 
     def segment(self, occupancy: OccupancyMap) -> np.ndarray:
         p = self.params

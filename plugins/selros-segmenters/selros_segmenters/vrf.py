@@ -33,6 +33,8 @@ from selros_core.interfaces import Segmenter
 from selros_core.types import OccupancyMap
 
 from .common import (
+    CLUTTER_AREA_M2,
+    FREE_STANDING_AREA_M2,
     RoomAreaParams,
     area_limits_px,
     bounding_slices,
@@ -345,19 +347,13 @@ def cut_at_doorways(doorways: VRFDoorways, *, doorway_threshold: float = 0.1, mi
         pieces = _split_at_strongest_doorways(split, doorway[~vrf.nodes.is_junction], doorway_threshold, pieces)
     labels[doorways.window] = complete_segmentation(
         np.where(crop, fine_labels(pieces, doorways.factor, crop.shape), 0), crop)
-    labels = split_open_cells(labels, doorways.resolution, max_cell_opening_m, CELL_CLUTTER_AREA_M2,
-                              CELL_FREE_STANDING_AREA_M2, jamb_tip_radius_m)
+    labels = split_open_cells(labels, doorways.resolution, max_cell_opening_m, CLUTTER_AREA_M2,  # the other segmenters'
+                              FREE_STANDING_AREA_M2, jamb_tip_radius_m)  # defaults: VRF's graph has small_obstacle_m
     if labels.max(initial=0) == 1 and free_cells >= 2 * min_area_px and likely_several_rooms(vrf.skeleton, step):
         warnings.warn(f"vrf returns the map as one segment ({free_cells * step ** 2:.1f} m² of free space, "
                       "larger or longer than one room): no doorway separates pieces of at least "
                       f"{min_room_area_m2} m² that the merge rules keep apart", SegmentationWarning, stacklevel=3)
     return labels
-
-
-# Obstacles counted as free while open cells are found: the defaults of distance's and morphological's
-# clutter_area_m2 and free_standing_area_m2 (VRF's graph has its own rule, small_obstacle_m).
-CELL_CLUTTER_AREA_M2 = 0.25
-CELL_FREE_STANDING_AREA_M2 = 4.0
 
 
 SEVERAL_ROOMS_AREA_M2 = 40.0  # free space beyond what one room of a home holds

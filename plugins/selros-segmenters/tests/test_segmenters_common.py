@@ -320,9 +320,12 @@ def test_a_ring_of_chairs_is_clutter_not_a_room(name):
     add_chair_ring(cells, 0.05)
     rooms = [room & (cells == FREE) for room in rooms]
     assert_rooms_found(SEGMENT_FUNCTIONS[name](cells, 0.05), cells, rooms)
-    # Kept as walls, the chairs enclose a space of their own (for morphological the band around them becomes a
-    # corridor core too, as a corridor ring round an inner block does).
-    assert SEGMENT_FUNCTIONS[name](cells, 0.05, clutter_area_m2=0, free_standing_area_m2=0).max() >= 3
+    # Kept as walls, the chairs enclose a space of their own; for morphological the band around them is a corridor
+    # core too, as a corridor ring round an inner block is (without corridor cores it is not).
+    kept = {"clutter_area_m2": 0, "free_standing_area_m2": 0}
+    assert SEGMENT_FUNCTIONS[name](cells, 0.05, **kept).max() == (4 if name == "morphological" else 3)
+    if name == "morphological":
+        assert SEGMENT_FUNCTIONS[name](cells, 0.05, corridor_elongation=0, **kept).max() == 3
 
 
 @pytest.mark.parametrize("name", SEGMENT_FUNCTIONS)

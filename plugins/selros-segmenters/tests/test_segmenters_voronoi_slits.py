@@ -41,7 +41,9 @@ def segments_and_iou(free: np.ndarray, rooms: np.ndarray, **params) -> tuple[int
     return scores["segments"], scores["iou"]
 
 
-def test_a_gap_behind_a_cabinet_does_not_hide_the_office_door():
+def test_a_gap_behind_a_cabinet_does_not_hide_the_door_of_an_office_that_widens_past_the_stop_ratio():
+    # These offices widen to about 1.6 times their door's clearance before the gap: a stop ratio of 1.5 is
+    # reached there, the default 2.0 is not (the other test covers the default on a generated office).
     free, furnished, rooms = offices_with_cabinets()
     for ratio in (0.0, 1.5):
         segments, iou = segments_and_iou(free, rooms, minimum_stop_ratio=ratio)
@@ -53,6 +55,9 @@ def test_a_gap_behind_a_cabinet_does_not_hide_the_office_door():
     # Up to where the office has widened to 1.5 times the door's clearance, the door is the narrowest.
     segments, iou = segments_and_iou(furnished, rooms, minimum_stop_ratio=1.5)
     assert segments == 4 and iou > 0.9
+    # A ratio up to 1 stops nowhere: the whole window is searched, as with 0.
+    assert segments_and_iou(furnished, rooms, minimum_stop_ratio=1.0) == segments_and_iou(furnished, rooms,
+                                                                                       minimum_stop_ratio=0.0)
 
 
 def test_furniture_in_a_generated_office_no_longer_hides_a_door():
