@@ -15,7 +15,16 @@ from selros_segmenters.skeleton import (
     skeleton_graph,
     thin,
 )
-from selros_segmenters.voronoi import VoronoiSegmenter, critical_points, free_furniture, merge_pieces, segment_voronoi
+from selros_segmenters.voronoi import (
+    JAMB_TIP_SHARE,
+    VoronoiSegmenter,
+    cell_wall_tips,
+    critical_points,
+    free_furniture,
+    merge_pieces,
+    segment_voronoi,
+    wall_tips,
+)
 from selros_segmenters.vrf_train import generate_office
 
 
@@ -239,3 +248,16 @@ def test_table_beside_walls_does_not_cut_a_room_and_doors_still_do():
     free[20:50, 30:32] = False
     furniture = free_furniture(free, 0.05)
     assert furniture[30, 86] and not furniture[30, 30]
+
+
+def test_a_wall_end_found_by_both_discs_is_one_tip():
+    # A 0.1 m wall standing 2 m into a 6 m x 4 m room (0.05 m/px): its free end is a tip in both discs.
+    free = np.zeros((100, 140), dtype=bool)
+    free[10:90, 10:130] = True
+    free[10:50, 68:70] = False
+    first, _ = cell_wall_tips(free, 20, jamb_tip_radius_m=0.0)
+    smaller, _ = wall_tips(free, 0.35 * 20, JAMB_TIP_SHARE)
+    assert len(first) == 1 and len(smaller) == 1
+    assert np.abs(first[0] - smaller[0]).max() <= 2
+    both, _ = cell_wall_tips(free, 20, jamb_tip_radius_m=0.35)
+    assert both.tolist() == first.tolist()  # the smaller disc's tip of the same end is not added again
