@@ -252,11 +252,21 @@ def measure_memory(name: str) -> tuple[float, float, float]:
     return after, after - before, seconds
 
 
-def case_scores(name: str, params: dict, cases: list[Case]) -> np.ndarray:
-    """IoU of one segmenter with ``params`` on every case."""
-    segmenter = default_registry().create("segmenter", name, params)
-    return np.array([segmentation_metrics(case.gt, segmenter.segment(OccupancyMap.from_free(case.free, case.resolution)),
-                                          mask=case.free)["iou"] for case in cases])
+def candidate_scores(name: str, candidates: list[dict], cases: list[Case]) -> np.ndarray:
+    """(candidates, cases) IoU of one segmenter with each candidate's params.
+
+    A segmenter split into ``doorways`` and ``cut`` (``vrf``) builds its graph once per case, as
+    ``segmentation_homes.run_grid`` does: its grid in ``CV_GRIDS`` holds cut parameters only.
+    """
+    segmenters = [default_registry().create("segmenter", name, params) for params in candidates]
+    scores = np.zeros((len(candidates), len(cases)))
+    for j, case in enumerate(cases):
+        occupancy = OccupancyMap.from_free(case.free, case.resolution)
+        doorways = segmenters[0].doorways(occupancy) if hasattr(segmenters[0], "doorways") else None
+        for i, segmenter in enumerate(segmenters):
+            labels = segmenter.segment(occupancy) if doorways is None else segmenter.cut(doorways)
+            scores[i, j] = segmentation_metrics(case.gt, labels, mask=case.free)["iou"]
+    return scores
 
 
 @dataclass
@@ -326,7 +336,7 @@ def cross_validate(name: str, parts: dict[str, list[Case]]) -> CrossValidation:
         part_of += [part] * len(members)
         fold_of += [names.index(case.name) % CV_FOLDS for case in members]
     part_of, fold_of = np.array(part_of), np.array(fold_of)
-    scores = np.stack([case_scores(name, candidate, cases) for candidate in candidates])
+    scores = candidate_scores(name, candidates, cases)
     held_out, chosen = fold_choices(scores, part_of, fold_of)
     every = np.ones(len(cases), dtype=bool)
     return CrossValidation(name, candidates, cases, scores, list(chosen.values()), held_out,

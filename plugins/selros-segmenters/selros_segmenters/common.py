@@ -296,6 +296,12 @@ def segment_on_grid(free: np.ndarray, factor: int, find_seeds: Callable[[np.ndar
     return labels
 
 
+def grid_factor(step_m: float, resolution: float) -> int:
+    """Pixels per side of the coarser grid cell of about ``step_m`` that :func:`segment_by_seeds` searches seeds on
+    (at least one)."""
+    return max(int(round(step_m / resolution)), 1)
+
+
 def segment_by_seeds(occupancy: np.ndarray, resolution: float, min_free_area_m2: float, min_room_area_m2: float,
                      max_room_area_m2: float, step_m: float, clutter_area_m2: float,
                      find_seeds: Callable[[np.ndarray, float, float], np.ndarray],
@@ -313,7 +319,7 @@ def segment_by_seeds(occupancy: np.ndarray, resolution: float, min_free_area_m2:
     min_px, max_px = area_limits_px(min_room_area_m2, max_room_area_m2, resolution)
     if free.sum() < min_px:
         return components(free)
-    factor = max(int(round(step_m / resolution)), 1)
+    factor = grid_factor(step_m, resolution)
     return segment_on_grid(free, factor, lambda coarse: find_seeds(coarse, min_px / factor**2, max_px / factor**2),
                            seed_space=without_clutter(free, clutter_area_m2 / resolution**2,
                                                       free_standing_area_m2 / resolution**2))

@@ -10,7 +10,7 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from .common import grow_regions, without_clutter
+from .common import CLUTTER_AREA_M2, FREE_STANDING_AREA_M2, grow_regions, without_clutter
 from .skeleton import free_space_skeleton
 
 # Blob size classes, m²: legs and chair crosses, small objects, pillars and plants, cabinets, large blocks.
@@ -152,7 +152,7 @@ def _slit_ends(free: np.ndarray, furnished: np.ndarray, resolution: float) -> in
     """Dead ends of the skeleton of ``furnished`` (voronoi's clutter and free-standing blobs counted as free, side
     branches pruned) in gaps narrower than ``SLIT_WIDTH_M`` with furniture within their clearance (plus 1.5 px):
     a slit between a cabinet and a wall, which voronoi's skeleton enters."""
-    solid = without_clutter(furnished, 0.25 / resolution**2, 4.0 / resolution**2)
+    solid = without_clutter(furnished, CLUTTER_AREA_M2 / resolution**2, FREE_STANDING_AREA_M2 / resolution**2)
     skeleton = free_space_skeleton(solid, 0.3 / resolution)
     lines = skeleton.skeleton.astype(np.uint8)
     around = cv2.filter2D(lines, -1, np.ones((3, 3), np.float32), borderType=cv2.BORDER_CONSTANT)

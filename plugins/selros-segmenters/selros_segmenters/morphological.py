@@ -26,6 +26,7 @@ from .common import (
     CLUTTER_AREA_M2,
     FREE_STANDING_AREA_M2,
     RoomAreaParams,
+    grid_factor,
     paint_levels,
     segment_by_seeds,
     threshold_levels,
@@ -107,7 +108,7 @@ def segment_morphological(occupancy: np.ndarray, resolution: float, *, min_room_
         or area limits that are unordered or smaller than one pixel.
     """
     def find_seeds(free: np.ndarray, min_cells: float, max_cells: float) -> np.ndarray:
-        cell_m = math.sqrt(min_room_area_m2 / min_cells)
+        cell_m = resolution * grid_factor(erosion_step_m, resolution)
         return erosion_seeds(free, min_cells, max_cells, keep_large_cores, corridor_elongation,
                              corridor_min_width_m / cell_m)
 
