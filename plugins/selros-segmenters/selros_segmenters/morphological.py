@@ -37,7 +37,7 @@ _SQUARE = np.ones((3, 3), dtype=np.uint8)
 
 
 def segment_morphological(occupancy: np.ndarray, resolution: float, *, min_room_area_m2: float = 0.4,
-                          max_room_area_m2: float = 10.0, min_free_area_m2: float = 0.1,
+                          max_room_area_m2: float = 6.0, min_free_area_m2: float = 0.1,
                           erosion_step_m: float = 0.1, clutter_area_m2: float = CLUTTER_AREA_M2,
                           keep_large_cores: bool = True, free_standing_area_m2: float = FREE_STANDING_AREA_M2,
                           max_cell_opening_m: float = 2.6, jamb_tip_radius_m: float = 0.35,
@@ -257,7 +257,7 @@ class MorphologicalSegmenter(Segmenter):
 
     class Params(RoomAreaParams):
         min_room_area_m2: float = Field(0.4, gt=0, description="smallest area of an eroded room core, m²")
-        max_room_area_m2: float = Field(10.0, gt=0, description="largest area of an eroded room core, m²")
+        max_room_area_m2: float = Field(6.0, gt=0, description="largest area of an eroded room core, m²")
         erosion_step_m: float = Field(0.1, gt=0, description="depth eroded between two examinations "
                                       "(cell size of the erosion grid), m")
         clutter_area_m2: float = Field(CLUTTER_AREA_M2, ge=0, description="obstacle blobs smaller than this are ignored "

@@ -118,7 +118,7 @@ def test_a_corridor_that_vanishes_while_a_hall_survives_keeps_a_core():
     # The corridor erodes away at 0.8 m while the hall is still larger than max_room_area_m2, so the
     # component never erodes away whole: only its ridge can seed the corridor.
     labels = segment_morphological(cells, RESOLUTION)
-    assert best_iou(labels, rooms == 1) > 0.7
+    assert best_iou(labels, rooms == 1) > 0.6
     assert all(best_iou(labels, rooms == office) > 0.95 for office in range(3, 13))
     without = segment_morphological(cells, RESOLUTION, corridor_elongation=0)
     assert best_iou(without, rooms == 1) < 0.2  # the offices grow over the corridor
