@@ -21,26 +21,32 @@ ROOM_LABEL = re.compile(r"[A-Za-z][A-Za-z0-9 _\-]{0,63}")
 _BLANKS = re.compile(r"[\s\x00-\x1f\x7f]+")
 
 
-def check_labels(labels: Any, shape: tuple[int, int], source: str) -> np.ndarray:
-    """A label image as int32, or one clear error.
-
-    Valid: a 2-D integer array of the map's shape, 0 = no room, segment ids 1..N with
-    at least one segment and N at most the ``segments`` limit.
-    """
+def check_label_array(labels: Any, source: str) -> np.ndarray:
+    """A 2-D array of non-negative integer segment ids (0 = no room), or one clear error naming ``source``."""
     if not isinstance(labels, np.ndarray):
-        raise SelrosError(f"{source} gave {type(labels).__name__}, not a label image; it must return a 2-D "
+        raise SelrosError(f"{source} gave {type(labels).__name__}, not a label image; a label image is a 2-D "
                           "integer numpy array (0 = no room, 1..N segments)")
     if labels.ndim != 2:
         raise SelrosError(f"{source} gave a {labels.ndim}-D array; a label image is 2-D (rows, columns)")
     if labels.dtype == np.bool_ or not np.issubdtype(labels.dtype, np.integer):
         raise SelrosError(f"{source} gave labels of type {labels.dtype}; segment ids must be integers "
                           "(e.g. int32: 0 = no room, 1..N segments)")
-    if labels.shape != tuple(shape):
-        raise SelrosError(f"{source} gave a {labels.shape[1]}x{labels.shape[0]} label image but the map is "
-                          f"{shape[1]}x{shape[0]} pixels; it must have the map's shape")
     if labels.size and labels.min() < 0:
         raise SelrosError(f"{source} gave negative segment ids (smallest {labels.min()}); ids are 0 (no room) "
                           "and 1..N")
+    return labels
+
+
+def check_labels(labels: Any, shape: tuple[int, int], source: str) -> np.ndarray:
+    """A label image as int32, or one clear error.
+
+    Valid: a 2-D integer array of the map's shape, 0 = no room, segment ids 1..N with
+    at least one segment and N at most the ``segments`` limit.
+    """
+    labels = check_label_array(labels, source)
+    if labels.shape != tuple(shape):
+        raise SelrosError(f"{source} gave a {labels.shape[1]}x{labels.shape[0]} label image but the map is "
+                          f"{shape[1]}x{shape[0]} pixels; it must have the map's shape")
     highest = int(labels.max(initial=0))
     if highest == 0:
         raise SelrosError(f"{source} found no segment (every label is 0); a segmentation needs at least one room")

@@ -6,7 +6,7 @@ import cv2
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from .errors import SelrosError
+from .checks import check_label_array
 from .interfaces import RoomInterpreter
 from .mapio import check_resolution
 from .types import Boundary, OccupancyMap, RoomInfo
@@ -50,15 +50,10 @@ def interpret_rooms(labels: np.ndarray, resolution: float, adjacency_m: float = 
     Raises
     ------
     SelrosError
-        If ``labels`` is not a 2-D integer array or ``resolution`` not a positive number.
+        If ``labels`` is not a 2-D array of non-negative integers or ``resolution`` not a positive number.
     """
     resolution = check_resolution(resolution, "interpret_rooms")
-    if not (isinstance(labels, np.ndarray) and labels.ndim == 2 and labels.dtype != np.bool_
-            and np.issubdtype(labels.dtype, np.integer)):
-        given = (f"a {labels.ndim}-D {labels.dtype} array" if isinstance(labels, np.ndarray)
-                 else type(labels).__name__)
-        raise SelrosError(f"interpret_rooms: labels must be a 2-D integer array (0 = no room, 1..N segments), "
-                          f"got {given}")
+    labels = check_label_array(labels, "the caller of interpret_rooms")
     ids = segment_ids(labels)
     if not ids:
         return {}

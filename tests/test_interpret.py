@@ -68,10 +68,11 @@ def test_viewpoints_inside_and_mean():
 
 
 @pytest.mark.parametrize("labels, resolution, message", [
-    (_layout().astype(float), 0.1, r"interpret_rooms: labels must be a 2-D integer array .* got a 2-D float64 array"),
-    (_layout()[None], 0.1, r"interpret_rooms: labels must be a 2-D integer array .* got a 3-D int32 array"),
-    (np.zeros((4, 4)), 0.1, r"got a 2-D float64 array"),  # even with no segment in it
-    (_layout().tolist(), 0.1, r"labels must be a 2-D integer array .* got list"),
+    (_layout().astype(float), 0.1, r"the caller of interpret_rooms gave labels of type float64; segment ids must be integers"),
+    (_layout()[None], 0.1, r"the caller of interpret_rooms gave a 3-D array; a label image is 2-D"),
+    (np.zeros((4, 4)), 0.1, r"labels of type float64"),  # even with no segment in it
+    (_layout().tolist(), 0.1, r"the caller of interpret_rooms gave list, not a label image"),
+    (_layout() - 1, 0.1, r"negative segment ids \(smallest -1\); ids are 0 \(no room\) and 1..N"),
     (_layout(), 0.0, r"interpret_rooms: resolution must be a positive number of metres per pixel"),
     (_layout(), "5cm", r"interpret_rooms: resolution must be a positive number of metres per pixel, got '5cm'"),
 ])
