@@ -85,7 +85,7 @@ REPEAT_BELOW_S = 1.0  # slower calls are timed once
 # score is the mean over the parts of its mean IoU on the training folds.
 CV_GRIDS = {
     # max_cell_opening_m 2.6 and jamb_tip_radius_m 0.35 were chosen in every fold before the corridor ridges
-    "morphological": {"max_room_area_m2": [6.0, 10.0, 15.0], "free_standing_area_m2": [0.0, 2.0, 4.0],
+    "morphological": {"max_room_area_m2": [4.0, 6.0, 10.0], "free_standing_area_m2": [0.0, 2.0, 4.0],
                       "corridor_elongation": [0.0, 3.0], "corridor_min_width_m": [0.0, 0.8]},
     "distance": {"clutter_area_m2": [0.1, 0.25], "max_cell_opening_m": [0.0, 2.6],
                  "free_standing_area_m2": [0.0, 2.0, 4.0], "jamb_tip_radius_m": [0.0, 0.35]},
@@ -742,7 +742,8 @@ FURNITURE_NOTES = [
     "60.5 -> 67.0, simulated homes 86.4 -> 88.0) and lost on the floor plans (dev maps 87.4 / 88.2 -> 87.2 / 87.0,",
     "generated plans 95.6 / 93.9 -> 94.4 / 92.9, cell rows 90.3 / 88.6 -> 90.2 / 88.5, `vrf_train` offices 89.8",
     "-> 86.9). The objective is the mean over the parts, and a default chosen against every fold is fitted by",
-    "hand. For floor plans alone, `max_room_area_m2: 10` scores higher in-sample.",
+    "hand. For floor plans alone, `max_room_area_m2: 10` scores higher in-sample. With 6.0 at the edge of the",
+    "grid [6, 10, 15], its grid became [4, 6, 10] (15 was never chosen): every fold still chooses 6.0.",
     "",
     "The generated corpus was too easy for furniture (before this round `voronoi` lost 1.1 IoU points to",
     "furniture on it, 3.0 on the dev maps): `selros_segmenters.floorplans` now also draws cabinets and",
