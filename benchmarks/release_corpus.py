@@ -143,7 +143,7 @@ def parse_variant(text: str, recipe: Path) -> tuple[str, Path, list[str]]:
 def run_recipe(name: str, recipe: Path, overrides: list[str], scenes: dict[str, list[Scene]]) -> dict[str, dict]:
     """Mean S / S' figures of a recipe per group of scenes."""
     pipeline = Pipeline.from_recipe(load_recipe(recipe, overrides))
-    by_group = {group: [home_summary(pipeline.run(scene), labelled=True) for scene in members]
+    by_group = {group: [home_summary(pipeline.run(scene)) for scene in members]
                 for group, members in scenes.items()}
     for prefix in ("dev", "corpus"):
         members = [home for group, homes in by_group.items() if group.startswith(prefix) for home in homes]

@@ -194,7 +194,9 @@ def _run(args: argparse.Namespace) -> None:
         accuracy = result.metrics["accuracy"]
         summary += (f"; IoU {100 * result.metrics['iou']:.1f} %, MSIoU {100 * result.metrics['msiou']:.1f} %, "
                     + (f"accuracy {100 * accuracy:.1f} %" if accuracy is not None
-                       else "accuracy not judged (no segment lies mostly in a typed ground-truth room)"))
+                       else "accuracy not judged (" + ("no labeler named the rooms" if recipe.labeler is None
+                                                         else "no segment lies mostly in a typed ground-truth room")
+                       + ")"))
     print(f"{scene.id}: {summary} -> {out_dir}")
     for warning in [*result.scene.skipped, *result.semantic.warnings]:
         print(f"warning: {warning}", file=sys.stderr)
@@ -278,7 +280,8 @@ def main(argv: list[str] | None = None) -> int:
     except Exception as error:
         if args.verbose:
             raise
-        print(f"selros: internal error: {type(error).__name__}: {error} (run with --verbose for the traceback)",
+        where = f" in {error.selros_source}" if hasattr(error, "selros_source") else ""
+        print(f"selros: internal error{where}: {type(error).__name__}: {error} (run with --verbose for the traceback)",
               file=sys.stderr)
         return 1
     return 0

@@ -84,7 +84,7 @@ def _cached_reader(dataset: dict[str, Any]):
     return _readers[key]
 
 
-def home_summary(result, labelled: bool) -> dict[str, Any]:
+def home_summary(result) -> dict[str, Any]:
     """The per-home entry of metrics.json from a run with ground truth.
 
     IoU / MSIoU / precision / recall and counts are those of the final
@@ -104,7 +104,7 @@ def home_summary(result, labelled: bool) -> dict[str, Any]:
     }
     for name, key in (("input", "accuracy"), ("improved", "accuracy_improved")):
         counted = metrics["semantic"][name]
-        correct, judged = (counted["correct"], counted["judged"]) if labelled else (0, 0)
+        correct, judged = counted["correct"], counted["judged"]
         summary[key] = correct / judged if judged else None
         summary[f"{key}_counts"] = [correct, judged]
     summary["segmentation"] = "given" if result.scene.segmentation is not None else "segmenter"
@@ -133,7 +133,7 @@ def evaluate_home(job: dict[str, Any]) -> dict[str, Any]:
             raise SelrosError(f"home {home} has no ground truth to score against: {reason}")
         pipeline = _cached_pipeline(job["recipe"])
         result = pipeline.run(scene)
-        summary = home_summary(result, labelled=job["recipe"].get("labeler") is not None)
+        summary = home_summary(result)
         summary["seconds"] = round(time.perf_counter() - started, 4)
         out = Path(job["out"])
         write_outputs(result, out)
@@ -145,7 +145,8 @@ def evaluate_home(job: dict[str, Any]) -> dict[str, Any]:
         log.debug("home %s failed:\n%s", home, traceback.format_exc())
         origin = traceback.extract_tb(error.__traceback__)[-1]
         where = f" (at {Path(origin.filename).name}:{origin.lineno})"
-        return {"key": job["key"], "home": home, "error": f"{type(error).__name__}: {error}{where}"}
+        source = f"{error.selros_source} raised " if hasattr(error, "selros_source") else ""
+        return {"key": job["key"], "home": home, "error": f"{source}{type(error).__name__}: {error}{where}"}
 
 
 def finished_summary(out: Path, fingerprint: str) -> dict[str, Any] | None:

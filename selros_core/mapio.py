@@ -317,9 +317,10 @@ def read_label_image(path: str | os.PathLike, min_pixels: int = 50) -> np.ndarra
     left unsegmented) and pure blue BGR (255, 0, 0) centre dots are 0, and colours with
     fewer than ``min_pixels`` pixels are noise (anti-aliased edges) and become 0.
     Colour segments are numbered in order of first appearance in row-major order.
-    An 8-bit grey image whose non-black pixels are mostly white (above 250) is a drawn
-    ground truth (Bormann et al.'s layout): its rooms are the 4-connected white regions
-    separated by dark lines, those under ``min_pixels`` pixels dropped.
+    An 8-bit grey image whose commonest non-black value is white (above 250) is a drawn
+    ground truth (Bormann et al.'s layout, grey outside the building and anti-aliased lines
+    included): its rooms are the 4-connected white regions separated by dark lines, those
+    under ``min_pixels`` pixels dropped.
     """
     if isinstance(min_pixels, bool) or not isinstance(min_pixels, int) or min_pixels < 0:
         raise SelrosError(f"the minimum pixel count of a segment must be a whole number of at least 0, "
@@ -336,8 +337,11 @@ def read_label_image(path: str | os.PathLike, min_pixels: int = 50) -> np.ndarra
 
 
 def _is_drawn_rooms(grey: np.ndarray) -> bool:
-    lit = grey > 0
-    return bool(lit.any()) and np.count_nonzero(grey > DRAWN_ROOM_GREY) * 2 > np.count_nonzero(lit)
+    # The commonest lit value of a drawn ground truth is its rooms' white; a label image's commonest id is
+    # under 251 unless it has more than 250 segments.
+    counts = np.bincount(grey.ravel(), minlength=256)
+    counts[0] = 0
+    return bool(counts.any()) and int(counts.argmax()) > DRAWN_ROOM_GREY
 
 
 DRAWN_ROOM_GREY = 250

@@ -173,7 +173,19 @@ class Pipeline:
             return check_labels(scene.segmentation, scene.map.shape, f"the given segmentation of home {scene.id}")
         if self.segmenter is None:
             raise SelrosError(f"home {scene.id} has no given segmentation and the recipe has no segmenter")
-        return check_labels(self.segmenter.segment(scene.map), scene.map.shape, self._source("segmenter"))
+        return check_labels(self._call("segmenter", "segment", scene.map), scene.map.shape, self._source("segmenter"))
+
+    def _call(self, stage: str, method: str, *args: Any) -> Any:
+        """A stage's plugin method; an error other than SelrosError is tagged with the plugin
+        (``selros_source``) so that the command line names the plugin that raised it."""
+        try:
+            return getattr(getattr(self, stage), method)(*args)
+        except SelrosError:
+            raise
+        except Exception as error:
+            if not hasattr(error, "selros_source"):
+                error.selros_source = self._source(stage)
+            raise
 
     def _source(self, stage: str) -> str:
         """How errors name a stage's plugin: its recipe name, or its class when built directly."""
@@ -199,7 +211,7 @@ class Pipeline:
         owner: np.ndarray | None = None
         for seg, viewpoint in viewpoints.items():
             views = [View(x=viewpoint.x, y=viewpoint.y, heading=h) for h in self.headings]
-            for detections in check_detections(self.detector.detect(scene, views), len(views),
+            for detections in check_detections(self._call("detector", "detect", scene, views), len(views),
                                                self._source("detector")):
                 by_segment: dict[int, list[DetectedObject]] = {}
                 for detection in detections:
@@ -221,7 +233,8 @@ class Pipeline:
         """Stage 4: semantic information I; every segment ends up with a label."""
         if self.labeler is None:
             return SemanticInfo(labels={f.info.id: f"Segment{f.info.id}" for f in facts})
-        semantic = check_semantic(self.labeler.label(facts, self.backend, transcript), [f.info.id for f in facts],
+        semantic = check_semantic(self._call("labeler", "label", facts, self.backend, transcript),
+                                  [f.info.id for f in facts],
                                   self._source("labeler"))
         self._check_backend(transcript, semantic)
         missing = [f.info.id for f in facts if f.info.id not in semantic.labels]
@@ -232,7 +245,7 @@ class Pipeline:
         return semantic
 
     def _interpret(self, labels: np.ndarray, resolution: float) -> dict:
-        rooms = self.interpreter.interpret(labels, resolution)
+        rooms = self._call("interpreter", "interpret", labels, resolution)
         segments = set(np.unique(labels).tolist()) - {0}
         if not isinstance(rooms, dict) or set(rooms) != segments:
             got = sorted(rooms)[:8] if isinstance(rooms, dict) else type(rooms).__name__
@@ -304,7 +317,7 @@ class Pipeline:
         if self.labeler is None:
             merged, mapping = labels, {seg: seg for seg in rooms}
         else:
-            merged, mapping = check_merge(self.merger.merge(labels, semantic, rooms), list(rooms), labels.shape,
+            merged, mapping = check_merge(self._call("merger", "merge", labels, semantic, rooms), list(rooms), labels.shape,
                                           self._source("merger"))
         merged_rooms = self._interpret(merged, resolution)
         room_labels = {}
@@ -313,7 +326,8 @@ class Pipeline:
         improved = ImprovedSegmentation(labels=merged, mapping=mapping, rooms=merged_rooms, room_labels=room_labels)
         room_viewpoints = viewpoints_for(merged, scene, self.viewpoint_method)
         mark("merge")
-        metrics = score(scene.ground_truth, labels, semantic.labels, improved) if scene.ground_truth else None
+        metrics = (score(scene.ground_truth, labels, semantic.labels, improved, labelled=self.labeler is not None)
+                   if scene.ground_truth else None)
         recipe = self.recipe.model_dump(mode="json") if self.recipe else {}
         return RunResult(scene=scene, segmentation=Segmentation(labels=labels, rooms=rooms), viewpoints=viewpoints,
                          observations=observations, semantic=semantic, improved=improved, room_viewpoints=room_viewpoints,
@@ -345,15 +359,18 @@ def viewpoints_for(labels: np.ndarray, scene: Scene, method: str) -> dict[int, V
 
 
 def score(ground_truth: GroundTruth, labels: np.ndarray, segment_labels: dict[int, str],
-          improved: ImprovedSegmentation) -> dict[str, Any]:
-    """Metrics of S and S' against ground truth (SPEC.md section 3)."""
+          improved: ImprovedSegmentation, labelled: bool = True) -> dict[str, Any]:
+    """Metrics of S and S' against ground truth (SPEC.md section 3); accuracy is None without a labeler
+    (``labelled`` false: the segments are only numbered) or with no segment to judge."""
     before = segmentation_metrics(ground_truth.labels, labels)
     after = segmentation_metrics(ground_truth.labels, improved.labels)
     accuracy_before = semantic_accuracy(ground_truth.labels, ground_truth.types, labels, segment_labels)
     accuracy_after = semantic_accuracy(ground_truth.labels, ground_truth.types, improved.labels,
                                        improved.room_labels)
     for accuracy in (accuracy_before, accuracy_after):
-        if not accuracy["judged"]:  # no segment lies mostly in a typed room: None, not 0
+        if not labelled:
+            accuracy.update(correct=0, judged=0, per_segment={})
+        if not accuracy["judged"]:  # nothing named, or no segment lies mostly in a typed room: None, not 0
             accuracy["accuracy"] = None
     return {
         "iou": after["iou"], "msiou": after["msiou"],

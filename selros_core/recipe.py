@@ -145,6 +145,13 @@ class Recipe(_Strict):
 FOLDER_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\- ]{0,99}")
 
 
+def _default_stage(key: str) -> StageConfig | None:
+    """The stage a recipe runs when it leaves ``key`` out, if ``key`` is such a stage."""
+    field = Recipe.model_fields.get(key)
+    default = field.get_default(call_default_factory=True) if field is not None else None
+    return default if isinstance(default, StageConfig) else None
+
+
 def apply_overrides(data: dict[str, Any], overrides: list[str]) -> dict[str, Any]:
     """Apply ``dotted.key=value`` overrides (values parsed as YAML scalars) to a recipe dict."""
     for override in overrides:
@@ -163,6 +170,10 @@ def apply_overrides(data: dict[str, Any], overrides: list[str]) -> dict[str, Any
         parts = key.strip().split(".")
         for depth, part in enumerate(parts[:-1]):
             child = node.get(part)
+            stage = _default_stage(part) if depth == 0 else None
+            if stage is not None and (part not in node or isinstance(child, str)):
+                # a left-out stage runs its default plugin, and `segmenter: vrf` is short for {name: vrf}
+                child = node[part] = {"name": child if isinstance(child, str) else stage.name}
             if child is None:
                 child = node[part] = {}
             if not isinstance(child, dict):

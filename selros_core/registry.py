@@ -434,6 +434,13 @@ def validated_params(model: type[BaseModel], params: Mapping[str, Any] | None, p
     """
     from pydantic import ValidationError
 
+    if model.model_config.get("extra") != "allow":  # pydantic's default ignores a misspelt key: refuse it
+        known = set(model.model_fields) | {field.alias for field in model.model_fields.values() if field.alias}
+        unknown = [key for key in params if key not in known] if isinstance(params, Mapping) else []
+        if unknown:
+            valid = (f"valid keys: {', '.join(model.model_fields)}" if model.model_fields
+                     else "this takes no parameters")
+            raise SelrosError("; ".join(f"{prefix}.{key}: unknown key" for key in unknown) + f"; {valid}")
     try:
         return model.model_validate(params or {})
     except ValidationError as error:

@@ -234,6 +234,15 @@ def test_metrics_reads_a_drawn_ground_truth_as_eval_does(folder, capsys):
     result = json.loads(capsys.readouterr().out)
     assert result["gt_rooms"] == 2 and result["iou"] == pytest.approx(1.0)
     refused(["metrics", "gt.png", "pred.png", "--gt-min-pixels", "-5"], capsys, "--gt-min-pixels is a number of pixels, at least 0; got -5", folder)
+    # grey outside the building covering more than the rooms, with many anti-aliased greys (lab_b_scan's drawing)
+    wide = np.full((60, 300), 180, np.uint8)
+    wide[:, :120] = drawn
+    wide[10:50, 150:290] = np.arange(140, dtype=np.uint8)[None, :] + 40
+    cv2.imwrite("gt.png", cv2.cvtColor(wide, cv2.COLOR_GRAY2BGR))
+    cv2.imwrite("pred.png", np.pad(pred, ((0, 0), (0, 180))))
+    assert main(["metrics", "gt.png", "pred.png", "--gt-min-pixels", "10", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["gt_rooms"] == 2 and result["iou"] == pytest.approx(1.0)
 
 
 def test_a_full_disk_leaves_nothing_half_written(folder, capsys, monkeypatch):

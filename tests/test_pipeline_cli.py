@@ -1,4 +1,5 @@
 import json
+from pathlib import Path
 
 import cv2
 import numpy as np
@@ -7,6 +8,7 @@ import pytest
 from selros_core import SelrosError
 from selros_core.cli import main
 from selros_core.inputs import load_scene
+from selros_core.interfaces import Segmenter
 from selros_core.outputs import write_outputs
 from selros_core.pipeline import Pipeline
 from selros_core.recipe import parse_recipe
@@ -249,7 +251,7 @@ def test_nearest_segment_reaches_over_furniture_but_not_beyond_the_limit():
     assert nearest_segment(np.zeros((3, 3), np.int32), 5).max() == 0
 
 
-def test_ground_truth_without_room_types_leaves_accuracy_unjudged(tmp_path, test_plugins, capsys):
+def _two_room_recipe(tmp_path, types: dict, labeler: dict | None) -> Path:
     free = np.zeros((60, 100), bool)
     free[5:55, 5:45] = free[5:55, 55:95] = free[28:32, 45:55] = True
     cv2.imwrite(str(tmp_path / "map.png"), np.where(free, 255, 0).astype(np.uint8))
@@ -259,11 +261,40 @@ def test_ground_truth_without_room_types_leaves_accuracy_unjudged(tmp_path, test
     recipe = tmp_path / "r.yaml"
     recipe.write_text(yaml.safe_dump({
         "name": "untyped", "input": {"map": {"path": str(tmp_path / "map.png"), "resolution": 0.05},
-                                     "ground_truth": {"labels": str(tmp_path / "truth.png"), "min_pixels": 10}},
+                                     "ground_truth": {"labels": str(tmp_path / "truth.png"), "min_pixels": 10,
+                                                      "types": types}},
         "segmenter": {"name": "test-components", "params": {"erosion_px": 3}}, "detector": None,
-        "labeler": {"name": "test-oneshot"}, "backend": {"name": "test-echo"}}))
+        "labeler": labeler, "backend": {"name": "test-echo"}}))
+    return recipe
+
+
+def test_ground_truth_without_room_types_leaves_accuracy_unjudged(tmp_path, test_plugins, capsys):
+    recipe = _two_room_recipe(tmp_path, {}, {"name": "test-oneshot"})
     assert main(["run", str(recipe), "--out", str(tmp_path / "out")]) == 0
     metrics = json.loads((tmp_path / "out" / "metrics.json").read_text())
     assert metrics["accuracy"] is None and metrics["accuracy_improved"] is None and metrics["iou"] > 0.9
     assert metrics["semantic"]["input"]["accuracy"] is None and metrics["semantic"]["input"]["judged"] == 0
     assert "accuracy not judged (no segment lies mostly in a typed ground-truth room)" in capsys.readouterr().out
+
+
+def test_without_a_labeler_accuracy_is_not_judged_even_with_typed_rooms(tmp_path, test_plugins, capsys):
+    recipe = _two_room_recipe(tmp_path, {1: "Kitchen", 2: "Bedroom"}, None)
+    assert main(["run", str(recipe), "--out", str(tmp_path / "out")]) == 0
+    metrics = json.loads((tmp_path / "out" / "metrics.json").read_text())
+    assert metrics["accuracy"] is None and metrics["accuracy_improved"] is None
+    assert metrics["semantic"]["input"]["judged"] == 0  # the segments are only numbered: nothing to judge
+    assert "accuracy not judged (no labeler named the rooms)" in capsys.readouterr().out
+
+
+def test_a_plugin_that_raises_is_named_in_the_internal_error(tmp_path, test_plugins, capsys):
+    class Raising(Segmenter):
+        def segment(self, occupancy):
+            raise ValueError("boom inside plugin")
+
+    test_plugins.add("segmenter", "test-raising", Raising)
+    recipe = tmp_path / "r.yaml"
+    recipe.write_text(TEST_RECIPE.replace("test-components, params: {erosion_px: 6}", "test-raising"))
+    assert main(["run", str(recipe), "--out", str(tmp_path / "out")]) == 1
+    assert ("selros: internal error in segmenter 'test-raising': ValueError: boom inside plugin"
+            in capsys.readouterr().err)
+    assert not (tmp_path / "out").exists()

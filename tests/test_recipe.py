@@ -64,8 +64,9 @@ def test_a_bad_override_is_blamed_on_the_overrides_and_a_number_for_a_string_exp
     # blamed on the overrides also where the error's path is not the key that was set
     with pytest.raises(SelrosError, match=r"r\.yaml with its --set overrides is invalid: bogus: unknown key"):
         load_recipe(path, ["bogus.key=1"])
+    path.write_text("segmenter: {name: vrf}\ndetector: null\n")
     with pytest.raises(SelrosError, match=r"r\.yaml with its --set overrides is invalid: detector.name: Field"):
-        load_recipe(path, ["detector.params.x=1"])
+        load_recipe(path, ["detector.params.x=1"])  # a stage switched off has no plugin whose params to set
     with pytest.raises(SelrosError, match=r"r\.yaml is invalid: segmentor"):
         path.write_text("segmentor: {name: vrf}\n")
         load_recipe(path, ["name=x"])
@@ -93,3 +94,16 @@ def test_name_defaults_to_file_stem(tmp_path):
     path = tmp_path / "my_method.yaml"
     path.write_text("segmenter: {name: distance}\n")
     assert load_recipe(path).name == "my_method"
+
+
+def test_an_override_of_a_left_out_or_named_stage_keeps_its_plugin():
+    left_out = parse_recipe({"input": {"environment": "home-simulator"}}, overrides=[
+        "segmenter.params.min_room_area_m2=2", "merger.params.fragment_m2=1"])
+    assert left_out.segmenter.name == "vrf" and left_out.segmenter.params == {"min_room_area_m2": 2}
+    assert left_out.merger.name == "adjacency" and left_out.merger.params == {"fragment_m2": 1}
+    named = parse_recipe({"input": {"environment": "home-simulator"}, "segmenter": "voronoi"},
+                         overrides=["segmenter.params.min_room_area_m2=2"])
+    assert named.segmenter.name == "voronoi" and named.segmenter.params == {"min_room_area_m2": 2}
+    with pytest.raises(SelrosError, match="segmenter.name"):  # a stage switched off has no plugin to set
+        parse_recipe({"input": {"environment": "home-simulator"}, "segmenter": None},
+                     overrides=["segmenter.params.min_room_area_m2=2"])

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from pydantic import BaseModel
+from pydantic import BaseModel, ConfigDict
 
 from selros_core import Segmenter, SelrosError
 from selros_core.hookspecs import hookimpl
@@ -67,6 +67,28 @@ def test_a_parameter_given_to_a_plugin_without_parameters_says_it_takes_none():
     registry.add("segmenter", "plain", Plain)
     with pytest.raises(SelrosError, match=r"segmenter.params.x: unknown key; this takes no parameters"):
         registry.create("segmenter", "plain", {"x": 1})
+
+
+def test_a_misspelt_parameter_is_refused_even_when_the_params_model_would_ignore_it():
+    class Lenient(Segmenter):
+        class Params(BaseModel):  # pydantic's default config ignores unknown keys
+            width_m: float = 1.0
+
+        def segment(self, occupancy):
+            return occupancy.free.astype(np.int32)
+
+    class Open(Lenient):
+        class Params(BaseModel):
+            model_config = ConfigDict(extra="allow")  # its author asked for extra keys
+            width_m: float = 1.0
+
+    registry = Registry(load_entry_points=False)
+    registry.add("segmenter", "lenient", Lenient)
+    registry.add("segmenter", "open", Open)
+    with pytest.raises(SelrosError, match=r"^segmenter.params.widht_m: unknown key; valid keys: width_m$"):
+        registry.create("segmenter", "lenient", {"widht_m": 3})
+    assert registry.create("segmenter", "lenient", {"width_m": 3}).params.width_m == 3
+    assert registry.create("segmenter", "open", {"widht_m": 3}).params.model_extra == {"widht_m": 3}
 
 
 def test_hook_module_registers_lazily_and_broken_targets_fail_clearly():

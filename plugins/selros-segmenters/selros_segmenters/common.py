@@ -64,10 +64,9 @@ def check_resolution(resolution: float) -> float:
     SelrosError
         If the resolution is not a positive finite number.
     """
-    try:
-        value = float(resolution)
-    except (TypeError, ValueError):
-        raise SelrosError(f"resolution must be a positive number of metres per pixel, got {resolution!r}") from None
+    if isinstance(resolution, bool) or not isinstance(resolution, (int, float, np.number)):
+        raise SelrosError(f"resolution must be a positive number of metres per pixel, got {resolution!r}")
+    value = float(resolution)
     if not (math.isfinite(value) and value > 0):
         raise SelrosError(f"resolution must be a positive finite number of metres per pixel, got {resolution!r}")
     return value
@@ -96,9 +95,10 @@ def free_space(occupancy: np.ndarray, resolution: float, min_area_m2: float = 0.
     Parameters
     ----------
     occupancy : (H, W) array
-        Either a boolean mask (True = free) or occupancy cells (``FREE`` = 0,
-        ``OCCUPIED`` = 1, ``UNKNOWN`` = 2). Unknown cells are not free. A number
-        array is read as cells, so a 0/1 mask with 1 = free must be passed as bool.
+        Either a boolean mask (True = free) or integer occupancy cells (``FREE`` = 0,
+        ``OCCUPIED`` = 1, ``UNKNOWN`` = 2). Unknown cells are not free. An integer
+        array is read as cells, so a 0/1 mask with 1 = free must be passed as bool; a
+        float array is refused (a 0.0 / 1.0 mask would be read upside down).
     resolution : float
         Metres per pixel.
     min_area_m2 : float
@@ -112,19 +112,20 @@ def free_space(occupancy: np.ndarray, resolution: float, min_area_m2: float = 0.
     Raises
     ------
     SelrosError
-        If the map is not 2-D, is empty, is larger than 10000 x 10000 pixels, holds
-        numbers other than the three cell values, the resolution is not positive, or no
-        free space is left.
+        If the map is not 2-D, is empty, is larger than 10000 x 10000 pixels, is neither
+        bool nor integers of the three cell values, the resolution is not a positive
+        number, or no free space is left.
     """
     occupancy = np.asarray(occupancy)
     check_map_shape(occupancy)
     resolution = check_resolution(resolution)
-    if occupancy.dtype != bool and not (FREE <= occupancy.min() and occupancy.max() <= UNKNOWN
-                                        and (occupancy.dtype.kind in "iub" or np.all(occupancy % 1 == 0))):
+    if occupancy.dtype != bool and not (occupancy.dtype.kind in "iu" and FREE <= occupancy.min()
+                                        and occupancy.max() <= UNKNOWN):
         values = np.unique(occupancy)
         shown = ", ".join(str(v) for v in values[:6]) + (", ..." if values.size > 6 else "")
-        raise SelrosError(f"the map holds the values {shown}; give a bool free mask (True = free, e.g. image > 250) "
-                          f"or occupancy cells {FREE} free, {OCCUPIED} occupied, {UNKNOWN} unknown")
+        raise SelrosError(f"the map is a {occupancy.dtype} array holding the values {shown}; give a bool free mask "
+                          f"(True = free, e.g. image > 250) or integer occupancy cells {FREE} free, {OCCUPIED} "
+                          f"occupied, {UNKNOWN} unknown")
     free = occupancy if occupancy.dtype == bool else occupancy == FREE
     if not free.any():
         raise SelrosError("the map has no free space (every pixel is occupied or unknown); "

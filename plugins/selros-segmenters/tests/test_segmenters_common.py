@@ -101,7 +101,7 @@ def test_free_space_accepts_a_boolean_mask():
     assert (free_space(mask, 0.05) == mask).all()
 
 
-@pytest.mark.parametrize("resolution", [0, -0.05, float("nan"), float("inf"), "fine"])
+@pytest.mark.parametrize("resolution", [0, -0.05, float("nan"), float("inf"), "fine", "0.05", True])
 def test_free_space_rejects_meaningless_resolutions(resolution):
     with pytest.raises(SelrosError, match="resolution"):
         free_space(np.ones((10, 10), dtype=bool), resolution)
@@ -111,11 +111,14 @@ def test_free_space_refuses_numbers_that_are_not_cell_values():
     image = np.zeros((40, 40), np.uint8)
     image[5:35, 5:35] = 255  # a 0/255 image, white = free
     for values in (image, image / 255.0 * 0.5):
-        with pytest.raises(SelrosError, match=r"the map holds the values 0(\.0)?, (255|0\.5); give a bool free mask "
-                                              r"\(True = free, e.g. image > 250\) or occupancy cells 0 free"):
+        with pytest.raises(SelrosError, match=r"the map is a (uint8|float64) array holding the values 0(\.0)?, "
+                                              r"(255|0\.5); give a bool free mask \(True = free, e.g. image > 250\) "
+                                              r"or integer occupancy cells 0 free"):
             free_space(values, 0.05)
     assert free_space(image > 250, 0.05).sum() == 900
-    assert free_space(np.where(image > 250, FREE, UNKNOWN).astype(float), 0.05).sum() == 900
+    assert free_space(np.where(image > 250, FREE, UNKNOWN).astype(np.int64), 0.05).sum() == 900
+    with pytest.raises(SelrosError, match=r"float64 array holding the values 0\.0, 1\.0"):
+        free_space((image > 250).astype(float), 0.05)  # a 0.0 / 1.0 free mask, which cells would read upside down
 
 
 def test_free_space_errors():
