@@ -8,7 +8,15 @@ from .errors import SelrosError
 from .types import room_type_of
 
 
-def _check_pair(gt: np.ndarray, pred: np.ndarray) -> None:
+def _check_pair(gt: np.ndarray, pred: np.ndarray, mask: np.ndarray | None) -> None:
+    for name, labels in (("ground truth", gt), ("prediction", pred)):
+        if not (isinstance(labels, np.ndarray) and labels.ndim == 2 and labels.dtype.kind in "iu"):
+            given = (f"a {labels.ndim}-D {labels.dtype} array" if isinstance(labels, np.ndarray)
+                     else type(labels).__name__)
+            raise SelrosError(f"the {name} must be a 2-D integer label array (0 = no room, 1..N), got {given}")
+    if mask is not None and not (isinstance(mask, np.ndarray) and mask.dtype == bool and mask.shape == gt.shape):
+        given = f"a {mask.dtype} array of shape {mask.shape}" if isinstance(mask, np.ndarray) else type(mask).__name__
+        raise SelrosError(f"the evaluation mask must be a bool array of the labels' shape {gt.shape}, got {given}")
     if gt.shape != pred.shape:
         raise SelrosError(f"ground truth is {gt.shape[1]}x{gt.shape[0]} pixels but the prediction is "
                           f"{pred.shape[1]}x{pred.shape[0]}; both must have the same size")
@@ -25,7 +33,7 @@ def overlap_table(gt: np.ndarray, pred: np.ndarray, mask: np.ndarray | None = No
     inter : (len(gt_ids), len(pred_ids)) intersection pixel counts
     gt_area, pred_area : pixel counts of each room / segment
     """
-    _check_pair(gt, pred)
+    _check_pair(gt, pred, mask)
     g, p = gt.ravel(), pred.ravel()
     if mask is not None:
         keep = mask.ravel()

@@ -277,7 +277,7 @@ class Registry:
         clashes = [{"kind": c.kind, "name": c.name, "winner": c.winner.qualified_name if c.winner else None,
                     "shadowed": [s.qualified_name for s in c.shadowed],
                     "rule": "the built-in plugin keeps the name" if c.winner else
-                            "no built-in has the name, so it is refused; use a qualified name"}
+                            "no built-in has the name and several distributions give it: use a qualified name"}
                    for c in self.clashes]
         return {"plugin_api": PLUGIN_API_VERSION, "plugins": plugins, "clashes": clashes,
                 "broken": [vars(b) for b in self.broken]}

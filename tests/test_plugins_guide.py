@@ -167,7 +167,7 @@ def test_the_guide_plugins_are_listed_from_their_distribution(site, tmp_path):
     report = json.loads(listed.stdout)
     ours = {(kind, entry["name"]) for kind, entries in report["plugins"].items() for entry in entries
             if entry["distribution"] == "my-selros"}
-    assert ours == {("segmenter", "doorway-components"), ("detector", "nearby"), ("labeler", "one-question"),
+    assert ours == {("segmenter", "my-doorway-components"), ("detector", "nearby"), ("labeler", "one-question"),
                     ("backend", "chat-http")}
     assert report["broken"] == []
     params = selros(site, "plugins", "--params", "chat-http", cwd=tmp_path)
