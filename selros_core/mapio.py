@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import difflib
 import math
 import os
 import re
@@ -206,7 +207,11 @@ def _load_map_yaml(path: Path, resolution_override: float | None) -> OccupancyMa
     if not isinstance(meta["image"], str) or not meta["image"].strip():
         raise SelrosError(f"{path}: image must be the file name of the map image, "
                           f"got {short_repr(meta['image'], 60)}")
-    resolution = check_resolution(resolution_override if resolution_override is not None else meta.get("resolution"),
+    if resolution_override is None and "resolution" not in meta:
+        near = difflib.get_close_matches("resolution", [str(key) for key in meta], n=1)
+        hint = f" (is {near[0]!r} a misspelling?)" if near else ""
+        raise SelrosError(f"{path} has no resolution key{hint}; a map_server YAML needs keys {MAP_YAML_KEYS}")
+    resolution = check_resolution(resolution_override if resolution_override is not None else meta["resolution"],
                                   str(path))
     origin = meta.get("origin", [0.0, 0.0, 0.0])
     origin = [yaml_number(v) for v in origin] if isinstance(origin, list) and len(origin) == 3 else None

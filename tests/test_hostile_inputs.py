@@ -61,6 +61,9 @@ def test_impossible_resolutions(folder, capsys, segmenter, resolution):
     ("image: map.png\nresolution: 1e300\n", "resolution must be a positive number"),
     ("image: map.png\nresolution: 1e-300\n", "resolution must be a positive number"),
     ("image: map.png\nresolution: fine\n", "resolution must be a positive number of metres per pixel, got 'fine'"),
+    ("image: map.png\nresoltion: 0.05\n", "has no resolution key (is 'resoltion' a misspelling?); a map_server YAML "
+                                          "needs keys image, resolution"),
+    ("image: map.png\n", "has no resolution key; a map_server YAML needs keys image, resolution"),
     ("image: map.png\nresolution: 0.05\noccupied_thresh: high\n", "occupied_thresh must be an occupancy probability"),
     ("image: map.png\nresolution: 0.05\nfree_thresh: -1\n", "free_thresh must be an occupancy probability"),
     ("image: map.png\nresolution: 0.05\noccupied_thresh: 0.1\nfree_thresh: 0.9\n",
