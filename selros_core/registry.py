@@ -165,6 +165,12 @@ class Registry:
                 f"provides API {wanted}")))
             return
         self._manager.register(plugin)
+        if not self._manager.get_hookcallers(plugin) and callable(getattr(plugin, "selros_plugins", None)):
+            self._manager.unregister(plugin)
+            self._load_broken.append(BrokenPlugin(where, distribution, (
+                "its selros_plugins function is not marked @hookimpl (from selros_core.hookspecs import hookimpl), "
+                "so it registers nothing")))
+            return
         self._distribution_of[id(plugin)] = distribution
         self._specs = None
 

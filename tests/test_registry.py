@@ -106,6 +106,21 @@ def test_hook_module_registers_lazily_and_broken_targets_fail_clearly():
         registry.create("segmenter", "missing")
 
 
+def test_a_hook_function_without_hookimpl_is_listed_as_broken():
+    module = types.ModuleType("forgetful_distribution")
+
+    def selros_plugins():  # @hookimpl forgotten: pluggy would skip it without a word
+        return [PluginSpec("segmenter", "forgotten", "selros_segmenters.vrf:VRFSegmenter", "never listed")]
+
+    module.selros_plugins = selros_plugins
+    registry = Registry(load_entry_points=False)
+    registry.register(module, distribution="forgetful-dist")
+    assert [(b.distribution, b.error) for b in registry.broken] == [(
+        "forgetful-dist", "its selros_plugins function is not marked @hookimpl (from selros_core.hookspecs import "
+        "hookimpl), so it registers nothing")]
+    assert "forgotten" not in registry.names("segmenter")
+
+
 def test_target_of_wrong_kind_is_rejected():
     registry = Registry(load_entry_points=False)
     registry.register(hook_module("wrong", PluginSpec("detector", "not-a-detector", "core_fixtures:ComponentSegmenter")),
