@@ -245,8 +245,11 @@ def run_eval(recipes: list[Path], dataset: str, out_dir: Path, overrides: list[s
         start_fork_server(plugin_modules(recipe_data, kind))
     _pipelines.clear()
     _readers.clear()
-    for recipe, data in zip(loaded, recipe_data):  # every plugin and parameter checked before any home runs
-        _pipelines[_pipeline_key(data)] = Pipeline.from_recipe(recipe)
+    for path, recipe, data in zip(recipes, loaded, recipe_data):  # every plugin and parameter checked first
+        try:
+            _pipelines[_pipeline_key(data)] = Pipeline.from_recipe(recipe)
+        except SelrosError as error:
+            raise SelrosError(f"recipe {path}: {error}") from None
     reader = _cached_reader({"kind": kind, "params": dataset_params})
     home_ids = reader.home_ids(location)
     if not home_ids:

@@ -195,6 +195,15 @@ def test_duplicate_recipe_names_are_refused(tmp_path, test_plugins):
         run_eval([one, two], f"map-folder:{data}", tmp_path / "out", [], workers=1, progress=False)
 
 
+def test_a_recipe_with_a_bad_parameter_is_named_among_several(tmp_path, test_plugins):
+    data = write_map_folder(tmp_path / "maps", names=("alpha",))
+    good = write_recipe(tmp_path / "good.yaml", name="good")
+    bad = write_recipe(tmp_path / "bad.yaml", SEGMENT_ONLY.replace("erosion_px", "erosion"), name="bad")
+    with pytest.raises(SelrosError, match=r"^recipe .*bad\.yaml: segmenter\.params\.erosion: unknown key"):
+        run_eval([good, bad], f"map-folder:{data}", tmp_path / "out", [], workers=1, progress=False)
+    assert not (tmp_path / "out").exists()
+
+
 # --------------------------------------------------------------------------- semantic accuracy over a dataset
 
 class LabelledHomes(DatasetReader):
