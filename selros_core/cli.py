@@ -38,15 +38,17 @@ def _build_parser() -> argparse.ArgumentParser:
     segment.add_argument("--out", required=True, type=Path, help="output label PNG (a colour preview goes beside it)")
 
     run = commands.add_parser("run", help="run the whole pipeline of a recipe on its input")
-    run.add_argument("recipe", type=Path)
+    run.add_argument("recipe", type=Path, help="recipe YAML (stages left out take their defaults)")
     run.add_argument("--out", type=Path, help="output directory (default: out/<recipe name>)")
-    run.add_argument("--set", dest="overrides", action="append", default=[], metavar="DOTTED.KEY=VALUE")
+    run.add_argument("--set", dest="overrides", action="append", default=[], metavar="DOTTED.KEY=VALUE",
+                     help="recipe override, read as YAML, e.g. --set segmenter.params.min_room_area_m2=2 or "
+                          "--set detector=null")
 
     evaluate = commands.add_parser("eval", help="run recipes over a dataset and score them")
     evaluate.add_argument("recipes", type=Path, nargs="+", help="one or more recipes (compared side by side)")
     evaluate.add_argument("--dataset", required=True, help="KIND:PATH, e.g. selros-release:DIR, generated:100, "
                                                            "procthor:FILE.jsonl.gz, map-folder:DIR")
-    evaluate.add_argument("--out", type=Path, default=Path("out/eval"), help="output directory")
+    evaluate.add_argument("--out", type=Path, default=Path("out/eval"), help="output directory (default: out/eval)")
     evaluate.add_argument("--set", dest="overrides", action="append", default=[], metavar="DOTTED.KEY=VALUE",
                           help="recipe override, or dataset.KEY=VALUE for the dataset reader (e.g. "
                                "dataset.segmentation=none to run the recipe's segmenter on release maps)")
@@ -56,11 +58,11 @@ def _build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--resume", action="store_true", help="keep homes already finished in --out")
 
     metrics = commands.add_parser("metrics", help="IoU / MSIoU of one ground truth / prediction pair")
-    metrics.add_argument("ground_truth", type=Path)
-    metrics.add_argument("prediction", type=Path)
+    metrics.add_argument("ground_truth", type=Path, help="label, colour or drawn (Bormann) ground-truth PNG")
+    metrics.add_argument("prediction", type=Path, help="label or colour PNG of the segments")
     metrics.add_argument("--gt-min-pixels", type=int, default=300, help="ground-truth colours under this are noise")
     metrics.add_argument("--pred-min-pixels", type=int, default=50, help="predicted colours under this are noise")
-    metrics.add_argument("--json", action="store_true")
+    metrics.add_argument("--json", action="store_true", help="print the metrics as JSON")
     for command in (listing, segment, run, evaluate, metrics):
         _add_global_options(command, after_command=True)
     _add_plugin_options(commands, run)
