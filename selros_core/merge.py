@@ -11,7 +11,8 @@ segments with the same label needs evidence that they are pieces of one room:
   ``wide_border_share`` of the narrower segment's width: one room cut by furniture)
   or, with ``first_guesses``, each segment's own objects point to the shared type (its
   first, room-level guess names it; a labeler that makes no first guesses, a single
-  query, gives only its labels, and they are taken as that evidence);
+  query, gives only its labels, and they are taken as that evidence; a segment with no
+  objects has no such evidence: its label is a guess from its geometry);
   or, with ``shared_objects``, the two segments' object lists are alike (their
   :func:`label_jaccard` at least that share): pieces of one room see the same things.
 
@@ -29,6 +30,8 @@ from typing import Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from .checks import check_label_array
+from .errors import SelrosError
 from .interfaces import Merger
 from .types import RoomInfo, SemanticInfo, room_type_of
 
@@ -95,7 +98,20 @@ def merge_segments(labels: np.ndarray, segment_labels: dict[int, str], adjacency
         S' with new ids 1..M, numbered in order of each group's smallest old id.
     mapping : dict of int -> int
         Old segment id -> new room id, for every segment of ``labels``.
+
+    Raises
+    ------
+    SelrosError
+        If ``labels`` is not a 2-D array of non-negative integers, or a key of
+        ``segment_labels`` or ``adjacency`` is not an int.
     """
+    labels = check_label_array(labels, "the caller of merge_segments")
+    for name, mapping in (("segment_labels", segment_labels), ("adjacency", adjacency)):
+        wrong = next((key for key in mapping if isinstance(key, bool) or not isinstance(key, (int, np.integer))),
+                     None)
+        if wrong is not None:
+            raise SelrosError(f"merge_segments: {name} must be keyed by segment id (an int), got the key {wrong!r}"
+                              " (ids read from JSON are strings: convert them with int())")
     ids = [int(v) for v in np.nonzero(np.bincount(labels.ravel()))[0] if v != 0]
     parent = {i: i for i in ids}
 
@@ -146,8 +162,8 @@ def one_room_evidence(a: RoomInfo, b: RoomInfo, semantic: SemanticInfo, fragment
     if shared_objects and label_jaccard(semantic.objects.get(a.id, []), semantic.objects.get(b.id, [])) \
             >= shared_objects:
         return True
-    if not first_guesses:
-        return False
+    if not first_guesses or not (semantic.objects.get(a.id) and semantic.objects.get(b.id)):
+        return False  # a label given with no objects seen is a guess from geometry, no evidence of one room
     if a.id not in semantic.first_guess or b.id not in semantic.first_guess:
         return True   # a single-query labeler: its label is all the object evidence there is
     room_type = room_type_of(semantic.labels.get(a.id, ""))

@@ -1,4 +1,5 @@
 import numpy as np
+import pytest
 from core_fixtures import registry_with_test_plugins
 
 from selros_core import (
@@ -6,6 +7,7 @@ from selros_core import (
     RoomInfo,
     Scene,
     SegmentFacts,
+    SelrosError,
     SemanticInfo,
     SemanticLabeler,
     use_registry,
@@ -73,8 +75,12 @@ def test_two_rooms_behind_a_door_with_one_label_need_their_own_objects_to_join()
     disagreeing = SemanticInfo(labels=same, first_guess={1: "Bedroom", 2: "LivingRoom"})
     assert _merged_pairs(labels, disagreeing) == 2
     assert _merged_pairs(labels, disagreeing, evidence=False) == 1   # the paper's merge joins them
-    agreeing = SemanticInfo(labels=same, first_guess={1: "Bedroom", 2: "Bedroom"})
+    seen = {1: ["bed"], 2: ["bed", "lamp"]}
+    agreeing = SemanticInfo(labels=same, first_guess={1: "Bedroom", 2: "Bedroom"}, objects=seen)
     assert _merged_pairs(labels, agreeing) == 1
+    # guesses made with no object seen (a floor plan with no object lists) come from geometry alone
+    unseen = SemanticInfo(labels=same, first_guess={1: "Bedroom", 2: "Bedroom"}, objects={1: ["bed"]})
+    assert _merged_pairs(labels, unseen) == 2
 
 
 def test_a_fragment_behind_a_narrow_gap_joins_its_room():
@@ -152,9 +158,10 @@ def test_with_object_lists_fills_only_the_segments_without_a_list():
 
 def test_without_first_guesses_the_label_is_the_object_evidence():
     labels = _two_rooms_and_a_door()
-    single_query = SemanticInfo(labels={1: "Bedroom1", 2: "Bedroom1"})
+    single_query = SemanticInfo(labels={1: "Bedroom1", 2: "Bedroom1"}, objects={1: ["bed"], 2: ["bed"]})
     assert _merged_pairs(labels, single_query) == 1
     assert _merged_pairs(labels, single_query, first_guesses=False) == 2
+    assert _merged_pairs(labels, SemanticInfo(labels={1: "Bedroom1", 2: "Bedroom1"})) == 2  # nothing seen
 
 
 def test_the_model_evidence_joins_a_pair_when_its_probability_reaches_the_threshold():
@@ -167,3 +174,28 @@ def test_the_model_evidence_joins_a_pair_when_its_probability_reaches_the_thresh
     assert _merged_pairs(wide, semantic, evidence="model", join_weights=weights, join_probability=0.7) == 2
     assert _merged_pairs(door, SemanticInfo(labels={1: "Bedroom1", 2: "Bedroom2"}), evidence="model",
                          join_weights={"bias": 5.0}) == 2   # only equal labels are ever joined
+
+
+def test_merge_segments_refuses_float_labels_and_ids_that_are_strings():
+    labels = np.ones((4, 6), np.int32)
+    labels[:, 3:] = 2
+    with pytest.raises(SelrosError, match="the caller of merge_segments gave labels of type float64"):
+        merge_segments(labels.astype(float), {1: "Bedroom1", 2: "Bedroom1"}, {1: [2], 2: [1]})
+    with pytest.raises(SelrosError, match=r"segment_labels must be keyed by segment id \(an int\), got the key '1'"):
+        merge_segments(labels, {"1": "Bedroom1", "2": "Bedroom1"}, {1: [2], 2: [1]})
+    with pytest.raises(SelrosError, match=r"adjacency must be keyed by segment id"):
+        merge_segments(labels, {1: "Bedroom1", 2: "Bedroom1"}, {"1": [2]})
+    merged, _ = merge_segments(labels, {1: "Bedroom1", 2: "Bedroom1"}, {1: [2], 2: [1]})
+    assert merged.max() == 1
+
+
+def test_the_default_chain_keeps_the_rooms_of_a_floor_plan_with_no_objects_apart():
+    from selros_segmenters.floorplans import generate_floorplan
+
+    plan = generate_floorplan(2, "lab")  # read at twice its resolution: a lab of rooms as large as living rooms
+    occupancy = OccupancyMap(cells=np.where(plan.free, 0, 1).astype(np.uint8), resolution=2 * plan.resolution)
+    result = Pipeline.from_recipe({"input": {"map": {"path": "unused.png"}}}).run(Scene(id="plan", map=occupancy))
+    segments, rooms = len(result.segmentation.rooms), len(result.improved.rooms)
+    # every label is a guess from geometry (nothing was seen), so no two segments show they are one room; when
+    # such guesses counted as evidence, the 23 segments of this plan became one room
+    assert segments >= 15 and rooms >= segments - 3
