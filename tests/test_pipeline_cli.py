@@ -298,3 +298,13 @@ def test_a_plugin_that_raises_is_named_in_the_internal_error(tmp_path, test_plug
     assert ("selros: internal error in segmenter 'test-raising': ValueError: boom inside plugin"
             in capsys.readouterr().err)
     assert not (tmp_path / "out").exists()
+
+
+def test_a_labeler_without_detector_or_object_lists_is_warned_that_it_names_from_geometry(tmp_path, test_plugins,
+                                                                                           capsys):
+    recipe = _two_room_recipe(tmp_path, {}, {"name": "test-oneshot"})  # detector: null, no input.objects
+    assert main(["run", str(recipe), "--out", str(tmp_path / "out")]) == 0
+    assert ("warning: the recipe has no detector and the input no object lists, so the rooms are named from their "
+            "geometry alone" in capsys.readouterr().err)
+    semantic = json.loads((tmp_path / "out" / "semantic.json").read_text())
+    assert any("no detector" in warning for warning in semantic["warnings"])
