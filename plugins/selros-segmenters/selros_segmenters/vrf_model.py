@@ -113,7 +113,8 @@ class VRFModel:
     def load(cls, path: str | Path) -> "VRFModel":
         path = Path(path)
         if not path.is_file():
-            raise SelrosError(f"VRF weights file {path} does not exist; give the path of a JSON file written by "
+            problem = "is a directory" if path.is_dir() else "does not exist"
+            raise SelrosError(f"VRF weights file {path} {problem}; give the path of a JSON file written by "
                               "python -m selros_segmenters.vrf_train")
         try:
             data = json.loads(path.read_text())

@@ -89,6 +89,8 @@ def test_saved_weights_round_trip_and_drive_the_plugin(tmp_path, tiny_training_s
 def test_bad_weights_files_get_clear_errors(tmp_path):
     with pytest.raises(SelrosError, match="does not exist"):
         VRFSegmenter(VRFSegmenter.Params(weights=str(tmp_path / "missing.json")))
+    with pytest.raises(SelrosError, match=r"VRF weights file .* is a directory; give the path of a JSON file"):
+        VRFSegmenter(VRFSegmenter.Params(weights=str(tmp_path)))
     broken = tmp_path / "broken.json"
     broken.write_text("{not json")
     with pytest.raises(SelrosError, match="not valid JSON"):
