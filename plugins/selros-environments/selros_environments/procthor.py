@@ -379,7 +379,7 @@ class ProcthorHouse(Environment):
         path: str = Field(default="", description="house file: .json (one house), .jsonl or .jsonl.gz (one per line)")
         index: int = Field(default=0, ge=0, description="0-based house (line) index in a JSONL file")
         resolution: float = Field(default=0.02, gt=0, description="metres per pixel of the map")
-        wall_thickness: float = Field(default=0.1, gt=0, description="wall thickness in metres")
+        wall_thickness: float = Field(default=0.1, gt=0, le=0.5, description="wall thickness in metres")
         robot_height: float = Field(
             default=0.5, gt=0, description="objects whose underside is higher than this (metres) are not obstacles")
         asset_database: str = Field(

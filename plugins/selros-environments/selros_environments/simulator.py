@@ -550,11 +550,11 @@ class HomeSimulator(Environment):
     """Procedurally generated furnished homes with ground truth (the default environment)."""
 
     class Params(MapRasterParams):
-        seed: int = Field(default=0, description="seed of the home; the same seed gives the same home")
+        seed: int = Field(default=0, ge=0, description="seed of the home; the same seed gives the same home")
         rooms: int | list[str] | None = Field(
             default=None, description="number of rooms (1-10) or the list of room types; drawn from the seed if unset")
         resolution: float = Field(default=0.02, gt=0, description="metres per pixel of the map")
-        wall_thickness: float = Field(default=0.1, gt=0, description="wall thickness in metres")
+        wall_thickness: float = Field(default=0.1, gt=0, le=0.5, description="wall thickness in metres")
         open_plan_probability: float = Field(
             default=0.35, ge=0, le=1, description="chance that an adjacent kitchen and living room share no wall")
         notch_probability: float = Field(

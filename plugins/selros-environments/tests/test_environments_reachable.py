@@ -96,6 +96,10 @@ def test_environment_params_select_the_reachable_raster():
     assert (scene.map.cells == FREE).sum() < (fine.map.cells == FREE).sum()
     with pytest.raises(SelrosError, match="environment.params.raster: Input should be 'fine' or 'reachable'"):
         registry.create("environment", "home-simulator", {"raster": "blocky"})
+    with pytest.raises(SelrosError, match="environment.params.wall_thickness: Input should be less than or equal to 0.5"):
+        registry.create("environment", "home-simulator", {"wall_thickness": 50})  # metres, not centimetres
+    with pytest.raises(SelrosError, match="environment.params.seed: Input should be greater than or equal to 0"):
+        registry.create("environment", "home-simulator", {"seed": -1})
     procthor = registry.load_class("environment", "procthor")
     assert procthor.Params(path="x.json", raster="reachable", furniture_in_map=False).reachable_grid() == GRID
     assert procthor.Params(path="x.json").reachable_grid() is None
