@@ -5,7 +5,9 @@ neighbouring rooms of the same type one label. A join of two neighbouring
 segments with the same label needs evidence that they are pieces of one room:
 
 * one of them is a fragment (smaller than ``fragment_m2``, too small to be a room: a
-  sliver left by the segmenter joins its room whatever the contact);
+  sliver left by the segmenter joins its room whatever the contact), except through a
+  corner contact that is not its longest border (a sliver along one room that touches
+  another at a corner does not chain the two);
 * or, for two room-sized segments, their border is more than a corner contact (two
   rooms touching at a corner are two rooms) and either wide for their size (at least
   ``wide_border_share`` of the narrower segment's width: one room cut by furniture)
@@ -106,8 +108,8 @@ def merge_segments(labels: np.ndarray, segment_labels: dict[int, str], adjacency
         ``segment_labels`` or ``adjacency`` is not an int.
     """
     labels = check_label_array(labels, "the caller of merge_segments")
-    for name, mapping in (("segment_labels", segment_labels), ("adjacency", adjacency)):
-        wrong = next((key for key in mapping if isinstance(key, bool) or not isinstance(key, (int, np.integer))),
+    for name, by_segment in (("segment_labels", segment_labels), ("adjacency", adjacency)):
+        wrong = next((key for key in by_segment if isinstance(key, bool) or not isinstance(key, (int, np.integer))),
                      None)
         if wrong is not None:
             raise SelrosError(f"merge_segments: {name} must be keyed by segment id (an int), got the key {wrong!r}"
@@ -153,8 +155,10 @@ def one_room_evidence(a: RoomInfo, b: RoomInfo, semantic: SemanticInfo, fragment
     border = next((boundary for boundary in a.boundaries if boundary.neighbour == b.id), None)
     if border is None:
         return False
-    if min(a.area_m2, b.area_m2) < fragment_m2:
-        return True
+    small = min((a, b), key=lambda info: info.area_m2)
+    if small.area_m2 < fragment_m2:
+        # through a corner contact only into the neighbour it touches most (a speck has nothing but corners)
+        return border.kind != "corner" or border.length_m >= max(x.length_m for x in small.boundaries)
     if border.kind == "corner":
         return False
     if border.length_m >= wide_border_share * min(a.width_m, b.width_m):
