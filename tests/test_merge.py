@@ -90,6 +90,18 @@ def test_a_fragment_behind_a_narrow_gap_joins_its_room():
     assert _merged_pairs(labels, semantic, fragment_m2=2.0) == 2
 
 
+def test_a_fragment_joins_through_a_corner_contact_only_the_neighbour_it_touches_most():
+    labels = np.zeros((130, 136), np.int32)
+    labels[2:62, 2:62] = 1                   # two 9 m2 rooms that do not touch
+    labels[62:122, 70:130] = 2
+    labels[62:66, 40:70] = 3                 # a 0.3 m2 sliver along room 1, touching room 2 at a corner
+    rooms = interpret_rooms(labels, 0.05)
+    assert [(b.neighbour, b.kind) for b in rooms[3].boundaries] == [(1, "passage"), (2, "corner")]
+    semantic = SemanticInfo(labels={1: "Bedroom1", 2: "Bedroom1", 3: "Bedroom1"})
+    _, mapping = AdjacencyMerger(AdjacencyMerger.Params()).merge(labels, semantic, rooms)
+    assert mapping[3] == mapping[1] != mapping[2]  # the sliver does not chain the two rooms together
+
+
 def test_a_wide_border_joins_room_sized_pieces_and_a_corner_never_does():
     wide = _two_rooms_and_a_door(door_px=60)
     semantic = SemanticInfo(labels={1: "LivingRoom1", 2: "LivingRoom1"}, first_guess={1: "Kitchen", 2: "Bedroom"})
