@@ -183,7 +183,14 @@ def load_map(path: str | os.PathLike, resolution: float | None = None,
                           "recipe: input.map.resolution) or give a ROS map_server YAML")
     resolution = check_resolution(resolution, str(path))
     grey = _to_grey(read_image(path))
-    return _checked(OccupancyMap(cells=cells_from_grey(grey), resolution=resolution), path)
+    cells = cells_from_grey(grey, free_thresh=IMAGE_FREE_THRESH)
+    return _checked(OccupancyMap(cells=cells, resolution=resolution), path)
+
+
+# An image without a map YAML: free only where (nearly) white. map_saver writes free space as 254 and
+# drawn plans such as Bormann et al.'s draw it white, with light-grey anti-aliased wall edges that
+# map_server's default free_thresh (0.196: grey above 205) would count as floor.
+IMAGE_FREE_THRESH = 0.0196
 
 
 def map_reader_for(path: Path) -> str | None:

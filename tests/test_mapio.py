@@ -25,6 +25,15 @@ def test_png_and_pgm_round_trip(tmp_path):
         assert (occupancy.cells[:15, 2:] == FREE).all()
 
 
+def test_an_image_without_yaml_is_free_only_where_nearly_white(tmp_path):
+    grey = _grey_map()
+    grey[:, 2:4] = 230  # a drawn plan's anti-aliased wall edge, light grey: free to map_server's defaults
+    cv2.imwrite(str(tmp_path / "plan.png"), grey)
+    assert not (load_map(tmp_path / "plan.png", resolution=0.05).cells[:, 2:4] == FREE).any()
+    (tmp_path / "plan.yaml").write_text("image: plan.png\nresolution: 0.05\n")  # a YAML keeps map_server's
+    assert (load_map(tmp_path / "plan.yaml").cells[:, 2:4] == FREE).all()
+
+
 def test_map_server_yaml_round_trip_with_origin(tmp_path):
     cells = np.zeros((20, 30), np.uint8)
     cells[:, :2] = OCCUPIED
