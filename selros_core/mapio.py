@@ -260,7 +260,8 @@ def _threshold(meta: dict, key: str, default: float, path: Path) -> float:
 def _checked(occupancy: OccupancyMap, path: Path) -> OccupancyMap:
     if not occupancy.free.any():
         raise SelrosError(f"{path} has no free space (every pixel is occupied or unknown); "
-                          "free space must be light (white) pixels")
+                          "free space must be white pixels (grey above 250 in an image without a YAML; a "
+                          "map_server YAML sets other thresholds with free_thresh)")
     return occupancy
 
 
@@ -329,10 +330,10 @@ def read_label_image(path: str | os.PathLike, min_pixels: int = 50) -> np.ndarra
     left unsegmented) and pure blue BGR (255, 0, 0) centre dots are 0, and colours with
     fewer than ``min_pixels`` pixels are noise (anti-aliased edges) and become 0.
     Colour segments are numbered in order of first appearance in row-major order.
-    An 8-bit grey image whose commonest non-black value is white (above 250) is a drawn
-    ground truth (Bormann et al.'s layout, grey outside the building and anti-aliased lines
-    included): its rooms are the 4-connected white regions separated by dark lines, those
-    under ``min_pixels`` pixels dropped.
+    An 8-bit grey image of which at least a tenth of the non-black pixels are white (above
+    250) is a drawn ground truth (Bormann et al.'s layout, with grey outside the building and
+    anti-aliased lines): its rooms are the 4-connected white regions separated by dark
+    lines, those under ``min_pixels`` pixels dropped.
     """
     if isinstance(min_pixels, bool) or not isinstance(min_pixels, int) or min_pixels < 0:
         raise SelrosError(f"the minimum pixel count of a segment must be a whole number of at least 0, "
@@ -349,14 +350,14 @@ def read_label_image(path: str | os.PathLike, min_pixels: int = 50) -> np.ndarra
 
 
 def _is_drawn_rooms(grey: np.ndarray) -> bool:
-    # The commonest lit value of a drawn ground truth is its rooms' white; a label image's commonest id is
-    # under 251 unless it has more than 250 segments.
-    counts = np.bincount(grey.ravel(), minlength=256)
-    counts[0] = 0
-    return bool(counts.any()) and int(counts.argmax()) > DRAWN_ROOM_GREY
+    # A drawn ground truth's rooms are white, however much grey lies outside the building; in a label image
+    # ids above 250 exist only with more than 250 segments, and then hold a small share of the pixels.
+    lit = np.count_nonzero(grey)
+    return lit > 0 and np.count_nonzero(grey > DRAWN_ROOM_GREY) >= DRAWN_WHITE_SHARE * lit
 
 
 DRAWN_ROOM_GREY = 250
+DRAWN_WHITE_SHARE = 0.1
 
 
 def rooms_from_white(grey: np.ndarray, free_grey: int = DRAWN_ROOM_GREY, min_pixels: int = 1) -> np.ndarray:

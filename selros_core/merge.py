@@ -158,7 +158,8 @@ def one_room_evidence(a: RoomInfo, b: RoomInfo, semantic: SemanticInfo, fragment
     small = min((a, b), key=lambda info: info.area_m2)
     if small.area_m2 < fragment_m2:
         # through a corner contact only into the neighbour it touches most (a speck has nothing but corners)
-        return border.kind != "corner" or border.length_m >= max(x.length_m for x in small.boundaries)
+        return border.kind != "corner" or border.length_m >= max((x.length_m for x in small.boundaries),
+                                                                  default=border.length_m)
     if border.kind == "corner":
         return False
     if border.length_m >= wide_border_share * min(a.width_m, b.width_m):
@@ -184,12 +185,14 @@ class AdjacencyMerger(Merger):
             "wide_border_share; model: the learned model of join_weights); false: every pair of neighbours with "
             "the same label, as in the paper")
         fragment_m2: float = Field(2.5, ge=0, description="a segment smaller than this is a fragment of a room "
-                                                         "and joins its same-labelled neighbour")
+                                                         "and joins its same-labelled neighbour (through a corner "
+                                                         "contact only the neighbour it touches most)")
         wide_border_share: float = Field(1.0, ge=0, description="two room-sized segments join when their border "
                                          "is at least this share of the narrower one's width, or when each one's "
                                          "first guess names their type")
         first_guesses: bool = Field(True, description="count each segment's first guess naming the shared type "
-                                                      "as evidence that two room-sized segments are one room")
+                                                      "as evidence that two room-sized segments are one room "
+                                                      "(only for segments with objects)")
         shared_objects: float = Field(0.0, ge=0, le=1, description="with evidence true: two room-sized segments "
                                       "also join when the Jaccard similarity of their object lists is at least this "
                                       "(0: never)")

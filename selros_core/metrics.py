@@ -11,11 +11,14 @@ from .types import room_type_of
 def _check_pair(gt: np.ndarray, pred: np.ndarray, mask: np.ndarray | None) -> None:
     for name, labels in (("ground truth", gt), ("prediction", pred)):
         if not (isinstance(labels, np.ndarray) and labels.ndim == 2 and labels.dtype.kind in "iu"):
-            given = (f"a {labels.ndim}-D {labels.dtype} array" if isinstance(labels, np.ndarray)
+            given = (f"a {labels.ndim}-D array of {labels.dtype}" if isinstance(labels, np.ndarray)
                      else type(labels).__name__)
             raise SelrosError(f"the {name} must be a 2-D integer label array (0 = no room, 1..N), got {given}")
+        if labels.size and labels.min() < 0:
+            raise SelrosError(f"the {name} has negative ids (smallest {labels.min()}); ids are 0 (no room) and 1..N")
     if mask is not None and not (isinstance(mask, np.ndarray) and mask.dtype == bool and mask.shape == gt.shape):
-        given = f"a {mask.dtype} array of shape {mask.shape}" if isinstance(mask, np.ndarray) else type(mask).__name__
+        given = (f"an array of {mask.dtype} of shape {mask.shape}" if isinstance(mask, np.ndarray)
+                 else type(mask).__name__)
         raise SelrosError(f"the evaluation mask must be a bool array of the labels' shape {gt.shape}, got {given}")
     if gt.shape != pred.shape:
         raise SelrosError(f"ground truth is {gt.shape[1]}x{gt.shape[0]} pixels but the prediction is "

@@ -307,7 +307,7 @@ class Pipeline:
             notes.append(f"{self._source('detector')} saw no object from any of the {len(segments)} viewpoints; the "
                          f"rooms are named from their geometry alone{hint}")
         elif scene.objects is None and self.detector is None and self.labeler is not None:
-            notes.append("the recipe has no detector and the input no object lists, so the rooms are named from "
+            notes.append("there is no detector and the input has no object lists, so the rooms are named from "
                          "their geometry alone (give input.objects or a detector)")
         facts = [SegmentFacts(info=rooms[seg], objects=observations[seg].objects,
                               sightings=observations[seg].sightings, best_score=observations[seg].best_score,

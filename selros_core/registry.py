@@ -440,17 +440,29 @@ def validated_params(model: type[BaseModel], params: Mapping[str, Any] | None, p
     """
     from pydantic import ValidationError
 
-    if model.model_config.get("extra") != "allow":  # pydantic's default ignores a misspelt key: refuse it
-        known = set(model.model_fields) | {field.alias for field in model.model_fields.values() if field.alias}
-        unknown = [key for key in params if key not in known] if isinstance(params, Mapping) else []
-        if unknown:
-            valid = (f"valid keys: {', '.join(model.model_fields)}" if model.model_fields
-                     else "this takes no parameters")
-            raise SelrosError("; ".join(f"{prefix}.{key}: unknown key" for key in unknown) + f"; {valid}")
     try:
+        strict = _strict_model(model)
+        if strict is not model:
+            strict.model_validate(params or {})
         return model.model_validate(params or {})
     except ValidationError as error:
         raise SelrosError(describe_validation_error(error, prefix=prefix, model=model)) from None
+
+
+_STRICT_MODELS: dict[type, type] = {}
+
+
+def _strict_model(model: type[BaseModel]) -> type[BaseModel]:
+    """``model``, or for a model that would ignore unknown keys (pydantic's default) a subclass that refuses
+    them: a misspelt parameter is an error whatever the plugin's config; ``extra="allow"`` is respected."""
+    if model.model_config.get("extra") in ("allow", "forbid"):
+        return model
+    if model not in _STRICT_MODELS:
+        from pydantic import ConfigDict
+
+        _STRICT_MODELS[model] = type(model.__name__, (model,), {"model_config": ConfigDict(extra="forbid"),
+                                                                 "__module__": model.__module__})
+    return _STRICT_MODELS[model]
 
 
 def describe_validation_error(error: ValidationError, prefix: str = "", model: type[BaseModel] | None = None) -> str:

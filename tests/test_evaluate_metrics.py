@@ -116,11 +116,12 @@ def test_dataset_means_pool_accuracy_over_segments():
 
 @pytest.mark.parametrize("gt, pred, mask, message", [
     ([[1, 1], [2, 2]], np.ones((2, 2), np.int32), None, r"the ground truth must be a 2-D integer label array .* got list"),
-    (np.ones((2, 2), np.int32), np.ones((2, 2)), None, r"the prediction must be .* got a 2-D float64 array"),
+    (np.ones((2, 2), np.int32), np.ones((2, 2)), None, r"the prediction must be .* got a 2-D array of float64"),
     (np.ones((2, 2), np.int32), np.ones((2, 2), np.int32), np.ones((1, 2), bool),
-     r"the evaluation mask must be a bool array of the labels' shape \(2, 2\), got a bool array of shape \(1, 2\)"),
+     r"the evaluation mask must be a bool array of the labels' shape \(2, 2\), got an array of bool of shape \(1, 2\)"),
     (np.ones((2, 2), np.int32), np.ones((2, 2), np.int32), np.ones((2, 2), np.int64),
-     r"mask must be a bool array .* got a int64 array"),
+     r"mask must be a bool array .* got an array of int64"),
+    (-np.ones((2, 2), np.int32), np.ones((2, 2), np.int32), None, r"the ground truth has negative ids \(smallest -1\)"),
 ])
 def test_metrics_of_arrays_that_are_not_label_images_are_one_clear_error(gt, pred, mask, message):
     with pytest.raises(SelrosError, match=message):

@@ -238,11 +238,11 @@ def test_metrics_reads_a_drawn_ground_truth_as_eval_does(folder, capsys):
     assert result["gt_rooms"] == 2 and result["iou"] == pytest.approx(1.0)
     refused(["metrics", "gt.png", "pred.png", "--gt-min-pixels", "-5"], capsys, "--gt-min-pixels is a number of pixels, at least 0; got -5", folder)
     # grey outside the building covering more than the rooms, with many anti-aliased greys (lab_b_scan's drawing)
-    wide = np.full((60, 300), 180, np.uint8)
+    wide = np.full((60, 800), 180, np.uint8)  # the rooms' white is 13 % of the lit pixels
     wide[:, :120] = drawn
     wide[10:50, 150:290] = np.arange(140, dtype=np.uint8)[None, :] + 40
     cv2.imwrite("gt.png", cv2.cvtColor(wide, cv2.COLOR_GRAY2BGR))
-    cv2.imwrite("pred.png", np.pad(pred, ((0, 0), (0, 180))))
+    cv2.imwrite("pred.png", np.pad(pred, ((0, 0), (0, 680))))
     assert main(["metrics", "gt.png", "pred.png", "--gt-min-pixels", "10", "--json"]) == 0
     result = json.loads(capsys.readouterr().out)
     assert result["gt_rooms"] == 2 and result["iou"] == pytest.approx(1.0)

@@ -304,7 +304,7 @@ def test_a_labeler_without_detector_or_object_lists_is_warned_that_it_names_from
                                                                                            capsys):
     recipe = _two_room_recipe(tmp_path, {}, {"name": "test-oneshot"})  # detector: null, no input.objects
     assert main(["run", str(recipe), "--out", str(tmp_path / "out")]) == 0
-    assert ("warning: the recipe has no detector and the input no object lists, so the rooms are named from their "
+    assert ("warning: there is no detector and the input has no object lists, so the rooms are named from their "
             "geometry alone" in capsys.readouterr().err)
     semantic = json.loads((tmp_path / "out" / "semantic.json").read_text())
     assert any("no detector" in warning for warning in semantic["warnings"])
