@@ -79,3 +79,9 @@ def test_viewpoints_inside_and_mean():
 def test_bad_labels_or_resolution_are_one_clear_error(labels, resolution, message):
     with pytest.raises(SelrosError, match=message):
         interpret_rooms(labels, resolution)
+
+
+def test_a_numpy_resolution_is_a_number_like_any_other():
+    assert interpret_rooms(_layout(), np.float32(0.1)).keys() == interpret_rooms(_layout(), 0.1).keys()
+    with pytest.raises(SelrosError, match="resolution must be a positive number"):
+        interpret_rooms(_layout(), np.bool_(True))

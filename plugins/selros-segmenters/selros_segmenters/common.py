@@ -9,6 +9,7 @@ components of a thresholded distance map (room cores) are 8-connected.
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 from typing import Callable
 
@@ -64,7 +65,7 @@ def check_resolution(resolution: float) -> float:
     SelrosError
         If the resolution is not a positive finite number.
     """
-    if isinstance(resolution, bool) or not isinstance(resolution, (int, float, np.number)):
+    if isinstance(resolution, bool) or not isinstance(resolution, numbers.Real):
         raise SelrosError(f"resolution must be a positive number of metres per pixel, got {resolution!r}")
     value = float(resolution)
     if not (math.isfinite(value) and value > 0):

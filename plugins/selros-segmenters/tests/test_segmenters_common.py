@@ -107,6 +107,12 @@ def test_free_space_rejects_meaningless_resolutions(resolution):
         free_space(np.ones((10, 10), dtype=bool), resolution)
 
 
+def test_free_space_takes_a_numpy_resolution():
+    mask = np.zeros((40, 40), dtype=bool)
+    mask[5:35, 5:35] = True
+    assert (free_space(mask, np.float32(0.05)) == free_space(mask, 0.05)).all()
+
+
 def test_free_space_refuses_numbers_that_are_not_cell_values():
     image = np.zeros((40, 40), np.uint8)
     image[5:35, 5:35] = 255  # a 0/255 image, white = free
