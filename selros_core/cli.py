@@ -194,11 +194,11 @@ def _run(args: argparse.Namespace) -> None:
     summary = f"{len(result.segmentation.rooms)} segments -> {len(result.improved.rooms)} rooms"
     if result.metrics:
         accuracy = result.metrics["accuracy"]
+        unjudged = ("no labeler named the rooms" if recipe.labeler is None
+                    else "no segment lies mostly in a typed ground-truth room")
         summary += (f"; IoU {100 * result.metrics['iou']:.1f} %, MSIoU {100 * result.metrics['msiou']:.1f} %, "
                     + (f"accuracy {100 * accuracy:.1f} %" if accuracy is not None
-                       else "accuracy not judged (" + ("no labeler named the rooms" if recipe.labeler is None
-                                                         else "no segment lies mostly in a typed ground-truth room")
-                       + ")"))
+                       else f"accuracy not judged ({unjudged})"))
     print(f"{scene.id}: {summary} -> {out_dir}")
     for warning in [*result.scene.skipped, *result.semantic.warnings]:
         print(f"warning: {warning}", file=sys.stderr)

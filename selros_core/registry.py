@@ -25,6 +25,7 @@ refused name.
 from __future__ import annotations
 
 import difflib
+import functools
 import importlib
 import importlib.metadata
 import inspect
@@ -449,20 +450,15 @@ def validated_params(model: type[BaseModel], params: Mapping[str, Any] | None, p
         raise SelrosError(describe_validation_error(error, prefix=prefix, model=model)) from None
 
 
-_STRICT_MODELS: dict[type, type] = {}
-
-
+@functools.cache
 def _strict_model(model: type[BaseModel]) -> type[BaseModel]:
     """``model``, or for a model that would ignore unknown keys (pydantic's default) a subclass that refuses
     them: a misspelt parameter is an error whatever the plugin's config; ``extra="allow"`` is respected."""
     if model.model_config.get("extra") in ("allow", "forbid"):
         return model
-    if model not in _STRICT_MODELS:
-        from pydantic import ConfigDict
+    from pydantic import ConfigDict
 
-        _STRICT_MODELS[model] = type(model.__name__, (model,), {"model_config": ConfigDict(extra="forbid"),
-                                                                 "__module__": model.__module__})
-    return _STRICT_MODELS[model]
+    return type(model.__name__, (model,), {"model_config": ConfigDict(extra="forbid"), "__module__": model.__module__})
 
 
 def describe_validation_error(error: ValidationError, prefix: str = "", model: type[BaseModel] | None = None) -> str:
